@@ -31,7 +31,8 @@ KernelTransitions::KernelTransitions(const Abstraction& abstraction, int max_ste
           const std::uint32_t next = grid.has_velocity(nx, ny) && grid.has_accel(a.ax, a.ay)
                                          ? abstraction.pdf_of(nx, ny, a.ax, a.ay)
                                          : no_class;
-          successors_.push_back({a.ax, a.ay, next, a.probability});
+          auto c = [](int v) { return static_cast<std::int16_t>(v); };
+          successors_.push_back({c(nx), c(ny), c(nx), c(ny), a.ax, a.ay, next, a.probability});
         }
       }
     }

@@ -21,6 +21,10 @@ class KernelTransitions final : public models::CellTransitions {
 
   double dx() const override { return abstraction_.grid().dx(); }
   double dt() const override { return abstraction_.grid().dt(); }
+  double dv() const override { return abstraction_.grid().dv(); }
+  double da() const override { return abstraction_.grid().da(); }
+  int velocity_radius() const override { return nv_; }
+  std::uint32_t num_classes() const override { return npdf_; }
   std::uint32_t class_of(int vx, int vy, int ax, int ay) const override;
   std::span<const models::CellSuccessor> successors(int vx, int vy, std::uint32_t cls,
                                                     double& truncation) const override;

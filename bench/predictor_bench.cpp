@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <tuple>
 
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/kernel_transitions.hpp"
@@ -123,9 +124,11 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit) {
   o.early_exit = early_exit;
   hrisk::checker::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
   std::vector<double> us;
+  std::vector<std::tuple<double, std::size_t, bool, std::size_t>> cost;  // latency, states, halt, steps
   std::size_t halts = 0, touched = 0;
   for (auto _ : state) {
     us.clear();
+    cost.clear();
     for (const auto& h : f->humans) {
       const auto cs =
           hrisk::checker::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
@@ -134,11 +137,25 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit) {
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t).count());
       benchmark::DoNotOptimize(p.bad);
+      cost.emplace_back(us.back(), p.states_touched, p.halt, p.steps_run);
       halts += p.halt;
       touched += p.states_touched;
     }
   }
   report(state, us);
+  // What the slowest 1 % cost: they set the p99.
+  std::sort(cost.begin(), cost.end());
+  double slow_states = 0, slow_halts = 0;
+  const std::size_t first_slow = cost.size() * 99 / 100;
+  for (std::size_t i = first_slow; i < cost.size(); ++i) {
+    slow_states += static_cast<double>(std::get<1>(cost[i]));
+    slow_halts += std::get<2>(cost[i]);
+  }
+  if (cost.size() > first_slow) {
+    const auto n = static_cast<double>(cost.size() - first_slow);
+    state.counters["slowest1pc_states"] = slow_states / n;
+    state.counters["slowest1pc_halt_share"] = slow_halts / n;
+  }
   state.counters["halt_share"] =
       static_cast<double>(halts) / static_cast<double>(state.iterations() * f->humans.size());
   state.counters["mean_states"] =

@@ -71,7 +71,7 @@ bool box_meets(const models::CellSet& cells, int x0, int y0, int x1, int y1) {
 
 models::CellState cell_state_of(const models::CellTransitions& t, double x, double y, double vx,
                                 double vy, double ax, double ay) {
-  const double dx = t.dx(), dv = t.dv(), da = dx / (t.dt() * t.dt());
+  const double dx = t.dx(), dv = t.dv(), da = t.da();
   auto centred = [](double v, double d) { return static_cast<int>(std::floor(v / d + 0.5)); };
   return {static_cast<int>(std::floor(x / dx)),
           static_cast<int>(std::floor(y / dx)),
@@ -190,8 +190,7 @@ Prediction CollisionPredictor::predict(
       const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
       out.truncation += w * eps;
       for (const auto& a : succ) {
-        const int vx = s.vx + a.ax, vy = s.vy + a.ay;
-        const Key t{s.px + vx, s.py + vy, vx, vy, a.next_class};
+        const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
         const double mass_t = w * a.probability;
         if (is_bad(t.px, t.py, t.vx, t.vy, k + 1))
           out.bad += mass_t;

@@ -75,7 +75,7 @@ class CollisionPredictor {
 
 /// The cell state of a continuous human state (p in m, v in m/s, a in m/s^2) on the grid of
 /// `transitions`: position cells [i dx, (i+1) dx), velocity and acceleration cells centred on
-/// integer multiples of dv and da = dx / dt^2.
+/// integer multiples of transitions.dv() and transitions.da().
 models::CellState cell_state_of(const models::CellTransitions& transitions, double x, double y,
                                 double vx, double vy, double ax = 0, double ay = 0);
 

@@ -12,10 +12,14 @@ struct CellState {
   friend bool operator==(const CellState&, const CellState&) = default;
 };
 
-/// One successor of a cell class: the next acceleration cell A', the class of the successor
-/// state, and the probability. From (P, V, A) it leads to (P + V + A', V + A', A').
+/// One successor of a cell class: from (P, V, A) it leads to (P + dp, V', A') with the class
+/// `next_class` and the probability. On the paper's aligned grids (dv = dx/dt, da = dx/dt^2)
+/// dp = V' = V + A'; on coarser velocity or acceleration grids one A' can lead to several
+/// (dp, V'), each its own successor.
 struct CellSuccessor {
-  int ax = 0, ay = 0;
+  std::int16_t dpx = 0, dpy = 0;  ///< position offset, cells
+  std::int16_t vx = 0, vy = 0;    ///< next velocity cell V'
+  std::int16_t ax = 0, ay = 0;    ///< next acceleration cell A'
   std::uint32_t next_class = 0;
   double probability = 0;
 };
@@ -38,8 +42,14 @@ class CellTransitions {
   virtual ~CellTransitions() = default;
   virtual double dx() const = 0;  ///< m, position cell side
   virtual double dt() const = 0;  ///< s
-  /// dv = dx / dt: the velocity of velocity cell V is V dv.
-  double dv() const { return dx() / dt(); }
+  /// The velocity of velocity cell V is V dv (m/s); dx / dt on the paper's aligned grid.
+  virtual double dv() const { return dx() / dt(); }
+  /// The acceleration of acceleration cell A is A da (m/s^2); dx / dt^2 on the aligned grid.
+  virtual double da() const { return dx() / (dt() * dt()); }
+  /// Velocity cells lie within |Vx|, |Vy| <= velocity_radius(); classes are < num_classes().
+  /// (For tables a user builds over every (V, class).)
+  virtual int velocity_radius() const = 0;
+  virtual std::uint32_t num_classes() const = 0;
   /// The class of (V, A), or no_class when V lies outside the abstraction (accelerations
   /// beyond its range belong to the class of the nearest edge: the conditioning bins are
   /// open-ended).

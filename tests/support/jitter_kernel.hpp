@@ -20,18 +20,20 @@ class JitterKernel : public models::CellTransitions {
  public:
   JitterKernel(double q, int nv, double dx = 0.1, double dt = 0.33)
       : q_(q), nv_(nv), dx_(dx), dt_(dt) {
-    const models::CellSuccessor all[5] = {
-        {0, 0, 0, 1 - 4 * q}, {1, 0, 0, q}, {-1, 0, 0, q}, {0, 1, 0, q}, {0, -1, 0, q}};
+    const std::pair<int, int> accel[5] = {{0, 0}, {1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     for (int vx = -nv; vx <= nv; ++vx) {
       for (int vy = -nv; vy <= nv; ++vy) {
         std::vector<models::CellSuccessor> list;
         double truncation = 0;
-        for (const auto& s : all) {
-          if (s.probability <= 0) continue;
-          if (std::abs(vx + s.ax) > nv || std::abs(vy + s.ay) > nv)
-            truncation += s.probability;
-          else
-            list.push_back(s);
+        for (const auto& [ax, ay] : accel) {
+          const double p = ax == 0 && ay == 0 ? 1 - 4 * q : q;
+          if (p <= 0) continue;
+          if (std::abs(vx + ax) > nv || std::abs(vy + ay) > nv) {
+            truncation += p;
+            continue;
+          }
+          auto c = [](int v) { return static_cast<std::int16_t>(v); };
+          list.push_back({c(vx + ax), c(vy + ay), c(vx + ax), c(vy + ay), c(ax), c(ay), 0, p});
         }
         table_.push_back({list, truncation});
       }
@@ -39,6 +41,8 @@ class JitterKernel : public models::CellTransitions {
   }
   double dx() const override { return dx_; }
   double dt() const override { return dt_; }
+  int velocity_radius() const override { return nv_; }
+  std::uint32_t num_classes() const override { return 1; }
   std::uint32_t class_of(int vx, int vy, int, int) const override {
     return std::abs(vx) <= nv_ && std::abs(vy) <= nv_ ? 0 : no_class;
   }
