@@ -23,8 +23,9 @@ namespace {
 constexpr char kMagic[8] = {'H', 'R', 'I', 'S', 'K', 'A', 'B', 'S'};
 constexpr std::size_t kHeaderBytes = 256;
 
-static_assert(sizeof(Successor) == 16 && offsetof(Successor, probability) == 8,
-              "the file stores Successor as 16 bytes");
+static_assert(sizeof(StoredSuccessor) == 16 && offsetof(StoredSuccessor, djx) == 4 &&
+                  offsetof(StoredSuccessor, probability) == 8,
+              "the file stores StoredSuccessor as 16 bytes");
 
 // The fixed header (little-endian, as the host: the file is refused on a big-endian host by
 // the magic/checksum checks).
@@ -40,9 +41,27 @@ struct Header {
   std::uint64_t payload_bytes;
   char model_sha256[64];
   std::uint64_t payload_checksum;
-  std::uint64_t header_checksum;  // over the bytes before this field
+  std::int32_t dv_factor, da_factor;  // since version 3
+  std::uint64_t header_checksum;      // over the bytes before this field
 };
 static_assert(sizeof(Header) <= kHeaderBytes);
+
+// Version 2: the same without the grid factors (an aligned grid).
+struct HeaderV2 {
+  char magic[8];
+  std::uint32_t version;
+  std::uint32_t header_bytes;
+  double dx, dt, max_speed, max_accel, cut, standing_speed;
+  std::int32_t nv, na;
+  std::uint32_t num_pdfs, standing_pdf;
+  std::uint64_t n_speed_edges, n_par_edges, n_perp_edges, n_cell_pdf;
+  std::uint64_t n_kernel_of, n_kernels, n_successors;
+  std::uint64_t payload_bytes;
+  char model_sha256[64];
+  std::uint64_t payload_checksum;
+  std::uint64_t header_checksum;
+};
+static_assert(offsetof(HeaderV2, header_checksum) == offsetof(Header, dv_factor));
 
 constexpr std::uint64_t P1 = 0x9E3779B185EBCA87ULL, P2 = 0xC2B2AE3D27D4EB4FULL,
                         P3 = 0x165667B19E3779F9ULL, P4 = 0x85EBCA77C2B2AE63ULL;
@@ -103,14 +122,18 @@ std::pair<std::string, std::string> header_and_payload(const Abstraction& a) {
   put(payload, t.offsets.data(), t.offsets.size());
   put(payload, t.epsilon.data(), t.epsilon.size());
   put(payload, t.error.data(), t.error.size());
-  // Successors with zeroed padding, so that the checksum is reproducible.
+  // Successors field by field (a record has no padding; written so that the bytes are
+  // reproducible whatever the compiler does): ax, ay, djx, djy, dmx, dmy, probability.
   const std::size_t at = payload.size();
-  payload.resize(at + t.successors.size() * sizeof(Successor), '\0');
+  payload.resize(at + t.successors.size() * sizeof(StoredSuccessor), '\0');
   for (std::size_t i = 0; i < t.successors.size(); ++i) {
-    char* p = payload.data() + at + i * sizeof(Successor);
-    std::memcpy(p, &t.successors[i].ax, 2);
-    std::memcpy(p + 2, &t.successors[i].ay, 2);
-    std::memcpy(p + 8, &t.successors[i].probability, 8);
+    char* p = payload.data() + at + i * sizeof(StoredSuccessor);
+    const StoredSuccessor& s = t.successors[i];
+    std::memcpy(p, &s.ax, 2);
+    std::memcpy(p + 2, &s.ay, 2);
+    const std::int8_t off[4] = {s.djx, s.djy, s.dmx, s.dmy};
+    std::memcpy(p + 4, off, 4);
+    std::memcpy(p + 8, &s.probability, 8);
   }
 
   Header h;
@@ -137,6 +160,8 @@ std::pair<std::string, std::string> header_and_payload(const Abstraction& a) {
   std::memcpy(h.model_sha256, a.motion_model_checksum().data(),
               std::min<std::size_t>(64, a.motion_model_checksum().size()));
   h.payload_checksum = checksum64(payload);
+  h.dv_factor = a.grid().dv_factor();
+  h.da_factor = a.grid().da_factor();
   h.header_checksum =
       checksum64({reinterpret_cast<const char*>(&h), offsetof(Header, header_checksum)});
   std::string out(kHeaderBytes, '\0');
@@ -175,18 +200,27 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
                         : fail("not an hrisk abstraction file (bad magic)");
   std::uint32_t version;
   std::memcpy(&version, b.data() + 8, 4);
-  if (version != kAbstractionFileVersion)
+  if (version != kAbstractionFileVersion && version != 2)
     return fail(fmt::format(
-        "abstraction file version {} is not supported (this hrisk reads version {}); rebuild it "
-        "with 'hrisk abstract'",
+        "abstraction file version {} is not supported (this hrisk reads versions 2 and {}); "
+        "rebuild it with 'hrisk abstract'",
         version, kAbstractionFileVersion));
   if (b.size() < kHeaderBytes)
     return fail(fmt::format("truncated abstraction file: {} bytes, the header alone needs {}",
                             b.size(), kHeaderBytes));
   Header h;
   std::memcpy(&h, b.data(), sizeof h);
-  if (checksum64({b.data(), offsetof(Header, header_checksum)}) != h.header_checksum)
+  if (version == 2) {
+    // The fields up to the payload checksum are laid out alike; the grid is aligned.
+    HeaderV2 h2;
+    std::memcpy(&h2, b.data(), sizeof h2);
+    if (checksum64({b.data(), offsetof(HeaderV2, header_checksum)}) != h2.header_checksum)
+      return fail("corrupted header (checksum mismatch)");
+    h.dv_factor = 1;
+    h.da_factor = 1;
+  } else if (checksum64({b.data(), offsetof(Header, header_checksum)}) != h.header_checksum) {
     return fail("corrupted header (checksum mismatch)");
+  }
   if (b.size() != kHeaderBytes + h.payload_bytes)
     return fail(fmt::format("{} abstraction file: {} bytes, the header announces {}",
                             b.size() < kHeaderBytes + h.payload_bytes ? "truncated" : "oversized",
@@ -196,7 +230,8 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
     return fail("corrupted payload (checksum mismatch)");
 
   std::string err;
-  const std::optional<Grid> grid = Grid::make({h.dx, h.dt, h.max_speed, h.max_accel}, err);
+  const std::optional<Grid> grid =
+      Grid::make({h.dx, h.dt, h.max_speed, h.max_accel, h.dv_factor, h.da_factor}, err);
   if (!grid) return fail("inconsistent header: " + err);
   if (grid->velocity_radius() != h.nv || grid->accel_radius() != h.na)
     return fail("inconsistent header: the grid radii do not match dx, dt and the bounds");

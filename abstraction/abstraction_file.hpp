@@ -11,7 +11,9 @@
 namespace hrisk::abstraction {
 
 /// The abstraction file format version written and read by this hrisk (docs/file-formats.md).
-inline constexpr std::uint32_t kAbstractionFileVersion = 2;  // 2: tables 8-byte aligned
+/// 2: tables 8-byte aligned; 3: velocity and acceleration grid factors (coarse grids). Version 2
+/// files (always the aligned grid) are still read.
+inline constexpr std::uint32_t kAbstractionFileVersion = 3;
 
 /// Writes `abstraction` to `path` (.hra); returns the error message on I/O failure.
 std::optional<std::string> save_abstraction(const Abstraction& abstraction,

@@ -182,10 +182,10 @@ double integrate_polygon(const Pt* poly, int n, const FastPdf& g1, const FastPdf
   return total;
 }
 
-double cell_probability_fast(const FastPdf& g1, const FastPdf& g2, double c, double s, int ax,
-                             int ay, double da, double tol, double& error) {
-  const double x0 = (ax - 0.5) * da, x1 = (ax + 0.5) * da;
-  const double y0 = (ay - 0.5) * da, y1 = (ay + 0.5) * da;
+// The probability that U = R^T a lands in the world rectangle [x0, x1) x [y0, y1): the
+// rectangle rotated into the body frame, clipped to the pdfs' support, integrated.
+double rect_probability_fast(const FastPdf& g1, const FastPdf& g2, double c, double s, double x0,
+                             double x1, double y0, double y1, double tol, double& error) {
   if (c == 1.0 && s == 0.0) return g1.prob(x0, x1) * g2.prob(y0, y1);
   // U = R^T a: u1 = c x + s y, u2 = -s x + c y (counter-clockwise order is kept).
   const Pt corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
@@ -202,6 +202,12 @@ double cell_probability_fast(const FastPdf& g1, const FastPdf& g2, double c, dou
   n = clip(q, n, p, 1, g2.hi, true);
   if (n < 3) return 0;
   return integrate_polygon(p, n, g1, g2, tol, error);
+}
+
+double cell_probability_fast(const FastPdf& g1, const FastPdf& g2, double c, double s, int ax,
+                             int ay, double da, double tol, double& error) {
+  return rect_probability_fast(g1, g2, c, s, (ax - 0.5) * da, (ax + 0.5) * da, (ay - 0.5) * da,
+                               (ay + 0.5) * da, tol, error);
 }
 
 // Runs f(i) for i in [0, n) on `threads` threads; a progress bar on stderr if asked.
@@ -242,7 +248,7 @@ void parallel_for(std::size_t n, unsigned threads, bool progress, const char* wh
 }
 
 struct KernelResult {
-  std::vector<Successor> successors;
+  std::vector<StoredSuccessor> successors;
   double epsilon = 0, error = 0, speed = 0, accel = 0, cut = 0;
 };
 
@@ -321,6 +327,30 @@ double cell_probability(const models::MotionPdfs& pdfs, double c, double s, int 
                         double da, double tolerance, double& error) {
   const FastPdf g1(pdfs.a_par), g2(pdfs.a_perp);
   return cell_probability_fast(g1, g2, c, s, ax, ay, da, tolerance, error);
+}
+
+double rect_probability(const models::MotionPdfs& pdfs, double c, double s, double x0, double x1,
+                        double y0, double y1, double tolerance, double& error) {
+  const FastPdf g1(pdfs.a_par), g2(pdfs.a_perp);
+  return rect_probability_fast(g1, g2, c, s, x0, x1, y0, y1, tolerance, error);
+}
+
+StoredSuccessor StoredSuccessor::encode(const Successor& s, int kv, int ka) {
+  auto base = [kv](int j) {
+    const int n = 2 * j + kv, d = 2 * kv;
+    return n >= 0 ? n / d : -((-n + d - 1) / d);
+  };
+  auto small = [](int v) {
+    if (v < -128 || v > 127) throw std::out_of_range("StoredSuccessor: offset beyond 8 bits");
+    return static_cast<std::int8_t>(v);
+  };
+  return {s.ax,
+          s.ay,
+          small(s.jx - ka * s.ax),
+          small(s.jy - ka * s.ay),
+          small(s.mx - base(s.jx)),
+          small(s.my - base(s.jy)),
+          s.probability};
 }
 
 std::string motion_model_checksum(const models::HumanMotionParameters& p) {
@@ -411,9 +441,9 @@ std::int32_t Abstraction::stored_kernel_id(int vx, int vy, std::uint32_t pdf, in
 }
 
 KernelView Abstraction::view(std::int32_t id, int r) const {
-  const std::span<const Successor> base(successors_.data() + offsets_[id],
-                                        offsets_[id + 1] - offsets_[id]);
-  return {base, r, epsilon_[id]};
+  const std::span<const StoredSuccessor> base(successors_.data() + offsets_[id],
+                                              offsets_[id + 1] - offsets_[id]);
+  return {base, r, epsilon_[id], grid_.dv_factor(), grid_.da_factor()};
 }
 
 std::int32_t Abstraction::kernel_id(int vx, int vy, int ax, int ay, int& r) const {
@@ -456,7 +486,7 @@ double Abstraction::error_estimate(int vx, int vy, int ax, int ay) const {
 std::size_t Abstraction::memory_bytes() const {
   return kernel_of_.size() * sizeof(std::int32_t) + offsets_.size() * sizeof(std::uint64_t) +
          (epsilon_.size() + error_.size()) * sizeof(double) +
-         successors_.size() * sizeof(Successor);
+         successors_.size() * sizeof(StoredSuccessor);
 }
 
 Abstraction::Tables Abstraction::tables() const {
@@ -542,7 +572,12 @@ BuildEstimate Abstraction::estimate(const Grid& g, const models::HumanMotionPara
   for (const auto& m : model.pdfs)
     widest =
         std::max({widest, m.a_par.upper() - m.a_par.lower(), m.a_perp.upper() - m.a_perp.lower()});
-  const double side = std::min(widest / g.da() + 2, 2.0 * g.accel_radius() + 1);
+  // Pieces per axis: the position cells across the support (within the acceleration grid),
+  // a fraction of them halved on even-factor grids.
+  const int kv = g.dv_factor(), ka = g.da_factor();
+  const double split = (kv % 2 == 0 ? 1.0 / kv : 0.0) + (ka % 2 == 0 ? 1.0 / ka : 0.0);
+  const double side =
+      std::min(widest / g.accel_unit() + 2, ka * (2.0 * g.accel_radius() + 1)) * (1 + split);
   const std::size_t per_kernel = static_cast<std::size_t>(side * side);
   // Distinct pdfs per speed bin.
   std::vector<std::size_t> per_speed(rule.speed_edges.size() + 1);
@@ -574,7 +609,7 @@ BuildEstimate Abstraction::estimate(const Grid& g, const models::HumanMotionPara
   e.successors = succ;
   // Per-kernel lists, the final table and the file payload while saving (freed small blocks
   // stay in the allocator): three copies at the peak, measured 3.0 GiB at 1 cm.
-  e.peak_bytes = 3 * succ * sizeof(Successor) + e.kernels * 4 * sizeof(double) +
+  e.peak_bytes = 3 * succ * sizeof(StoredSuccessor) + e.kernels * 4 * sizeof(double) +
                  static_cast<std::size_t>(nv + 1) * (nv + 1) * rule.num_pdfs * sizeof(std::int32_t);
   (void)v0_count;
   return e;
@@ -591,7 +626,10 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
   a.model_checksum_ = abstraction::motion_model_checksum(model);
   a.cut_ = o.cut;
   const int nv = grid.velocity_radius(), na = grid.accel_radius();
-  const double da = grid.da();
+  const int kv = grid.dv_factor(), ka = grid.da_factor();
+  // Integration cells are the pieces of the position/velocity/acceleration refinement, in
+  // units of dx/dt^2 (on the aligned grid: the acceleration cells themselves).
+  const double unit = grid.accel_unit();
   const std::uint32_t npdf = a.rule_.num_pdfs;
   Tables tab;
   tab.kernel_of.assign(static_cast<std::size_t>(nv + 1) * (nv + 1) * npdf, -1);
@@ -620,8 +658,9 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
   // invariant under quarter turns), with the mean over every other heading as the error
   // estimate of the average.
   const std::uint32_t sp = a.rule_.standing_pdf;
-  const int K = static_cast<int>(std::floor(support_radius(model.pdfs[sp]) / da + 0.5)) + 1;
-  const int side = 2 * K + 1;
+  const int K = static_cast<int>(std::floor(support_radius(model.pdfs[sp]) / unit + 0.5)) + 1;
+  const std::vector<AccelPiece> around = grid.pieces(-K, K);
+  const int side = static_cast<int>(around.size());
   std::vector<double> avg, avg_half;
   double standing_int_error = 0;
   const bool any_standing =
@@ -633,10 +672,13 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
     parallel_for(n, o.threads, progress, "standing class", [&](std::size_t k) {
       const double th = 2 * std::numbers::pi * (k + 0.5) / n;
       const double c = std::cos(th), s = std::sin(th);
-      for (int ax = -K; ax <= K; ++ax)
-        for (int ay = -K; ay <= K; ++ay)
-          per[k][(ax + K) * side + ay + K] =
-              cell_probability_fast(g1[sp], g2[sp], c, s, ax, ay, da, o.tolerance, errs[k]);
+      for (int ix = 0; ix < side; ++ix)
+        for (int iy = 0; iy < side; ++iy) {
+          const AccelPiece &px = around[ix], &py = around[iy];
+          per[k][ix * side + iy] =
+              rect_probability_fast(g1[sp], g2[sp], c, s, px.lo * unit, px.hi * unit, py.lo * unit,
+                                    py.hi * unit, o.tolerance, errs[k]);
+        }
     });
     avg.assign(side * side, 0.0);
     avg_half.assign(side * side, 0.0);
@@ -649,29 +691,31 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
   }
 
   std::vector<KernelResult> results(jobs.size());
-  auto classify = [&](KernelResult& r, std::vector<Successor>& kept, int vx, int vy, int ax, int ay,
-                      double p) {
-    if (!grid.has_accel(ax, ay)) {
+  auto classify = [&](KernelResult& r, std::vector<StoredSuccessor>& kept, int vx, int vy,
+                      const AccelPiece& px, const AccelPiece& py, double p) {
+    if (!grid.has_accel(px.a, py.a)) {
       r.accel += p;
-    } else if (!grid.has_velocity(vx + ax, vy + ay)) {
+    } else if (!grid.has_velocity(vx + px.m, vy + py.m)) {
       r.speed += p;
     } else if (p <= o.cut) {
       r.cut += p;
     } else {
-      kept.push_back({static_cast<std::int16_t>(ax), static_cast<std::int16_t>(ay), p});
+      auto c = [](int v) { return static_cast<std::int16_t>(v); };
+      kept.push_back(StoredSuccessor::encode(
+          {c(px.a), c(py.a), c(px.j), c(py.j), c(px.m), c(py.m), p}, kv, ka));
     }
   };
   parallel_for(jobs.size(), o.threads, progress, "kernels", [&](std::size_t i) {
     const Job& j = jobs[i];
     KernelResult& r = results[i];
     // A per-thread scratch list, copied once at its final size (no growth slack kept).
-    thread_local std::vector<Successor> kept;
+    thread_local std::vector<StoredSuccessor> kept;
     kept.clear();
     if (j.standing) {
-      for (int ax = -K; ax <= K; ++ax)
-        for (int ay = -K; ay <= K; ++ay) {
-          const double p = avg[(ax + K) * side + ay + K];
-          if (p > 0) classify(r, kept, j.vx, j.vy, ax, ay, p);
+      for (int ix = 0; ix < side; ++ix)
+        for (int iy = 0; iy < side; ++iy) {
+          const double p = avg[ix * side + iy];
+          if (p > 0) classify(r, kept, j.vx, j.vy, around[ix], around[iy], p);
         }
       r.error = standing_int_error;
     } else {
@@ -685,11 +729,13 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
           xmin = std::min(xmin, x), xmax = std::max(xmax, x);
           ymin = std::min(ymin, y), ymax = std::max(ymax, y);
         }
-      auto cell = [&](double v) { return static_cast<int>(std::floor(v / da + 0.5)); };
-      for (int ax = cell(xmin); ax <= cell(xmax); ++ax)
-        for (int ay = cell(ymin); ay <= cell(ymax); ++ay) {
-          const double p = cell_probability_fast(f1, f2, c, s, ax, ay, da, o.tolerance, r.error);
-          if (p > 0) classify(r, kept, j.vx, j.vy, ax, ay, p);
+      const std::vector<AccelPiece> xs = grid.pieces(xmin / unit, xmax / unit);
+      const std::vector<AccelPiece> ys = grid.pieces(ymin / unit, ymax / unit);
+      for (const AccelPiece& px : xs)
+        for (const AccelPiece& py : ys) {
+          const double p = rect_probability_fast(f1, f2, c, s, px.lo * unit, px.hi * unit,
+                                                 py.lo * unit, py.hi * unit, o.tolerance, r.error);
+          if (p > 0) classify(r, kept, j.vx, j.vy, px, py, p);
         }
     }
     r.epsilon = r.accel + r.speed + r.cut;
@@ -716,7 +762,7 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
     st.mass_speed = std::max(st.mass_speed, r.speed);
     st.mass_accel = std::max(st.mass_accel, r.accel);
     st.mass_cut = std::max(st.mass_cut, r.cut);
-    std::vector<Successor>().swap(r.successors);
+    std::vector<StoredSuccessor>().swap(r.successors);
   }
   if (any_standing)
     for (std::size_t i = 0; i < avg.size(); ++i) st.heading_error += std::abs(avg[i] - avg_half[i]);

@@ -15,13 +15,40 @@
 
 namespace hrisk::abstraction {
 
-/// One successor of a kernel: the next acceleration cell A' and its probability. From
-/// (P, V, A) it leads to (P + V + A', V + A', A').
+/// One successor of a kernel, as a KernelView gives it: from (P, V, A) it leads to
+/// (P + kv V + j, V + m, A') with probability `probability` (kv = Grid::dv_factor()). On the
+/// paper's aligned grid j = m = A', i.e. (P + V + A', V + A', A').
 struct Successor {
-  std::int16_t ax = 0;
-  std::int16_t ay = 0;
+  std::int16_t ax = 0, ay = 0;  ///< next acceleration cell A'
+  std::int16_t jx = 0, jy = 0;  ///< position offset beyond kv V, cells
+  std::int16_t mx = 0, my = 0;  ///< velocity increment V' - V, cells
   double probability = 0;
 };
+
+/// A successor as stored (16 bytes, the .hra record): A' and the probability, and the offsets
+/// that recover j and m on coarse grids (all zero on the aligned grid):
+/// j = ka A' + dj, m = floor(j / kv + 1/2) + dm (kv, ka: Grid::dv_factor(), da_factor()).
+struct StoredSuccessor {
+  std::int16_t ax = 0, ay = 0;
+  std::int8_t djx = 0, djy = 0, dmx = 0, dmy = 0;
+  double probability = 0;
+
+  /// Encodes `s` (throws std::out_of_range if an offset does not fit 8 bits).
+  static StoredSuccessor encode(const Successor& s, int kv, int ka);
+  Successor decode(int kv, int ka) const;
+  friend bool operator==(const StoredSuccessor&, const StoredSuccessor&) = default;
+};
+
+inline Successor StoredSuccessor::decode(int kv, int ka) const {
+  const int jx = ka * ax + djx, jy = ka * ay + djy;
+  // floor(j / kv + 1/2) = floor((2 j + kv) / (2 kv)).
+  auto base = [kv](int j) {
+    const int n = 2 * j + kv, d = 2 * kv;
+    return n >= 0 ? n / d : -((-n + d - 1) / d);
+  };
+  auto c = [](int v) { return static_cast<std::int16_t>(v); };
+  return {ax, ay, c(jx), c(jy), c(base(jx) + dmx), c(base(jy) + dmy), probability};
+}
 
 /// The part of the motion model that decides which pdf serves a cell class (V, A).
 struct ClassRule {
@@ -79,9 +106,9 @@ class KernelView {
     using pointer = void;
     using reference = Successor;
     iterator() = default;
-    iterator(const Successor* p, int r) : p_(p), r_(r) {}
-    Successor operator*() const { return rotate(*p_, r_); }
-    Successor operator[](difference_type i) const { return rotate(p_[i], r_); }
+    iterator(const StoredSuccessor* p, int r, int kv, int ka) : p_(p), r_(r), kv_(kv), ka_(ka) {}
+    Successor operator*() const { return rotate(p_->decode(kv_, ka_), r_); }
+    Successor operator[](difference_type i) const { return rotate(p_[i].decode(kv_, ka_), r_); }
     iterator& operator++() {
       ++p_;
       return *this;
@@ -95,41 +122,44 @@ class KernelView {
       p_ += n;
       return *this;
     }
-    iterator operator+(difference_type n) const { return {p_ + n, r_}; }
+    iterator operator+(difference_type n) const { return {p_ + n, r_, kv_, ka_}; }
     difference_type operator-(const iterator& o) const { return p_ - o.p_; }
     bool operator==(const iterator& o) const { return p_ == o.p_; }
     bool operator!=(const iterator& o) const { return p_ != o.p_; }
 
    private:
-    const Successor* p_ = nullptr;
-    int r_ = 0;
+    const StoredSuccessor* p_ = nullptr;
+    int r_ = 0, kv_ = 1, ka_ = 1;
   };
 
   KernelView() = default;
-  KernelView(std::span<const Successor> base, int rotation, double truncation)
-      : base_(base), r_(rotation), truncation_(truncation) {}
+  /// `kv`, `ka`: the grid's factors, to decode the stored successors.
+  KernelView(std::span<const StoredSuccessor> base, int rotation, double truncation, int kv = 1,
+             int ka = 1)
+      : base_(base), r_(rotation), kv_(kv), ka_(ka), truncation_(truncation) {}
 
-  iterator begin() const { return {base_.data(), r_}; }
-  iterator end() const { return {base_.data() + base_.size(), r_}; }
+  iterator begin() const { return {base_.data(), r_, kv_, ka_}; }
+  iterator end() const { return {base_.data() + base_.size(), r_, kv_, ka_}; }
   std::size_t size() const { return base_.size(); }
   bool empty() const { return base_.empty(); }
-  Successor operator[](std::size_t i) const { return rotate(base_[i], r_); }
+  Successor operator[](std::size_t i) const { return rotate(base_[i].decode(kv_, ka_), r_); }
   /// The class's truncation mass epsilon: 1 - sum of the probabilities.
   double truncation() const { return truncation_; }
   /// Rotation applied to the stored kernel, in quarter turns.
   int rotation() const { return r_; }
   /// The stored (unrotated) successors.
-  std::span<const Successor> stored() const { return base_; }
+  std::span<const StoredSuccessor> stored() const { return base_; }
 
-  /// (x, y) rotated by r quarter turns counter-clockwise.
+  /// Every (x, y) pair of `s` rotated by r quarter turns counter-clockwise.
   static Successor rotate(Successor s, int r) {
-    for (int i = 0; i < r; ++i) s = {static_cast<std::int16_t>(-s.ay), s.ax, s.probability};
+    auto n = [](std::int16_t v) { return static_cast<std::int16_t>(-v); };
+    for (int i = 0; i < r; ++i) s = {n(s.ay), s.ax, n(s.jy), s.jx, n(s.my), s.mx, s.probability};
     return s;
   }
 
  private:
-  std::span<const Successor> base_;
-  int r_ = 0;
+  std::span<const StoredSuccessor> base_;
+  int r_ = 0, kv_ = 1, ka_ = 1;
   double truncation_ = 0;
 };
 
@@ -177,7 +207,7 @@ class Abstraction {
     std::vector<std::uint64_t> offsets;   ///< kernel id -> first successor; size kernels + 1
     std::vector<double> epsilon;
     std::vector<double> error;
-    std::vector<Successor> successors;
+    std::vector<StoredSuccessor> successors;
   };
   static Abstraction from_tables(const Grid& grid, ClassRule rule, std::string checksum, double cut,
                                  Tables tables);
@@ -187,7 +217,7 @@ class Abstraction {
     std::span<const std::uint64_t> offsets;
     std::span<const double> epsilon;
     std::span<const double> error;
-    std::span<const Successor> successors;
+    std::span<const StoredSuccessor> successors;
   };
   static Abstraction from_views(const Grid& grid, ClassRule rule, std::string checksum, double cut,
                                 Views tables, std::shared_ptr<const void> owner);
@@ -211,7 +241,7 @@ class Abstraction {
   std::span<const std::uint64_t> offsets_;
   std::span<const double> epsilon_;
   std::span<const double> error_;
-  std::span<const Successor> successors_;
+  std::span<const StoredSuccessor> successors_;
   void bind(std::shared_ptr<const Tables> tables);
 };
 
@@ -229,5 +259,9 @@ bool reflection_symmetric(const models::HumanMotionParameters& model, double tol
 /// error estimate added to `error`.
 double cell_probability(const models::MotionPdfs& pdfs, double heading_cos, double heading_sin,
                         int ax, int ay, double da, double tolerance, double& error);
+/// The same over the world-frame rectangle [x0, x1) x [y0, y1) (m/s^2).
+double rect_probability(const models::MotionPdfs& pdfs, double heading_cos, double heading_sin,
+                        double x0, double x1, double y0, double y1, double tolerance,
+                        double& error);
 
 }  // namespace hrisk::abstraction

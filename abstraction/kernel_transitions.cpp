@@ -11,6 +11,7 @@ KernelTransitions::KernelTransitions(const Abstraction& abstraction, int max_ste
       nv_(abstraction.grid().velocity_radius()),
       npdf_(abstraction.rule().num_pdfs) {
   const auto& grid = abstraction.grid();
+  const int kv = grid.dv_factor();
   const std::size_t slots = static_cast<std::size_t>(2 * nv_ + 1) * (2 * nv_ + 1) * npdf_;
   offsets_.assign(slots + 1, 0);
   truncation_.assign(slots, 1.0);
@@ -26,13 +27,14 @@ KernelTransitions::KernelTransitions(const Abstraction& abstraction, int max_ste
         if (!kernel) continue;
         truncation_[s] = kernel->truncation();
         for (const Successor a : *kernel) {
-          const int nx = vx + a.ax, ny = vy + a.ay;
+          const int nx = vx + a.mx, ny = vy + a.my;
           // The kernel keeps only successors inside the velocity grid (the rest is epsilon).
           const std::uint32_t next = grid.has_velocity(nx, ny) && grid.has_accel(a.ax, a.ay)
                                          ? abstraction.pdf_of(nx, ny, a.ax, a.ay)
                                          : no_class;
           auto c = [](int v) { return static_cast<std::int16_t>(v); };
-          successors_.push_back({c(nx), c(ny), c(nx), c(ny), a.ax, a.ay, next, a.probability});
+          successors_.push_back({c(kv * vx + a.jx), c(kv * vy + a.jy), c(nx), c(ny), a.ax, a.ay,
+                                 next, a.probability});
         }
       }
     }
@@ -66,8 +68,8 @@ models::CellOffsetBox KernelTransitions::reachable(int vx, int vy, std::uint32_t
   const auto& grid = abstraction_.grid();
   if (!grid.has_velocity(vx, vy) || cls >= npdf_ || r > regions_.max_steps() ||
       !abstraction_.kernel(vx, vy, cls)) {
-    // Outside what was precomputed: the speed bound, r (nv + na) cells every way.
-    const int reach = r * (grid.velocity_radius() + grid.accel_radius());
+    // Outside what was precomputed: the speed bound, r max_step_cells() cells every way.
+    const int reach = r * grid.max_step_cells();
     return {-reach, -reach, reach, reach};
   }
   const CellBox box = regions_.within_pdf(vx, vy, cls, r);

@@ -63,9 +63,10 @@ std::optional<LocalDtmc> build_local_dtmc(const Abstraction& a, const CellState&
       return std::nullopt;
     }
     const KernelView k = a.successors(s.vx, s.vy, s.ax, s.ay);
+    const int kv = g.dv_factor();
     for (const Successor& n : k) {
       const CellState t{
-          s.px + s.vx + n.ax, s.py + s.vy + n.ay, s.vx + n.ax, s.vy + n.ay, n.ax, n.ay};
+          s.px + kv * s.vx + n.jx, s.py + kv * s.vy + n.jy, s.vx + n.mx, s.vy + n.my, n.ax, n.ay};
       const std::uint32_t j = add(t, depth[i] + 1);
       edges.push_back({static_cast<std::uint32_t>(i), j, n.probability});
     }
@@ -140,7 +141,7 @@ ReachableRegions ReachableRegions::compute(const Abstraction& a, int max_steps) 
   rr.nv_ = a.grid().velocity_radius();
   rr.npdf_ = a.rule().num_pdfs;
   const int nv = rr.nv_, side = 2 * nv + 1;
-  const int na = a.grid().accel_radius();
+  const int kv = a.grid().dv_factor(), step = a.grid().max_step_cells();
   const std::size_t size = static_cast<std::size_t>(side) * side * rr.npdf_;
   auto at = [&](int vx, int vy, std::uint32_t pdf) {
     return (static_cast<std::size_t>(vx + nv) * side + (vy + nv)) * rr.npdf_ + pdf;
@@ -157,24 +158,25 @@ ReachableRegions ReachableRegions::compute(const Abstraction& a, int max_steps) 
           if (!k) continue;
           CellBox b{0, 0, 0, 0};  // staying put (r = 0) is always within
           for (const Successor& s : *k) {
-            const int wx = vx + s.ax, wy = vy + s.ay;  // the successor's velocity = shift
+            const int wx = vx + s.mx, wy = vy + s.my;            // the successor's velocity
+            const int sx = kv * vx + s.jx, sy = kv * vy + s.jy;  // its position offset
             CellBox sub{0, 0, 0, 0};
             if (prev && !a.grid().has_velocity(wx, wy)) {
-              const int reach = (r - 1) * (nv + na);
+              const int reach = (r - 1) * step;
               sub = {-reach, -reach, reach, reach};
             } else if (prev) {
               const auto kk = a.kernel(wx, wy, a.pdf_of(wx, wy, s.ax, s.ay));
               if (kk) {
                 sub = (*prev)[at(wx, wy, a.pdf_of(wx, wy, s.ax, s.ay))];
               } else {
-                const int reach = (r - 1) * (nv + na);
+                const int reach = (r - 1) * step;
                 sub = {-reach, -reach, reach, reach};
               }
             }
-            b.x0 = std::min(b.x0, wx + sub.x0);
-            b.y0 = std::min(b.y0, wy + sub.y0);
-            b.x1 = std::max(b.x1, wx + sub.x1);
-            b.y1 = std::max(b.y1, wy + sub.y1);
+            b.x0 = std::min(b.x0, sx + sub.x0);
+            b.y0 = std::min(b.y0, sy + sub.y0);
+            b.x1 = std::max(b.x1, sx + sub.x1);
+            b.y1 = std::max(b.y1, sy + sub.y1);
           }
           cur[at(vx, vy, pdf)] = b;
         }

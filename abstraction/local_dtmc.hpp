@@ -55,7 +55,8 @@ struct CellBox {
 class ReachableRegions {
  public:
   /// Computes boxes for r = 0 .. max_steps (r = 0: the cell itself). Successor classes whose
-  /// kernel was not built (restricted builds) get the speed-bound box r (nv + na) (conservative).
+  /// kernel was not built (restricted builds) get the speed-bound box r Grid::max_step_cells()
+  /// (conservative; r (nv + na) on the aligned grid).
   static ReachableRegions compute(const Abstraction& abstraction, int max_steps);
 
   int max_steps() const { return max_steps_; }

@@ -1,6 +1,7 @@
 #include "abstraction/validate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -61,8 +62,12 @@ OneStepComparison compare_one_step(const Abstraction& a, const models::HumanMoti
   out.z = z;
   auto t0 = Clock::now();
   const KernelView k = a.successors(s.vx, s.vy, s.ax, s.ay);
-  std::map<std::pair<int, int>, double> dtmc;
-  for (const Successor& n : k) dtmc[{n.ax, n.ay}] = n.probability;
+  const int kv = g.dv_factor();
+  using Key = std::array<int, 6>;  // dpx, dpy, vx', vy', ax', ay'
+  std::map<Key, double> dtmc;
+  for (const Successor& n : k)
+    dtmc[{kv * s.vx + n.jx, kv * s.vy + n.jy, s.vx + n.mx, s.vy + n.my, n.ax, n.ay}] =
+        n.probability;
   out.dtmc_truncation = k.truncation();
   out.dtmc_seconds = since(t0);
 
@@ -71,32 +76,42 @@ OneStepComparison compare_one_step(const Abstraction& a, const models::HumanMoti
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 2 * std::numbers::pi);
   models::HumanState start = cell_centre_state(g, s);
-  std::map<std::pair<int, int>, std::size_t> counts;
+  std::map<Key, std::size_t> counts;
   std::size_t truncated = 0;
   for (std::size_t i = 0; i < samples; ++i) {
     if (standing) start.heading = unit(rng);
     const Eigen::Vector2d u = model.sample_u(start, rng);
     const models::HumanState n = model.step(start, u);
-    const int ax = g.accel_cell(n.a.x()), ay = g.accel_cell(n.a.y());
-    if (!g.has_accel(ax, ay) || !g.has_velocity(s.vx + ax, s.vy + ay)) {
+    // The successor the abstraction assigns to this acceleration (eq. 4 from the cell centre).
+    const AccelPiece x = g.piece_of(n.a.x() / g.accel_unit());
+    const AccelPiece y = g.piece_of(n.a.y() / g.accel_unit());
+    const Key key{kv * s.vx + x.j, kv * s.vy + y.j, s.vx + x.m, s.vy + y.m, x.a, y.a};
+    if (!g.has_accel(key[4], key[5]) || !g.has_velocity(key[2], key[3])) {
       ++truncated;
       continue;
     }
-    if (g.velocity_cell(n.v.x()) != s.vx + ax || g.velocity_cell(n.v.y()) != s.vy + ay ||
-        g.position_cell(n.p.x()) != s.px + s.vx + ax ||
-        g.position_cell(n.p.y()) != s.py + s.vy + ay)
+    if (g.velocity_cell(n.v.x()) != key[2] || g.velocity_cell(n.v.y()) != key[3] ||
+        g.accel_cell(n.a.x()) != key[4] || g.accel_cell(n.a.y()) != key[5] ||
+        g.position_cell(n.p.x()) != s.px + key[0] || g.position_cell(n.p.y()) != s.py + key[1])
       ++out.inconsistent;
-    ++counts[{ax, ay}];
+    ++counts[key];
   }
   out.mc_seconds = since(t0);
   out.mc_truncation = samples ? static_cast<double>(truncated) / samples : 0;
 
-  std::map<std::pair<int, int>, SuccessorComparison> rows;
-  for (auto [cell, p] : dtmc) rows[cell] = {cell.first, cell.second, p, 0, {}};
+  std::map<Key, SuccessorComparison> rows;
+  auto row = [](const Key& c) {
+    SuccessorComparison r;
+    r.dpx = c[0], r.dpy = c[1], r.vx = c[2], r.vy = c[3], r.ax = c[4], r.ay = c[5];
+    return r;
+  };
+  for (auto [cell, p] : dtmc) {
+    rows[cell] = row(cell);
+    rows[cell].dtmc = p;
+  }
   for (auto [cell, c] : counts) {
-    auto& r = rows[cell];
-    r.ax = cell.first, r.ay = cell.second;
-    r.mc = static_cast<double>(c) / samples;
+    auto it = rows.try_emplace(cell, row(cell)).first;
+    it->second.mc = static_cast<double>(c) / samples;
   }
   for (auto& [cell, r] : rows) {
     const auto it = counts.find(cell);
@@ -114,6 +129,7 @@ RegionProbability region_probability(const Abstraction& a, const CellState& init
                                      const Box& region) {
   const auto t0 = Clock::now();
   const Grid& g = a.grid();
+  const int kv = g.dv_factor();
   RegionProbability out;
   std::unordered_map<CellState, double, CellHash> cur, next;
   cur[init] = 1.0;
@@ -138,20 +154,19 @@ RegionProbability region_probability(const Abstraction& a, const CellState& init
       }
       const KernelView k = a.successors(s.vx, s.vy, s.ax, s.ay);
       out.truncation += p * k.truncation();
+      const int px = s.px + kv * s.vx, py = s.py + kv * s.vy;
       if (t + 1 == steps) {
         // The last step needs positions only: absorb directly, without building the states.
         double in = 0;
         for (const Successor& n : k)
-          if (region.contains(g.position_centre(s.px + s.vx + n.ax),
-                              g.position_centre(s.py + s.vy + n.ay)))
+          if (region.contains(g.position_centre(px + n.jx), g.position_centre(py + n.jy)))
             in += n.probability;
         out.probability += p * in;
         out.states += k.size();
         continue;
       }
       for (const Successor& n : k)
-        next[{s.px + s.vx + n.ax, s.py + s.vy + n.ay, s.vx + n.ax, s.vy + n.ay, n.ax, n.ay}] +=
-            p * n.probability;
+        next[{px + n.jx, py + n.jy, s.vx + n.mx, s.vy + n.my, n.ax, n.ay}] += p * n.probability;
     }
     if (t + 1 == steps) break;
     std::swap(cur, next);
@@ -192,7 +207,8 @@ MonteCarloProbability region_probability_mc(const models::HumanMotionModel& mode
 std::vector<GridStudyRow> grid_study(const models::HumanMotionParameters& model, double dt,
                                      double max_speed, const std::vector<double>& dxs,
                                      const models::HumanState& start, std::size_t steps,
-                                     const Box& region, const KernelOptions& options) {
+                                     const Box& region, const KernelOptions& options, int dv_factor,
+                                     int da_factor) {
   std::vector<GridStudyRow> rows;
   double reach_accel = 0;
   for (const auto& m : model.pdfs)
@@ -200,7 +216,7 @@ std::vector<GridStudyRow> grid_study(const models::HumanMotionParameters& model,
                                                    std::max(-m.a_perp.lower(), m.a_perp.upper())));
   for (double dx : dxs) {
     std::string err;
-    const auto grid = Grid::make({dx, dt, max_speed, reach_accel}, err);
+    const auto grid = Grid::make({dx, dt, max_speed, reach_accel, dv_factor, da_factor}, err);
     if (!grid) continue;
     GridStudyRow row;
     row.dx = dx;
@@ -213,8 +229,10 @@ std::vector<GridStudyRow> grid_study(const models::HumanMotionParameters& model,
         std::clamp(grid->accel_cell(start.a.y()), -grid->accel_radius(), grid->accel_radius())};
     KernelOptions o = options;
     o.velocities.clear();
-    const int reach = static_cast<int>(steps > 0 ? (steps - 1) : 0) *
-                      (static_cast<int>(std::ceil(reach_accel / grid->da())) + 1);
+    // Velocity cells change by at most reach_accel / (kv dx/dt^2) + 1 per step.
+    const int reach =
+        static_cast<int>(steps > 0 ? (steps - 1) : 0) *
+        (static_cast<int>(std::ceil(reach_accel / (dv_factor * grid->accel_unit()))) + 1);
     const int nv = grid->velocity_radius();
     for (int x = -nv; x <= nv; ++x)
       for (int y = -nv; y <= nv; ++y) {

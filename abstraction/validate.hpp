@@ -26,8 +26,10 @@ models::HumanState cell_centre_state(const Grid& grid, const CellState& s, doubl
 
 /// One successor's probability, DTMC vs Monte Carlo.
 struct SuccessorComparison {
-  int ax = 0, ay = 0;  ///< the next acceleration cell A'
-  double dtmc = 0;     ///< 0 for a cell the DTMC cut (its mass is in epsilon)
+  int dpx = 0, dpy = 0;  ///< position offset P' - P
+  int vx = 0, vy = 0;    ///< the next velocity cell V'
+  int ax = 0, ay = 0;    ///< the next acceleration cell A'
+  double dtmc = 0;       ///< 0 for a cell the DTMC cut (its mass is in epsilon)
   double mc = 0;
   Interval mc_interval;
 };
@@ -41,14 +43,16 @@ struct OneStepComparison {
   double max_abs_error = 0;               ///< max |dtmc - mc| over the rows
   std::size_t outside_interval = 0;       ///< rows whose DTMC value is outside the MC interval
   double dtmc_truncation = 0;             ///< epsilon of the class
-  double mc_truncation = 0;      ///< fraction of samples beyond the speed or acceleration bounds
-  std::size_t inconsistent = 0;  ///< samples whose p' or v' cell is not P+V+A', V+A' (rounding)
+  double mc_truncation = 0;  ///< fraction of samples beyond the speed or acceleration bounds
+  /// Samples whose p', v' or a' cell is not the one their acceleration's piece gives
+  /// (P + kv V + j, V + m, A'; on the aligned grid P + V + A', V + A', A'): rounding.
+  std::size_t inconsistent = 0;
   double dtmc_seconds = 0, mc_seconds = 0;
 };
 
 /// Simulates `samples` steps of `model` (its dt must be the grid's) from the cell centre of
 /// `state` (a standing class: uniform random heading, as the kernel averages over headings) and
-/// compares the frequencies of the next acceleration cells with the kernel.
+/// compares the frequencies of the successor cells (P', V', A') with the kernel.
 OneStepComparison compare_one_step(const Abstraction& abstraction,
                                    const models::HumanMotionModel& model, const CellState& state,
                                    std::size_t samples, std::uint64_t seed, double z = kZ99);
@@ -90,10 +94,11 @@ struct GridStudyRow {
 
 /// For each dx: builds the kernels needed within `steps` of the start (velocity cells within
 /// (steps - 1) kernel reaches of the start's) and propagates. The start is the continuous state
-/// `start`, discretised to its cell at each dx.
+/// `start`, discretised to its cell at each dx. `dv_factor`, `da_factor`: as GridSpec's.
 std::vector<GridStudyRow> grid_study(const models::HumanMotionParameters& model, double dt,
                                      double max_speed, const std::vector<double>& dxs,
                                      const models::HumanState& start, std::size_t steps,
-                                     const Box& region, const KernelOptions& options);
+                                     const Box& region, const KernelOptions& options,
+                                     int dv_factor = 1, int da_factor = 1);
 
 }  // namespace hrisk::abstraction

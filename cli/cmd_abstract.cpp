@@ -1,9 +1,11 @@
 // hrisk abstract: the discrete abstraction's kernels from a motion model (docs/abstraction.md).
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <fmt/format.h>
@@ -28,9 +30,24 @@ struct AbstractArgs {
   double cut = 1e-12;
   std::string pdf = "selected";
   unsigned threads = 0;
-  double memory_limit = 0;  // bytes; 0: MemAvailable
+  double memory_limit = 0;                       // bytes; 0: MemAvailable
+  std::string dv_factor = "1", da_factor = "1";  // parsed here, for exact messages
   std::string out;
 };
+
+// A grid factor: an integer from 1 to kMaxGridFactor.
+std::optional<int> parse_factor(const std::string& name, const std::string& text,
+                                std::string& error) {
+  int k = 0;
+  const char* end = text.data() + text.size();
+  const auto [p, ec] = std::from_chars(text.data(), end, k);
+  if (text.empty() || ec != std::errc() || p != end || k < 1 || k > abstraction::kMaxGridFactor) {
+    error = fmt::format("{} must be an integer from 1 to {} (found '{}')", name,
+                        abstraction::kMaxGridFactor, text);
+    return std::nullopt;
+  }
+  return k;
+}
 
 // MemAvailable from /proc/meminfo, bytes (0 if unknown).
 double available_memory() {
@@ -63,8 +80,15 @@ int run_abstract(const AbstractArgs& a) {
   for (const auto& m : params.pdfs)
     support = std::max(support, std::hypot(std::max(-m.a_par.lower(), m.a_par.upper()),
                                            std::max(-m.a_perp.lower(), m.a_perp.upper())));
-  abstraction::GridSpec spec{a.dx, a.dt, a.max_speed, a.max_accel > 0 ? a.max_accel : support};
   std::string err;
+  const auto kv = parse_factor("--dv-factor", a.dv_factor, err);
+  const auto ka = kv ? parse_factor("--da-factor", a.da_factor, err) : std::nullopt;
+  if (!kv || !ka) {
+    std::cerr << "error: " << err << "\n";
+    return 1;
+  }
+  abstraction::GridSpec spec{a.dx, a.dt, a.max_speed, a.max_accel > 0 ? a.max_accel : support,
+                             *kv,  *ka};
   const auto grid = abstraction::Grid::make(spec, err);
   if (!grid) {
     std::cerr << "error: " << err << "\n";
@@ -92,10 +116,12 @@ int run_abstract(const AbstractArgs& a) {
     return 1;
   }
   std::cerr << fmt::format(
-      "grid: dx = {} m, dt = {} s, dv = {:.4g} m/s, da = {:.4g} m/s^2; {} velocity cells (|v| <= "
-      "{} m/s), {} acceleration cells (|a_x|, |a_y| <= {:.4g} m/s^2); estimate {} kernels, {}\n",
-      a.dx, a.dt, grid->dv(), grid->da(), grid->num_velocities(), a.max_speed, grid->num_accels(),
-      (grid->accel_radius() + 0.5) * grid->da(), est.kernels,
+      "grid: dx = {} m, dt = {} s, dv = {:.4g} m/s{}, da = {:.4g} m/s^2{}; {} velocity cells (|v| "
+      "<= {} m/s), {} acceleration cells (|a_x|, |a_y| <= {:.4g} m/s^2); estimate {} kernels, "
+      "{}\n",
+      a.dx, a.dt, grid->dv(), *kv > 1 ? fmt::format(" ({} dx/dt)", *kv) : "", grid->da(),
+      *ka > 1 ? fmt::format(" ({} dx/dt^2)", *ka) : "", grid->num_velocities(), a.max_speed,
+      grid->num_accels(), (grid->accel_radius() + 0.5) * grid->da(), est.kernels,
       bytes_text(static_cast<double>(est.peak_bytes)));
   abstraction::BuildStats st;
   const abstraction::Abstraction abs = abstraction::Abstraction::build(*grid, params, opts, &st);
@@ -138,6 +164,12 @@ void register_abstract(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--memory-limit", args->memory_limit,
                   "Refuse builds needing more bytes than this (default: available memory)");
+  cmd->add_option("--dv-factor", args->dv_factor,
+                  "Velocity cells K dx/dt wide (integer >= 1; 1: the paper's aligned grid)")
+      ->capture_default_str();
+  cmd->add_option("--da-factor", args->da_factor,
+                  "Acceleration cells K dx/dt^2 wide (integer >= 1; 1: the paper's aligned grid)")
+      ->capture_default_str();
   cmd->add_option("--out", args->out, "Output abstraction file (.hra)")->required();
   cmd->callback([args, &exit_code] { exit_code = run_abstract(*args); });
 }

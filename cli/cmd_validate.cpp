@@ -124,16 +124,24 @@ int run_validate(const ValidateArgs& a) {
   const auto one = abstraction::compare_one_step(abs, model, cell, a.samples, a.seed);
   std::cout << fmt::format(
       "one step from cell P=({}, {}) V=({}, {}) A=({}, {}) [centre x={:.4g} y={:.4g} vx={:.4g} "
-      "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s, {} samples, 99% Wilson intervals\n",
+      "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s{}, {} samples, 99% Wilson "
+      "intervals\n",
       cell.px, cell.py, cell.vx, cell.vy, cell.ax, cell.ay, g.position_centre(cell.px),
       g.position_centre(cell.py), g.velocity_centre(cell.vx), g.velocity_centre(cell.vy),
-      g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(), a.samples);
-  std::cout << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
+      g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(),
+      g.aligned() ? ""
+                  : fmt::format(", dv = {} dx/dt, da = {} dx/dt^2", g.dv_factor(), g.da_factor()),
+      a.samples);
+  // On the aligned grid P' - P = V' = V + A': only A' is shown.
+  const bool full = !g.aligned();
+  std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", "dp x", "dp y", "v'x", "v'y") : "")
+            << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
                            "DTMC", "MC", "MC low", "MC high", "|diff|");
   const std::size_t show = std::min<std::size_t>(one.rows.size(), 15);
   for (std::size_t i = 0; i < show; ++i) {
     const auto& r = one.rows[i];
-    std::cout << fmt::format("{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n",
+    std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
+              << fmt::format("{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n",
                              r.ax, r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
                              std::abs(r.dtmc - r.mc),
                              r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
@@ -143,7 +151,7 @@ int run_validate(const ValidateArgs& a) {
   std::cout << fmt::format(
       "successors {}: max |DTMC - MC| = {:.3g}; {} of {} DTMC values outside the MC interval "
       "(about {:.1f} expected by chance); epsilon {:.3g} (MC beyond the bounds: {:.3g}); "
-      "{} samples off the P+V+A' cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
+      "{} samples off their acceleration's cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
       one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
       0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
       one.dtmc_seconds, one.mc_seconds);
@@ -181,7 +189,7 @@ int run_validate(const ValidateArgs& a) {
     ko.cut = abs.cut();
     ko.progress = true;
     const auto rows = abstraction::grid_study(params, g.dt(), g.spec().max_speed, dxs, start,
-                                              a.steps, region, ko);
+                                              a.steps, region, ko, g.dv_factor(), g.da_factor());
     std::cout << fmt::format(
         "\ngrid study: P(F<={} region) from x={} y={} vx={} vy={}; MC from the exact state: "
         "{:.6g} in [{:.6g}, {:.6g}] ({} samples, {:.3g} s)\n",

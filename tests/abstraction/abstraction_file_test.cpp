@@ -106,7 +106,7 @@ TEST_F(AbstractionFile, OtherVersionIsRefused) {
   EXPECT_EQ(load_abstraction(path_).error,
             path_ +
                 ": error: abstraction file version 1 is not supported (this hrisk reads "
-                "version 2); rebuild it with 'hrisk abstract'");
+                "versions 2 and 3); rebuild it with 'hrisk abstract'");
 }
 
 TEST_F(AbstractionFile, CorruptionIsRefused) {
