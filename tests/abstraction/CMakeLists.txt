@@ -13,4 +13,5 @@ hrisk_test(abstraction_test
   LIBS hrisk_abstraction hrisk_models)
 hrisk_test(abstraction_kernel_test
   SOURCES kernel_test.cpp abstraction_file_test.cpp local_dtmc_test.cpp validate_test.cpp abstract_command_test.cpp
+    coarse_grid_test.cpp
   LIBS hrisk_abstraction hrisk_checker hrisk_lang hrisk_models fmt::fmt)

@@ -88,6 +88,37 @@ TEST_F(AbstractCommand, BuildThenValidate) {
   EXPECT_EQ(read(path("g.csv")).rfind("dx,dtmc,dtmc_upper,mc,", 0), 0u);
 }
 
+TEST_F(AbstractCommand, RefusesBadGridFactors) {
+  const std::string base = "abstract " + kModel + " --dx 0.2 --dt 0.4 --out " + path("a.hra");
+  for (const std::string v : {"0", "-1", "1.5", "65", "two", "2x"}) {
+    EXPECT_EQ(hrisk(base + " --dv-factor " + v), 1) << v;
+    EXPECT_EQ(err_, "error: --dv-factor must be an integer from 1 to 64 (found '" + v + "')\n");
+  }
+  EXPECT_EQ(hrisk(base + " --da-factor=-3"), 1);
+  EXPECT_EQ(err_, "error: --da-factor must be an integer from 1 to 64 (found '-3')\n");
+  EXPECT_FALSE(fs::exists(path("a.hra")));
+}
+
+TEST_F(AbstractCommand, BuildThenValidateACoarseGrid) {
+  ASSERT_EQ(hrisk("abstract " + kModel + " --dx 0.1 --dt 0.4 --dv-factor 2 --da-factor 2 --out " +
+                  path("a.hra")),
+            0)
+      << err_;
+  EXPECT_NE(err_.find("dv = 0.5 m/s (2 dx/dt), da = 1.25 m/s^2 (2 dx/dt^2)"), std::string::npos)
+      << err_;
+  ASSERT_EQ(hrisk("validate " + path("a.hra") + " --model " + kModel +
+                  " --samples 2000 --steps 2 --sweep-dx 0.1 --csv " + path("g.csv")),
+            0)
+      << err_;
+  EXPECT_NE(out_.find("one step from cell P=(0, 0) V=(2, 0) A=(0, 0) [centre x=0.05 y=0.05 vx=1 "
+                      "vy=0 ax=0 ay=0], dx = 0.1 m, dt = 0.4 s, dv = 2 dx/dt, da = 2 dx/dt^2"),
+            std::string::npos)
+      << out_;
+  EXPECT_NE(out_.find(" dp x  dp y   v'x   v'y   a'x   a'y"), std::string::npos) << out_;
+  EXPECT_NE(out_.find("0 samples off their acceleration's cell"), std::string::npos) << out_;
+  EXPECT_NE(out_.find("grid study"), std::string::npos);
+}
+
 TEST_F(AbstractCommand, ValidateRefusesBadFiles) {
   ASSERT_EQ(hrisk("abstract " + kModel + " --dx 0.2 --dt 0.4 --out " + path("a.hra")), 0) << err_;
   std::string bytes = read(path("a.hra"));
