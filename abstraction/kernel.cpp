@@ -11,6 +11,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <numeric>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -575,7 +576,11 @@ BuildEstimate Abstraction::estimate(const Grid& g, const models::HumanMotionPara
   // Pieces per axis: the position cells across the support (within the acceleration grid),
   // a fraction of them halved on even-factor grids.
   const int kv = g.dv_factor(), ka = g.da_factor();
-  const double split = (kv % 2 == 0 ? 1.0 / kv : 0.0) + (ka % 2 == 0 ? 1.0 / ka : 0.0);
+  const int period = std::lcm(kv, ka);
+  int halved = 0;  // position cells j in one period split at j (an even factor's cell edge)
+  for (int j = 0; j < period; ++j)
+    halved += (kv % 2 == 0 && (j + kv / 2) % kv == 0) || (ka % 2 == 0 && (j + ka / 2) % ka == 0);
+  const double split = static_cast<double>(halved) / period;
   const double side =
       std::min(widest / g.accel_unit() + 2, ka * (2.0 * g.accel_radius() + 1)) * (1 + split);
   const std::size_t per_kernel = static_cast<std::size_t>(side * side);
