@@ -69,6 +69,86 @@ bool box_meets(const models::CellSet& cells, int x0, int y0, int x1, int y1) {
 
 }  // namespace
 
+/// Per (V, class): the reachable boxes for 1..m remaining steps (so that the safe test is one
+/// lookup, not a virtual call into the abstraction), and the successors as a dense box over
+/// the position offset dp with row prefix sums, for the last step by row sums.
+struct CollisionPredictor::Tables {
+  struct Slot {
+    int bx0 = 0, by0 = 0, w = 0, h = 0;  // dp box [bx0, bx0 + w) x [by0, by0 + h)
+    std::size_t prefix = 0;              // row r: prefix[prefix + r (w + 1) + i], i = 0..w
+    double total = 0;                    // sum of the successors' probabilities
+    double truncation = 1;               // epsilon as the transitions report it
+    std::size_t count = 0;               // successors
+  };
+  int nv = 0;
+  std::uint32_t ncls = 0;
+  int steps = 0;
+  /// Every successor has dp = V' and no two share dp (the paper's grid): the last step by
+  /// row sums applies.
+  bool aligned = true;
+  std::vector<Slot> slots;
+  std::vector<double> prefix;
+  std::vector<models::CellOffsetBox> reach;  // slot * steps + r - 1
+
+  static constexpr std::size_t none = static_cast<std::size_t>(-1);
+  std::size_t slot(int vx, int vy, std::uint32_t cls) const {
+    if (cls >= ncls || std::abs(vx) > nv || std::abs(vy) > nv) return none;
+    const auto side = static_cast<std::size_t>(2 * nv + 1);
+    return (static_cast<std::size_t>(vx + nv) * side + static_cast<std::size_t>(vy + nv)) * ncls +
+           cls;
+  }
+
+  Tables(const models::CellTransitions& t, int m)
+      : nv(t.velocity_radius()), ncls(t.num_classes()), steps(m) {
+    const auto side = static_cast<std::size_t>(2 * nv + 1);
+    slots.resize(side * side * ncls);
+    reach.resize(slots.size() * static_cast<std::size_t>(steps));
+    std::vector<double> dense;
+    for (int vx = -nv; vx <= nv; ++vx)
+      for (int vy = -nv; vy <= nv; ++vy)
+        for (std::uint32_t c = 0; c < ncls; ++c) {
+          const std::size_t i = slot(vx, vy, c);
+          Slot& sl = slots[i];
+          for (int r = 1; r <= steps; ++r)
+            reach[i * static_cast<std::size_t>(steps) + static_cast<std::size_t>(r - 1)] =
+                t.reachable(vx, vy, c, r);
+          const auto succ = t.successors(vx, vy, c, sl.truncation);
+          sl.count = succ.size();
+          if (succ.empty()) continue;
+          int x0 = succ[0].dpx, x1 = x0, y0 = succ[0].dpy, y1 = y0;
+          for (const auto& a : succ) {
+            x0 = std::min<int>(x0, a.dpx), x1 = std::max<int>(x1, a.dpx);
+            y0 = std::min<int>(y0, a.dpy), y1 = std::max<int>(y1, a.dpy);
+            if (a.dpx != a.vx || a.dpy != a.vy) aligned = false;
+          }
+          sl.bx0 = x0, sl.by0 = y0, sl.w = x1 - x0 + 1, sl.h = y1 - y0 + 1;
+          dense.assign(static_cast<std::size_t>(sl.w) * static_cast<std::size_t>(sl.h), -1.0);
+          for (const auto& a : succ) {
+            double& d = dense[static_cast<std::size_t>(a.dpy - y0) * static_cast<std::size_t>(sl.w) +
+                              static_cast<std::size_t>(a.dpx - x0)];
+            if (d >= 0) aligned = false;  // two successors share dp
+            d = std::max(d, 0.0) + a.probability;
+            sl.total += a.probability;
+          }
+          sl.prefix = prefix.size();
+          for (int r = 0; r < sl.h; ++r) {
+            double sum = 0;
+            prefix.push_back(0);
+            for (int x = 0; x < sl.w; ++x) {
+              sum += std::max(dense[static_cast<std::size_t>(r * sl.w + x)], 0.0);
+              prefix.push_back(sum);
+            }
+          }
+        }
+  }
+  std::size_t bytes() const {
+    return slots.size() * sizeof(Slot) + prefix.size() * sizeof(double) +
+           reach.size() * sizeof(models::CellOffsetBox);
+  }
+};
+
+std::size_t CollisionPredictor::table_bytes() const { return tables_->bytes(); }
+
 models::CellState cell_state_of(const models::CellTransitions& t, double x, double y, double vx,
                                 double vy, double ax, double ay) {
   const double dx = t.dx(), dv = t.dv(), da = t.da();
@@ -84,60 +164,251 @@ models::CellState cell_state_of(const models::CellTransitions& t, double x, doub
 CollisionPredictor::CollisionPredictor(const models::CellTransitions& transitions,
                                        const models::PlanarRobot& robot, const models::Plan& plan,
                                        PredictorOptions options)
-    : transitions_(transitions), robot_(robot), plan_(plan), options_(options) {}
+    : transitions_(transitions),
+      robot_(robot),
+      plan_(plan),
+      options_(options),
+      tables_(std::make_shared<const Tables>(transitions, static_cast<int>(options.steps))) {}
 
 Prediction CollisionPredictor::predict(const models::CellState& start, double t0) const {
   return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, t0);
 }
 
+namespace {
+
+/// The robot over the horizon, as models::RobotEnvironment sees it: the occupied cells of
+/// every step and the velocity of the link at a cell. The arithmetic is models::PlanarRobot's
+/// nearest_fraction and point_velocity, operation for operation (with the link direction of
+/// each step computed once, not per successor), so that the atoms agree bit for bit.
+class Horizon {
+ public:
+  Horizon(const models::PlanarRobot& robot, const models::Plan& plan, const PredictorOptions& o,
+          double t0, double dx, double dt, double dv)
+      : dx_(dx), dv_(dv), threshold_(o.relspeed_threshold), base_(robot.geometry().base) {
+    const std::size_t m = o.steps;
+    occupied_.resize(m + 1);
+    pose_.resize(m + 1);
+    rates_.resize(m + 1);
+    unit_.resize(m + 1);
+    normal_.resize(m + 1);
+    for (std::size_t k = 0; k <= m; ++k) {
+      const double t = t0 + static_cast<double>(k) * dt;
+      pose_[k] = plan.pose(t);
+      rates_[k] = plan.velocity(t);
+      occupied_[k] = o.swept ? models::swept_occupancy(robot, plan, t, t + dt, dx, o.sweep_tolerance)
+                             : models::occupancy(robot, pose_[k], dx);
+      unit_[k] = Eigen::Vector2d(std::cos(pose_[k].theta), std::sin(pose_[k].theta));
+      normal_[k] = Eigen::Vector2d(-unit_[k].y(), unit_[k].x());
+    }
+  }
+
+  const models::CellSet& occupied(std::size_t k) const { return occupied_[k]; }
+  double dv() const { return dv_; }
+  double threshold() const { return threshold_; }
+
+  Eigen::Vector2d robot_velocity(int px, int py, std::size_t k) const {
+    const Eigen::Vector2d p((px + 0.5) * dx_, (py + 0.5) * dx_);
+    const auto& q = pose_[k];
+    const double lambda =
+        q.rho <= 0 ? 0.0 : std::clamp((p - base_).dot(unit_[k]) / q.rho, 0.0, 1.0);
+    return lambda * (rates_[k].rho * unit_[k] + q.rho * rates_[k].theta * normal_[k]);
+  }
+  /// relspeed > threshold for a human in velocity cell V against the robot's velocity.
+  bool fast_enough(int vx, int vy, const Eigen::Vector2d& v_robot) const {
+    return (Eigen::Vector2d(vx * dv_, vy * dv_) - v_robot).norm() > threshold_;
+  }
+  /// The bad atom: occupied at step k and relspeed above the threshold.
+  bool bad(int px, int py, int vx, int vy, std::size_t k) const {
+    return occupied_[k].contains(px, py) && fast_enough(vx, vy, robot_velocity(px, py, k));
+  }
+
+ private:
+  double dx_, dv_, threshold_;
+  Eigen::Vector2d base_;
+  std::vector<models::CellSet> occupied_;
+  std::vector<models::JointState> pose_;
+  std::vector<models::JointRates> rates_;
+  std::vector<Eigen::Vector2d> unit_, normal_;
+};
+
+/// The occupied cells of one step where a human could move *with* the robot (relative speed
+/// <= threshold), for the last step by row sums. On the aligned grid a successor of the state
+/// at P in cell P' has V' = P' - P, so P' is slow for P iff |V' dv - v_robot(P')| <= threshold,
+/// i.e. iff |q(P') - P| <= threshold / dv with q(P') = P' - v_robot(P') / dv: the candidates
+/// for P are found from a bucket grid over q (with a 1e-9 margin) and then tested exactly.
+/// Built on first use: most predictions never need it.
+class SlowCells {
+ public:
+  SlowCells(const Horizon& h, std::size_t k) : h_(h), k_(k) {}
+
+  /// Calls f(P', v_robot(P')) for the occupied cells P' that may be slow for a state at P
+  /// whose successors' offsets lie in [x0, x1] x [y0, y1].
+  template <class F>
+  void for_candidates(int px, int py, int x0, int y0, int x1, int y1, F&& f) {
+    if (!built_) build();
+    if (cells_.empty()) return;
+    // V' = offset must come within the reach of some robot velocity / dv.
+    if (x1 < cx0_ - reach_ || x0 > cx1_ + reach_ || y1 < cy0_ - reach_ || y0 > cy1_ + reach_)
+      return;
+    const int bx0 = std::max(static_cast<int>(std::floor(px - reach_)) - gx0_, 0);
+    const int bx1 = std::min(static_cast<int>(std::floor(px + reach_)) - gx0_, gw_ - 1);
+    const int by0 = std::max(static_cast<int>(std::floor(py - reach_)) - gy0_, 0);
+    const int by1 = std::min(static_cast<int>(std::floor(py + reach_)) - gy0_, gh_ - 1);
+    for (int by = by0; by <= by1; ++by)
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        const std::size_t b = bucket(bx, by);
+        for (std::uint32_t o = start_[b]; o < start_[b + 1]; ++o) {
+          const Cell& c = cells_[order_[o]];
+          const double ex = c.qx - px, ey = c.qy - py;
+          if (ex * ex + ey * ey > reach_ * reach_) continue;
+          const int ox = c.px - px, oy = c.py - py;
+          if (ox >= x0 && ox <= x1 && oy >= y0 && oy <= y1) f(c.px, c.py, c.v_robot);
+        }
+      }
+  }
+
+ private:
+  struct Cell {
+    int px, py;
+    double qx, qy;
+    Eigen::Vector2d v_robot;
+  };
+  std::size_t bucket(int bx, int by) const {
+    return static_cast<std::size_t>(by) * static_cast<std::size_t>(gw_) +
+           static_cast<std::size_t>(bx);
+  }
+  void build() {
+    built_ = true;
+    const double dv = h_.dv();
+    reach_ = std::max(h_.threshold() / dv, 0.0) * (1 + 1e-9) + 1e-9;
+    const auto& occ = h_.occupied(k_);
+    if (occ.empty()) return;
+    for (int j = occ.row_min(); j <= occ.row_max(); ++j)
+      for (const auto& iv : occ.row(j))
+        for (int i = iv.lo; i <= iv.hi; ++i) {
+          const Eigen::Vector2d v = h_.robot_velocity(i, j, k_);
+          cells_.push_back({i, j, i - v.x() / dv, j - v.y() / dv, v});
+        }
+    double qx0 = cells_[0].qx, qx1 = qx0, qy0 = cells_[0].qy, qy1 = qy0;
+    double vx0 = cells_[0].v_robot.x(), vx1 = vx0, vy0 = cells_[0].v_robot.y(), vy1 = vy0;
+    for (const auto& c : cells_) {
+      qx0 = std::min(qx0, c.qx), qx1 = std::max(qx1, c.qx);
+      qy0 = std::min(qy0, c.qy), qy1 = std::max(qy1, c.qy);
+      vx0 = std::min(vx0, c.v_robot.x()), vx1 = std::max(vx1, c.v_robot.x());
+      vy0 = std::min(vy0, c.v_robot.y()), vy1 = std::max(vy1, c.v_robot.y());
+    }
+    cx0_ = vx0 / dv, cx1_ = vx1 / dv, cy0_ = vy0 / dv, cy1_ = vy1 / dv;
+    gx0_ = static_cast<int>(std::floor(qx0)), gy0_ = static_cast<int>(std::floor(qy0));
+    gw_ = static_cast<int>(std::floor(qx1)) - gx0_ + 1;
+    gh_ = static_cast<int>(std::floor(qy1)) - gy0_ + 1;
+    auto bucket_of = [&](const Cell& c) {
+      return bucket(static_cast<int>(std::floor(c.qx)) - gx0_,
+                    static_cast<int>(std::floor(c.qy)) - gy0_);
+    };
+    start_.assign(static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_) + 1, 0);
+    for (const auto& c : cells_) ++start_[bucket_of(c) + 1];
+    for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
+    order_.resize(cells_.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::uint32_t c = 0; c < cells_.size(); ++c) order_[fill[bucket_of(cells_[c])]++] = c;
+  }
+
+  const Horizon& h_;
+  std::size_t k_;
+  bool built_ = false;
+  double reach_ = 0;
+  double cx0_ = 0, cx1_ = 0, cy0_ = 0, cy1_ = 0;  // robot velocity / dv, bounding box
+  int gx0_ = 0, gy0_ = 0, gw_ = 0, gh_ = 0;
+  std::vector<Cell> cells_;
+  std::vector<std::uint32_t> start_, order_;
+};
+
+}  // namespace
+
 Prediction CollisionPredictor::predict(
     const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
   const std::size_t m = options_.steps;
-  const double dx = transitions_.dx(), dt = transitions_.dt(), dv = transitions_.dv();
-  // The robot at every step of the horizon, as models::RobotEnvironment sees it.
-  std::vector<models::CellSet> occupied(m + 1);
-  std::vector<models::JointState> pose(m + 1);
-  std::vector<models::JointRates> rates(m + 1);
-  for (std::size_t k = 0; k <= m; ++k) {
-    const double t = t0 + static_cast<double>(k) * dt;
-    pose[k] = plan_.pose(t);
-    rates[k] = plan_.velocity(t);
-    occupied[k] = options_.swept ? models::swept_occupancy(robot_, plan_, t, t + dt, dx,
-                                                           options_.sweep_tolerance)
-                                 : models::occupancy(robot_, pose[k], dx);
-  }
-  // The link direction of each step, computed once (the hot loop below would otherwise call
-  // sin and cos for every successor). The arithmetic is models::PlanarRobot's
-  // nearest_fraction and point_velocity, operation for operation, so that the atoms agree
-  // bit for bit with models::RobotEnvironment's.
-  std::vector<Eigen::Vector2d> unit(m + 1), normal(m + 1);
-  for (std::size_t k = 0; k <= m; ++k) {
-    unit[k] = Eigen::Vector2d(std::cos(pose[k].theta), std::sin(pose[k].theta));
-    normal[k] = Eigen::Vector2d(-unit[k].y(), unit[k].x());
-  }
-  const Eigen::Vector2d base = robot_.geometry().base;
-  auto is_bad = [&](int px, int py, int vx, int vy, std::size_t k) {
-    if (!occupied[k].contains(px, py)) return false;
-    const Eigen::Vector2d p((px + 0.5) * dx, (py + 0.5) * dx);
-    const auto& q = pose[k];
-    const double lambda = q.rho <= 0 ? 0.0 : std::clamp((p - base).dot(unit[k]) / q.rho, 0.0, 1.0);
-    const Eigen::Vector2d v_robot =
-        lambda * (rates[k].rho * unit[k] + q.rho * rates[k].theta * normal[k]);
-    return (Eigen::Vector2d(vx * dv, vy * dv) - v_robot).norm() > options_.relspeed_threshold;
-  };
+  const Horizon horizon(robot_, plan_, options_, t0, transitions_.dx(), transitions_.dt(),
+                        transitions_.dv());
+  const Tables& tables = *tables_;
   auto is_safe = [&](const Key& s, std::size_t k) {
     if (k == m) return true;  // not bad at the horizon: no step left to go wrong
     if (!options_.safe_absorption || s.cls == models::CellTransitions::no_class) return false;
-    const auto box = transitions_.reachable(s.vx, s.vy, s.cls, static_cast<int>(m - k));
+    const int r = static_cast<int>(m - k);
+    const std::size_t slot = tables.slot(s.vx, s.vy, s.cls);
+    const auto box = slot != Tables::none && r <= tables.steps
+                         ? tables.reach[slot * static_cast<std::size_t>(tables.steps) +
+                                        static_cast<std::size_t>(r - 1)]
+                         : transitions_.reachable(s.vx, s.vy, s.cls, r);
     for (std::size_t j = k + 1; j <= m; ++j)
-      if (box_meets(occupied[j], s.px + box.x0, s.py + box.y0, s.px + box.x1, s.py + box.y1))
+      if (box_meets(horizon.occupied(j), s.px + box.x0, s.py + box.y0, s.px + box.x1,
+                    s.py + box.y1))
         return false;
     return true;
   };
 
   Prediction out;
+  // The last step of a state (P, V, class) at step m - 1 by row sums (PredictorOptions::
+  // row_sums): the bad mass is the kernel's mass over the occupied cells of its successor box,
+  // summed per kernel row from prefix sums over the robot's intervals, less the occupied cells
+  // where the human would move with the robot. Adds w times the bad, safe and truncated parts.
+  const bool by_rows = options_.row_sums && tables.aligned && m >= 1;
+  SlowCells slow(horizon, m);
+  // `new_state`: the state was not counted yet (it comes straight from step m - 2), and is
+  // absorbed as safe when its successor box misses the robot, exactly as is_safe would.
+  auto last_step = [&](int px, int py, int vx, int vy, std::uint32_t cls, double w,
+                       bool new_state) {
+    const std::size_t si = tables.slot(vx, vy, cls);
+    if (si == Tables::none || tables.slots[si].count == 0) {
+      out.truncation += w;  // no kernel: all of it left the abstraction
+      out.states_touched += new_state;
+      return;
+    }
+    const auto& sl = tables.slots[si];
+    const models::CellSet& cells = horizon.occupied(m);
+    const double* pre = tables.prefix.data() + sl.prefix;
+    const auto stride = static_cast<std::size_t>(sl.w + 1);
+    double bad = 0;
+    bool meets = false;
+    if (!cells.empty()) {
+      const int r0 = std::max(0, cells.row_min() - py - sl.by0);
+      const int r1 = std::min(sl.h - 1, cells.row_max() - py - sl.by0);
+      for (int r = r0; r <= r1; ++r) {
+        const double* row = pre + static_cast<std::size_t>(r) * stride;
+        for (const auto& iv : cells.row(py + sl.by0 + r)) {
+          const int i0 = std::max(iv.lo - px - sl.bx0, 0);
+          const int i1 = std::min(iv.hi - px - sl.bx0, sl.w - 1);
+          if (i0 <= i1) bad += row[i1 + 1] - row[i0], meets = true;
+        }
+      }
+    }
+    if (new_state) {
+      if (!meets && options_.safe_absorption && cls != models::CellTransitions::no_class) {
+        out.safe += w;
+        return;
+      }
+      ++out.states_touched;
+    }
+    if (bad > 0)
+      slow.for_candidates(px, py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
+                          [&](int cx, int cy, const Eigen::Vector2d& v_robot) {
+                            const int dpx = cx - px, dpy = cy - py;  // = V'
+                            if (horizon.fast_enough(dpx, dpy, v_robot)) return;
+                            const double* row =
+                                pre + static_cast<std::size_t>(dpy - sl.by0) * stride;
+                            const int i = dpx - sl.bx0;
+                            bad -= row[i + 1] - row[i];
+                          });
+    bad = std::clamp(bad, 0.0, sl.total);
+    out.truncation += w * sl.truncation;
+    out.bad += w * bad;
+    out.safe += w * (sl.total - bad);
+    out.states_touched += sl.count;
+  };
+
   const double theta = options_.halt_threshold;
   Mass mass, next;
+  std::vector<std::pair<Key, double>> buffer;  // one state's successors awaiting their last step
   for (const auto& [s, w] : start)
     mass.emplace_back(pack({s.px, s.py, s.vx, s.vy, transitions_.class_of(s.vx, s.vy, s.ax, s.ay)}),
                       w);
@@ -148,7 +419,7 @@ Prediction CollisionPredictor::predict(
     std::size_t kept = 0;
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
-      if (is_bad(s.px, s.py, s.vx, s.vy, k))
+      if (horizon.bad(s.px, s.py, s.vx, s.vy, k))
         out.bad += w;
       else if (is_safe(s, k))
         out.safe += w;
@@ -180,42 +451,74 @@ Prediction CollisionPredictor::predict(
     // is per state, so doing it before merging changes nothing but the order of the sums);
     // only the undecided ones are merged, and the verdict may be known before all are done.
     // At the last step every successor is bad or safe (positions and velocities decide), so
-    // the states of step m are never built.
+    // the states of step m are never built; with row sums the states of step m - 1 are not
+    // built either: each successor that is not bad at once goes through its last step there
+    // and then (the last two steps in one pass, unmerged).
     next.clear();
     double remaining = undecided, pending = 0;
     bool decided = false;
+    const bool fused = by_rows && k + 2 == m;
+    buffer.clear();
+    std::size_t advanced = k + 1;
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
-      double eps = 0;
-      const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
-      out.truncation += w * eps;
-      for (const auto& a : succ) {
-        const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
-        const double mass_t = w * a.probability;
-        if (is_bad(t.px, t.py, t.vx, t.vy, k + 1))
-          out.bad += mass_t;
-        else if (is_safe(t, k + 1))
-          out.safe += mass_t;
-        else {
-          next.emplace_back(pack(t), mass_t);
-          pending += mass_t;
+      if (by_rows && k + 1 == m) {
+        last_step(s.px, s.py, s.vx, s.vy, s.cls, w, false);
+      } else {
+        double eps = 0;
+        const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
+        out.truncation += w * eps;
+        for (const auto& a : succ) {
+          const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
+          const double mass_t = w * a.probability;
+          if (horizon.bad(t.px, t.py, t.vx, t.vy, k + 1))
+            out.bad += mass_t;
+          else if (fused)
+            buffer.emplace_back(t, mass_t), pending += mass_t;
+          else if (is_safe(t, k + 1))
+            out.safe += mass_t;
+          else {
+            next.emplace_back(pack(t), mass_t);
+            pending += mass_t;
+          }
         }
+        if (k + 1 == m) out.states_touched += succ.size();
       }
-      if (k + 1 == m) out.states_touched += succ.size();
       remaining -= w;
       if (options_.early_exit && (out.bad + out.truncation >= theta ||
                                   out.bad + out.truncation + remaining + pending < theta)) {
         decided = true;
         break;
       }
+      if (!buffer.empty()) {
+        // The successors found bad at step m - 1 may decide it first (above); now their
+        // siblings' last steps.
+        for (const auto& [t, mass_t] : buffer) last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
+        buffer.clear();
+        pending = 0;
+        advanced = m;
+        if (options_.early_exit && (out.bad + out.truncation >= theta ||
+                                    out.bad + out.truncation + remaining < theta)) {
+          decided = true;
+          break;
+        }
+      }
     }
     if (decided) {
       // Rounding in the running difference must not leave a phantom undecided mass.
       out.undecided = remaining + pending > 1e-15 * undecided ? remaining + pending : 0;
-      out.steps_run = k + 1;
+      out.steps_run = advanced;
       out.halt = out.bad + out.truncation >= theta;
       out.decided_by = out.halt ? "threshold reached" : "cannot reach threshold";
       out.states_touched += next.size();
+      break;
+    }
+    if (fused) {
+      // Every successor went through its last step: nothing is left undecided.
+      out.undecided = 0;
+      out.steps_run = advanced;
+      out.halt = out.bad + out.truncation >= theta;
+      out.decided_by = "horizon";
       break;
     }
     merge(next);

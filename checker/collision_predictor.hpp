@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,13 @@ struct PredictorOptions {
   double sweep_tolerance = 0;        ///< m (models::swept_occupancy)
   bool early_exit = true;            ///< stop as soon as the verdict is known
   bool safe_absorption = true;       ///< absorb mass that cannot reach the robot any more
+  /// The last step by row sums: the successors of a state at step m - 1 are not classified
+  /// one by one; their occupied mass is summed per row of the kernel from prefix sums over
+  /// the robot's cell intervals, less the few occupied cells where the relative speed is
+  /// below the threshold (found from the robot's velocity field). Only on aligned grids
+  /// (dp = V' for every successor); equal to the successor-by-successor sum up to rounding
+  /// (~1e-15; tested).
+  bool row_sums = true;
 };
 
 /// One prediction. The impact probability lies in [bad, bad + truncation + undecided]:
@@ -65,12 +73,17 @@ class CollisionPredictor {
                      double t0) const;
 
   const PredictorOptions& options() const { return options_; }
+  /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).
+  std::size_t table_bytes() const;
+
+  struct Tables;  // collision_predictor.cpp
 
  private:
   const models::CellTransitions& transitions_;
   const models::PlanarRobot& robot_;
   const models::Plan& plan_;
   PredictorOptions options_;
+  std::shared_ptr<const Tables> tables_;
 };
 
 /// The cell state of a continuous human state (p in m, v in m/s, a in m/s^2) on the grid of

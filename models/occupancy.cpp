@@ -46,23 +46,6 @@ std::size_t CellSet::size() const {
   return n;
 }
 
-std::span<const CellInterval> CellSet::row(int j) const {
-  if (offsets_.empty() || j < row_min_ || j > row_max()) return {};
-  const auto r = static_cast<std::size_t>(j - row_min_);
-  return std::span<const CellInterval>(intervals_)
-      .subspan(offsets_[r], offsets_[r + 1] - offsets_[r]);
-}
-
-bool CellSet::contains(int i, int j) const {
-  const auto r = row(j);
-  // Rows hold one or a few intervals: a linear scan beats a binary search.
-  for (const auto& iv : r) {
-    if (i < iv.lo) return false;
-    if (i <= iv.hi) return true;
-  }
-  return false;
-}
-
 std::vector<Cell> CellSet::cells() const {
   std::vector<Cell> out;
   out.reserve(size());

@@ -44,8 +44,19 @@ class CellSet {
   int row_min() const { return row_min_; }
   int row_max() const { return row_min_ + static_cast<int>(offsets_.size()) - 2; }
   /// The intervals of row j (empty outside [row_min, row_max]).
-  std::span<const CellInterval> row(int j) const;
-  bool contains(int i, int j) const;
+  std::span<const CellInterval> row(int j) const {
+    if (offsets_.empty() || j < row_min_ || j > row_max()) return {};
+    const auto r = static_cast<std::size_t>(j - row_min_);
+    return {intervals_.data() + offsets_[r], intervals_.data() + offsets_[r + 1]};
+  }
+  bool contains(int i, int j) const {
+    // Rows hold one or a few intervals: a linear scan beats a binary search.
+    for (const auto& iv : row(j)) {
+      if (i < iv.lo) return false;
+      if (i <= iv.hi) return true;
+    }
+    return false;
+  }
   bool contains(const Cell& c) const { return contains(c.i, c.j); }
   std::vector<Cell> cells() const;
   CellSet united(const CellSet& other) const;
