@@ -83,8 +83,9 @@ struct CollisionPredictor::Tables {
   int nv = 0;
   std::uint32_t ncls = 0;
   int steps = 0;
-  /// Every successor has dp = V' and no two share dp (the paper's grid): the last step by
-  /// row sums applies.
+  /// Every successor has dp = V' (the paper's grid, and coarser acceleration cells with
+  /// kv = 1): the last step by row sums applies (successors sharing dp, which differ only in
+  /// A', are summed).
   bool aligned = true;
   std::vector<Slot> slots;
   std::vector<double> prefix;
@@ -126,7 +127,6 @@ struct CollisionPredictor::Tables {
           for (const auto& a : succ) {
             double& d = dense[static_cast<std::size_t>(a.dpy - y0) * static_cast<std::size_t>(sl.w) +
                               static_cast<std::size_t>(a.dpx - x0)];
-            if (d >= 0) aligned = false;  // two successors share dp
             d = std::max(d, 0.0) + a.probability;
             sl.total += a.probability;
           }
@@ -354,8 +354,8 @@ Prediction CollisionPredictor::predict(
   // where the human would move with the robot. Adds w times the bad, safe and truncated parts.
   const bool by_rows = options_.row_sums && tables.aligned && m >= 1;
   SlowCells slow(horizon, m);
-  // `new_state`: the state was not counted yet (it comes straight from step m - 2), and is
-  // absorbed as safe when its successor box misses the robot, exactly as is_safe would.
+  // `new_state`: the state was not counted yet (it comes straight from step m - 2; is_safe
+  // has been asked).
   auto last_step = [&](int px, int py, int vx, int vy, std::uint32_t cls, double w,
                        bool new_state) {
     const std::size_t si = tables.slot(vx, vy, cls);
@@ -369,7 +369,6 @@ Prediction CollisionPredictor::predict(
     const double* pre = tables.prefix.data() + sl.prefix;
     const auto stride = static_cast<std::size_t>(sl.w + 1);
     double bad = 0;
-    bool meets = false;
     if (!cells.empty()) {
       const int r0 = std::max(0, cells.row_min() - py - sl.by0);
       const int r1 = std::min(sl.h - 1, cells.row_max() - py - sl.by0);
@@ -378,17 +377,11 @@ Prediction CollisionPredictor::predict(
         for (const auto& iv : cells.row(py + sl.by0 + r)) {
           const int i0 = std::max(iv.lo - px - sl.bx0, 0);
           const int i1 = std::min(iv.hi - px - sl.bx0, sl.w - 1);
-          if (i0 <= i1) bad += row[i1 + 1] - row[i0], meets = true;
+          if (i0 <= i1) bad += row[i1 + 1] - row[i0];
         }
       }
     }
-    if (new_state) {
-      if (!meets && options_.safe_absorption && cls != models::CellTransitions::no_class) {
-        out.safe += w;
-        return;
-      }
-      ++out.states_touched;
-    }
+    out.states_touched += new_state;
     if (bad > 0)
       slow.for_candidates(px, py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
                           [&](int cx, int cy, const Eigen::Vector2d& v_robot) {
@@ -473,10 +466,10 @@ Prediction CollisionPredictor::predict(
           const double mass_t = w * a.probability;
           if (horizon.bad(t.px, t.py, t.vx, t.vy, k + 1))
             out.bad += mass_t;
-          else if (fused)
-            buffer.emplace_back(t, mass_t), pending += mass_t;
           else if (is_safe(t, k + 1))
             out.safe += mass_t;
+          else if (fused)
+            buffer.emplace_back(t, mass_t), pending += mass_t;
           else {
             next.emplace_back(pack(t), mass_t);
             pending += mass_t;

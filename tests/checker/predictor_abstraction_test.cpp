@@ -1,6 +1,8 @@
 // The collision fast path on the real abstraction (built from examples/motion-model.json at
-// 10 cm) equals the general path: P=? [ F<=m "impact" ] checked on the exported local DTMC
-// with the robot of examples/shoe-cell.yaml as the environment.
+// 10 cm, on the paper's grid and on coarser velocity/acceleration grids) equals the general
+// path: P=? [ F<=m "impact" ] checked on the exported local DTMC with the robot of
+// examples/shoe-cell.yaml as the environment; and the last step by row sums equals the
+// successor-by-successor sum.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -24,7 +26,7 @@ struct ShoeCell {
   models::PlanarRobot robot;
   models::Plan plan;
 
-  ShoeCell() {
+  explicit ShoeCell(int dv_factor = 1, int da_factor = 1) {
     const std::string src = HRISK_SOURCE_DIR;
     auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
     EXPECT_TRUE(sc.scenario);
@@ -34,7 +36,8 @@ struct ShoeCell {
     EXPECT_TRUE(mm.model) << mm.error;
     const auto params = abstraction::to_parameters(mm.model->fit, abstraction::PdfChoice::selected);
     std::string error;
-    auto grid = abstraction::Grid::make({scenario.dx, scenario.dt, 2.5, 1.8}, error);
+    auto grid = abstraction::Grid::make(
+        {scenario.dx, scenario.dt, 2.5, 1.8, dv_factor, da_factor}, error);
     EXPECT_TRUE(grid) << error;
     abs = abstraction::Abstraction::build(*grid, params);
     transitions =
@@ -44,36 +47,123 @@ struct ShoeCell {
   }
 };
 
-TEST(PredictorOnAbstraction, EqualsTheGeneralPathOnTheExportedLocalDtmc) {
-  ShoeCell cell;
+/// Up to `trials` random states around the robot: the predictor (early exit off) against
+/// P=? [ F<=m "impact" ] on the exported local DTMC. Returns how many had a non-zero answer.
+int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t seed) {
   const std::size_t m = cell.scenario.steps();
   PredictorOptions options;
   options.steps = m;
   options.relspeed_threshold = cell.scenario.relative_speed_threshold;
   options.early_exit = false;
   CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng(seed);
   // Around the robot's base (2, 1.5), at times inside fast moves and dwells alike.
   std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.0, 1.0), t(0, 60);
   int nonzero = 0;
-  for (int trial = 0; trial < 8; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
     const double t0 = t(rng);
     std::string error;
     auto local = abstraction::build_local_dtmc(*cell.abs, {s.px, s.py, s.vx, s.vy, s.ax, s.ay}, m,
                                                std::nullopt, error);
-    ASSERT_TRUE(local) << error;
+    EXPECT_TRUE(local) << error;
+    if (!local) return nonzero;
     auto env = models::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
-    ASSERT_TRUE(env) << error;
+    EXPECT_TRUE(env) << error;
+    if (!env) return nonzero;
     auto general = testing::check_text(
         "label \"impact\" = occupied & relspeed > 0.25; P=? [ F<=3 \"impact\" ]", local->dtmc,
         &*env);
-    ASSERT_TRUE(general.error.empty()) << general.error;
+    EXPECT_TRUE(general.error.empty()) << general.error;
     const auto fast = predictor.predict(s, t0);
     EXPECT_NEAR(fast.bad, general.value, 1e-12) << trial;
     nonzero += general.value > 1e-6;
   }
-  EXPECT_GE(nonzero, 2);  // the sample is not all trivially zero
+  return nonzero;
+}
+
+TEST(PredictorOnAbstraction, EqualsTheGeneralPathOnTheExportedLocalDtmc) {
+  ShoeCell cell;
+  EXPECT_GE(compare_with_general_path(cell, 8, 11), 2);  // not all trivially zero
+}
+
+TEST(PredictorOnAbstraction, EqualsTheGeneralPathOnCoarserGrids) {
+  // dv = 2 dx/dt: one A' leads to several (dp, V'), the last step goes successor by
+  // successor. da = 2 dx/dt^2 with kv = 1: dp = V' still, successors sharing dp are summed
+  // for the row sums.
+  for (const auto& [kv, ka] : {std::pair{2, 2}, std::pair{1, 2}}) {
+    ShoeCell cell(kv, ka);
+    EXPECT_GE(compare_with_general_path(cell, 6, 12), 1) << kv << ", " << ka;
+  }
+}
+
+/// The predictor with row sums against the same one going successor by successor.
+void expect_same_as_successor_by_successor(const ShoeCell& cell, PredictorOptions options,
+                                           const models::CellState& s, double t0) {
+  options.row_sums = true;
+  const auto rows = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options)
+                        .predict(s, t0);
+  options.row_sums = false;
+  const auto each = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options)
+                        .predict(s, t0);
+  EXPECT_NEAR(rows.bad, each.bad, 1e-13);
+  EXPECT_NEAR(rows.safe, each.safe, 1e-13);
+  EXPECT_NEAR(rows.truncation, each.truncation, 1e-13);
+  EXPECT_NEAR(rows.undecided, each.undecided, 1e-13);
+  EXPECT_EQ(rows.halt, each.halt);
+}
+
+TEST(PredictorOnAbstraction, RowSumsEqualTheSuccessorBySuccessorSum) {
+  ShoeCell cell;
+  PredictorOptions options;
+  options.steps = cell.scenario.steps();
+  options.early_exit = false;
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
+  // The scenario's threshold, a large one (many occupied cells are then slow) and none.
+  for (const double threshold : {cell.scenario.relative_speed_threshold, 1.0, 0.0}) {
+    options.relspeed_threshold = threshold;
+    for (int trial = 0; trial < 40; ++trial)
+      expect_same_as_successor_by_successor(
+          cell, options, cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng)),
+          t(rng));
+  }
+}
+
+TEST(PredictorOnAbstraction, RowSumsLeaveOutAPersonMovingWithTheArm) {
+  // Mid fast move, a person on the link moving exactly with it: the cells around are occupied
+  // but slow, so the impact probability is below the occupancy alone (threshold 0), and the
+  // row sums subtract exactly the slow cells.
+  ShoeCell cell;
+  const models::PlanSegment* fast = nullptr;
+  for (const auto& seg : cell.plan.segments())
+    if (seg.fast && seg.duration > 1.5) {
+      fast = &seg;
+      break;
+    }
+  ASSERT_NE(fast, nullptr);
+  const double t0 = fast->start + fast->duration / 2;
+  const auto pose = cell.plan.pose(t0);
+  const auto rates = cell.plan.velocity(t0);
+  const Eigen::Vector2d u(std::cos(pose.theta), std::sin(pose.theta)), n(-u.y(), u.x());
+  const Eigen::Vector2d p = cell.robot.geometry().base + 0.8 * pose.rho * u;
+  const Eigen::Vector2d v = 0.8 * (rates.rho * u + pose.rho * rates.theta * n);
+  ASSERT_GT(v.norm(), 0.5) << v.norm();  // the arm does move fast there
+  const auto s = cell_state_of(*cell.transitions, p.x(), p.y(), v.x(), v.y());
+  PredictorOptions options;
+  options.steps = cell.scenario.steps();
+  options.early_exit = false;
+  // Below the arm's 1.3 m/s there (a person standing in its way is bad), above what the 10 cm
+  // cells' discretisation and one step of the person's acceleration add to the difference.
+  options.relspeed_threshold = 0.9;
+  const auto with_speed =
+      CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options).predict(s, t0);
+  expect_same_as_successor_by_successor(cell, options, s, t0);
+  options.relspeed_threshold = -1;  // every occupied cell is bad
+  const auto occupancy =
+      CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options).predict(s, t0);
+  EXPECT_LT(with_speed.bad, occupancy.bad - 0.01) << with_speed.bad << " " << occupancy.bad;
+  EXPECT_GT(with_speed.bad, 0.01);  // the cells are occupied and some successors are fast
 }
 
 }  // namespace
