@@ -123,6 +123,9 @@ struct CollisionPredictor::Tables {
             if (a.dpx != a.vx || a.dpy != a.vy) aligned = false;
           }
           sl.bx0 = x0, sl.by0 = y0, sl.w = x1 - x0 + 1, sl.h = y1 - y0 + 1;
+          // One step ahead the successors' own box is exact (the precomputed regions may be
+          // wider), and it is what the last step by row sums scans.
+          if (steps >= 1) reach[i * static_cast<std::size_t>(steps)] = {x0, y0, x1, y1};
           dense.assign(static_cast<std::size_t>(sl.w) * static_cast<std::size_t>(sl.h), -1.0);
           for (const auto& a : succ) {
             double& d = dense[static_cast<std::size_t>(a.dpy - y0) * static_cast<std::size_t>(sl.w) +
@@ -354,8 +357,9 @@ Prediction CollisionPredictor::predict(
   // where the human would move with the robot. Adds w times the bad, safe and truncated parts.
   const bool by_rows = options_.row_sums && tables.aligned && m >= 1;
   SlowCells slow(horizon, m);
-  // `new_state`: the state was not counted yet (it comes straight from step m - 2; is_safe
-  // has been asked).
+  // `new_state`: the state comes straight from step m - 2: it is absorbed as safe when its
+  // successor box (the one-step reachable box) misses the robot, as is_safe would, and
+  // counted otherwise.
   auto last_step = [&](int px, int py, int vx, int vy, std::uint32_t cls, double w,
                        bool new_state) {
     const std::size_t si = tables.slot(vx, vy, cls);
@@ -369,6 +373,7 @@ Prediction CollisionPredictor::predict(
     const double* pre = tables.prefix.data() + sl.prefix;
     const auto stride = static_cast<std::size_t>(sl.w + 1);
     double bad = 0;
+    bool meets = false;
     if (!cells.empty()) {
       const int r0 = std::max(0, cells.row_min() - py - sl.by0);
       const int r1 = std::min(sl.h - 1, cells.row_max() - py - sl.by0);
@@ -377,11 +382,17 @@ Prediction CollisionPredictor::predict(
         for (const auto& iv : cells.row(py + sl.by0 + r)) {
           const int i0 = std::max(iv.lo - px - sl.bx0, 0);
           const int i1 = std::min(iv.hi - px - sl.bx0, sl.w - 1);
-          if (i0 <= i1) bad += row[i1 + 1] - row[i0];
+          if (i0 <= i1) bad += row[i1 + 1] - row[i0], meets = true;
         }
       }
     }
-    out.states_touched += new_state;
+    if (new_state) {
+      if (!meets && options_.safe_absorption) {
+        out.safe += w;
+        return;
+      }
+      ++out.states_touched;
+    }
     if (bad > 0)
       slow.for_candidates(px, py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
                           [&](int cx, int cy, const Eigen::Vector2d& v_robot) {
@@ -466,10 +477,10 @@ Prediction CollisionPredictor::predict(
           const double mass_t = w * a.probability;
           if (horizon.bad(t.px, t.py, t.vx, t.vy, k + 1))
             out.bad += mass_t;
-          else if (is_safe(t, k + 1))
-            out.safe += mass_t;
           else if (fused)
             buffer.emplace_back(t, mass_t), pending += mass_t;
+          else if (is_safe(t, k + 1))
+            out.safe += mass_t;
           else {
             next.emplace_back(pack(t), mass_t);
             pending += mass_t;
