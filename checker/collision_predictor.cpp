@@ -19,8 +19,11 @@ struct Key {
   std::uint32_t cls;
 };
 
-/// Keys packed into 64 bits for sorting and merging: 16 bits per position coordinate, 8 per
-/// velocity coordinate (biased), 16 for the class. The ranges are checked.
+/// Keys packed into 64 bits for sorting and merging: 8 bits per velocity coordinate (biased),
+/// 16 for the class, 16 per position coordinate; the ranges are checked. Velocity and class
+/// lead, so that states are expanded in order of (V, class): consecutive states then look up
+/// neighbouring kernels, and their successors' kernels are mostly the same ones (the tables
+/// stay in cache; this alone made the 2 cm tail several times faster).
 std::uint64_t pack(const Key& s) {
   auto field = [](long long v, long long bias, long long max) {
     if (v + bias < 0 || v + bias > max)
@@ -29,16 +32,16 @@ std::uint64_t pack(const Key& s) {
     return static_cast<std::uint64_t>(v + bias);
   };
   const long long cls = s.cls == models::CellTransitions::no_class ? 0xffff : s.cls;
-  return field(s.px, 32768, 65535) << 48 | field(s.py, 32768, 65535) << 32 |
-         field(s.vx, 128, 255) << 24 | field(s.vy, 128, 255) << 16 | field(cls, 0, 0xffff);
+  return field(s.vx, 128, 255) << 56 | field(s.vy, 128, 255) << 48 | field(cls, 0, 0xffff) << 32 |
+         field(s.px, 32768, 65535) << 16 | field(s.py, 32768, 65535);
 }
 
 Key unpack(std::uint64_t k) {
   auto f = [&](int shift, int bits, int bias) {
     return static_cast<int>((k >> shift) & ((1ull << bits) - 1)) - bias;
   };
-  const auto cls = static_cast<std::uint32_t>(k & 0xffff);
-  return {f(48, 16, 32768), f(32, 16, 32768), f(24, 8, 128), f(16, 8, 128),
+  const auto cls = static_cast<std::uint32_t>((k >> 32) & 0xffff);
+  return {f(16, 16, 32768), f(0, 16, 32768), f(56, 8, 128), f(48, 8, 128),
           cls == 0xffff ? models::CellTransitions::no_class : cls};
 }
 
@@ -73,12 +76,11 @@ bool box_meets(const models::CellSet& cells, int x0, int y0, int x1, int y1) {
 /// lookup, not a virtual call into the abstraction), and the successors as a dense box over
 /// the position offset dp with row prefix sums, for the last step by row sums.
 struct CollisionPredictor::Tables {
+  /// 16 bytes, so that the slots of the kernels a prediction touches stay in cache.
   struct Slot {
-    int bx0 = 0, by0 = 0, w = 0, h = 0;  // dp box [bx0, bx0 + w) x [by0, by0 + h)
-    std::size_t prefix = 0;              // row r: prefix[prefix + r (w + 1) + i], i = 0..w
-    double total = 0;                    // sum of the successors' probabilities
-    double truncation = 1;               // epsilon as the transitions report it
-    std::size_t count = 0;               // successors
+    std::uint32_t blob = 0;   // data[blob] = total, data[blob + 1] = truncation, then the rows
+    std::uint32_t count = 0;  // successors
+    std::int16_t bx0 = 0, by0 = 0, w = 0, h = 0;  // dp box [bx0, bx0 + w) x [by0, by0 + h)
   };
   int nv = 0;
   std::uint32_t ncls = 0;
@@ -88,8 +90,15 @@ struct CollisionPredictor::Tables {
   /// A', are summed).
   bool aligned = true;
   std::vector<Slot> slots;
-  std::vector<double> prefix;
+  /// Per slot with successors: the sum of their probabilities, the truncation epsilon as the
+  /// transitions report it, then h rows of w + 1 prefix sums over the dense dp box (row r,
+  /// columns [i0, i1]: rows(s)[r (w + 1) + i1 + 1] - rows(s)[r (w + 1) + i0]).
+  std::vector<double> data;
   std::vector<models::CellOffsetBox> reach;  // slot * steps + r - 1
+
+  double total(const Slot& s) const { return data[s.blob]; }
+  double truncation(const Slot& s) const { return data[s.blob + 1]; }
+  const double* rows(const Slot& s) const { return data.data() + s.blob + 2; }
 
   static constexpr std::size_t none = static_cast<std::size_t>(-1);
   std::size_t slot(int vx, int vy, std::uint32_t cls) const {
@@ -113,39 +122,46 @@ struct CollisionPredictor::Tables {
           for (int r = 1; r <= steps; ++r)
             reach[i * static_cast<std::size_t>(steps) + static_cast<std::size_t>(r - 1)] =
                 t.reachable(vx, vy, c, r);
-          const auto succ = t.successors(vx, vy, c, sl.truncation);
-          sl.count = succ.size();
+          double eps = 1;
+          const auto succ = t.successors(vx, vy, c, eps);
           if (succ.empty()) continue;
+          sl.count = static_cast<std::uint32_t>(succ.size());
           int x0 = succ[0].dpx, x1 = x0, y0 = succ[0].dpy, y1 = y0;
           for (const auto& a : succ) {
             x0 = std::min<int>(x0, a.dpx), x1 = std::max<int>(x1, a.dpx);
             y0 = std::min<int>(y0, a.dpy), y1 = std::max<int>(y1, a.dpy);
             if (a.dpx != a.vx || a.dpy != a.vy) aligned = false;
           }
-          sl.bx0 = x0, sl.by0 = y0, sl.w = x1 - x0 + 1, sl.h = y1 - y0 + 1;
+          const int w = x1 - x0 + 1, h = y1 - y0 + 1;
+          if (w > 32767 || h > 32767 || data.size() > 0xffffffffu - 2 - std::size_t(h) * (w + 1))
+            throw std::length_error("collision predictor: kernel tables too large");
+          sl.bx0 = static_cast<std::int16_t>(x0), sl.by0 = static_cast<std::int16_t>(y0);
+          sl.w = static_cast<std::int16_t>(w), sl.h = static_cast<std::int16_t>(h);
           // One step ahead the successors' own box is exact (the precomputed regions may be
           // wider), and it is what the last step by row sums scans.
           if (steps >= 1) reach[i * static_cast<std::size_t>(steps)] = {x0, y0, x1, y1};
-          dense.assign(static_cast<std::size_t>(sl.w) * static_cast<std::size_t>(sl.h), -1.0);
+          dense.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0);
+          double total = 0;
           for (const auto& a : succ) {
-            double& d = dense[static_cast<std::size_t>(a.dpy - y0) * static_cast<std::size_t>(sl.w) +
-                              static_cast<std::size_t>(a.dpx - x0)];
-            d = std::max(d, 0.0) + a.probability;
-            sl.total += a.probability;
+            dense[static_cast<std::size_t>(a.dpy - y0) * static_cast<std::size_t>(w) +
+                  static_cast<std::size_t>(a.dpx - x0)] += a.probability;
+            total += a.probability;
           }
-          sl.prefix = prefix.size();
-          for (int r = 0; r < sl.h; ++r) {
+          sl.blob = static_cast<std::uint32_t>(data.size());
+          data.push_back(total);
+          data.push_back(eps);
+          for (int r = 0; r < h; ++r) {
             double sum = 0;
-            prefix.push_back(0);
-            for (int x = 0; x < sl.w; ++x) {
-              sum += std::max(dense[static_cast<std::size_t>(r * sl.w + x)], 0.0);
-              prefix.push_back(sum);
+            data.push_back(0);
+            for (int x = 0; x < w; ++x) {
+              sum += dense[static_cast<std::size_t>(r * w + x)];
+              data.push_back(sum);
             }
           }
         }
   }
   std::size_t bytes() const {
-    return slots.size() * sizeof(Slot) + prefix.size() * sizeof(double) +
+    return slots.size() * sizeof(Slot) + data.size() * sizeof(double) +
            reach.size() * sizeof(models::CellOffsetBox);
   }
 };
@@ -203,9 +219,33 @@ class Horizon {
       unit_[k] = Eigen::Vector2d(std::cos(pose_[k].theta), std::sin(pose_[k].theta));
       normal_[k] = Eigen::Vector2d(-unit_[k].y(), unit_[k].x());
     }
+    // A pose's cells are one interval per row (the capsule is convex); so is a sweep, mostly.
+    // Such steps get a flat row -> interval array for the hot loops.
+    spans_.resize(m + 1);
+    for (std::size_t k = 0; k <= m; ++k) {
+      const auto& c = occupied_[k];
+      if (c.empty()) continue;
+      bool simple = true;
+      std::vector<models::CellInterval> spans;
+      for (int j = c.row_min(); j <= c.row_max() && simple; ++j) {
+        const auto row = c.row(j);
+        simple = row.size() <= 1;
+        spans.push_back(row.empty() ? models::CellInterval{0, -1} : row[0]);
+      }
+      if (simple) spans_[k] = std::move(spans);
+    }
   }
 
   const models::CellSet& occupied(std::size_t k) const { return occupied_[k]; }
+  /// Row j's interval of step k, indexed j - occupied(k).row_min(), when every row of the step
+  /// has at most one (empty otherwise).
+  const std::vector<models::CellInterval>& spans(std::size_t k) const { return spans_[k]; }
+  bool is_occupied(int px, int py, std::size_t k) const {
+    const auto& sp = spans_[k];
+    if (sp.empty()) return occupied_[k].contains(px, py);
+    const auto r = static_cast<std::size_t>(py - occupied_[k].row_min());
+    return r < sp.size() && px >= sp[r].lo && px <= sp[r].hi;
+  }
   double dv() const { return dv_; }
   double threshold() const { return threshold_; }
 
@@ -222,13 +262,14 @@ class Horizon {
   }
   /// The bad atom: occupied at step k and relspeed above the threshold.
   bool bad(int px, int py, int vx, int vy, std::size_t k) const {
-    return occupied_[k].contains(px, py) && fast_enough(vx, vy, robot_velocity(px, py, k));
+    return is_occupied(px, py, k) && fast_enough(vx, vy, robot_velocity(px, py, k));
   }
 
  private:
   double dx_, dv_, threshold_;
   Eigen::Vector2d base_;
   std::vector<models::CellSet> occupied_;
+  std::vector<std::vector<models::CellInterval>> spans_;
   std::vector<models::JointState> pose_;
   std::vector<models::JointRates> rates_;
   std::vector<Eigen::Vector2d> unit_, normal_;
@@ -237,37 +278,35 @@ class Horizon {
 /// The occupied cells of one step where a human could move *with* the robot (relative speed
 /// <= threshold), for the last step by row sums. On the aligned grid a successor of the state
 /// at P in cell P' has V' = P' - P, so P' is slow for P iff |V' dv - v_robot(P')| <= threshold,
-/// i.e. iff |q(P') - P| <= threshold / dv with q(P') = P' - v_robot(P') / dv: the candidates
-/// for P are found from a bucket grid over q (with a 1e-9 margin) and then tested exactly.
-/// Built on first use: most predictions never need it.
+/// i.e. iff |q(P') - P| <= threshold / dv with q(P') = P' - v_robot(P') / dv. The cells are
+/// bucketed by q; the slow cells of a P are found from the buckets within that reach (with a
+/// 1e-9 margin, then the atom's exact test) on the first query for that P and remembered.
+/// Built on first use, in two stages: the robot's velocities (whose range already rules out
+/// most states), then the buckets.
 class SlowCells {
  public:
   SlowCells(const Horizon& h, std::size_t k) : h_(h), k_(k) {}
 
-  /// Calls f(P', v_robot(P')) for the occupied cells P' that may be slow for a state at P
-  /// whose successors' offsets lie in [x0, x1] x [y0, y1].
+  /// Calls f(P') for the occupied cells P' that are slow for a state at P (relspeed <=
+  /// threshold, tested as the atom tests it) and whose offset P' - P lies in [x0, x1] x [y0, y1].
   template <class F>
   void for_candidates(int px, int py, int x0, int y0, int x1, int y1, F&& f) {
-    if (!built_) build();
+    if (stage_ == 0) velocities();
     if (cells_.empty()) return;
     // V' = offset must come within the reach of some robot velocity / dv.
     if (x1 < cx0_ - reach_ || x0 > cx1_ + reach_ || y1 < cy0_ - reach_ || y0 > cy1_ + reach_)
       return;
-    const int bx0 = std::max(static_cast<int>(std::floor(px - reach_)) - gx0_, 0);
-    const int bx1 = std::min(static_cast<int>(std::floor(px + reach_)) - gx0_, gw_ - 1);
-    const int by0 = std::max(static_cast<int>(std::floor(py - reach_)) - gy0_, 0);
-    const int by1 = std::min(static_cast<int>(std::floor(py + reach_)) - gy0_, gh_ - 1);
-    for (int by = by0; by <= by1; ++by)
-      for (int bx = bx0; bx <= bx1; ++bx) {
-        const std::size_t b = bucket(bx, by);
-        for (std::uint32_t o = start_[b]; o < start_[b + 1]; ++o) {
-          const Cell& c = cells_[order_[o]];
-          const double ex = c.qx - px, ey = c.qy - py;
-          if (ex * ex + ey * ey > reach_ * reach_) continue;
-          const int ox = c.px - px, oy = c.py - py;
-          if (ox >= x0 && ox <= x1 && oy >= y0 && oy <= y1) f(c.px, c.py, c.v_robot);
-        }
-      }
+    if (stage_ == 1) buckets();
+    // P within reach of some q: inside the memo's box.
+    const auto mx = static_cast<std::size_t>(px - mx0_), my = static_cast<std::size_t>(py - my0_);
+    if (mx >= static_cast<std::size_t>(mw_) || my >= static_cast<std::size_t>(mh_)) return;
+    auto& range = memo_[my * static_cast<std::size_t>(mw_) + mx];
+    if (range.first == unknown) range = find(px, py);
+    for (std::uint32_t o = range.first; o < range.second; ++o) {
+      const Cell& c = cells_[pool_[o]];
+      const int ox = c.px - px, oy = c.py - py;
+      if (ox >= x0 && ox <= x1 && oy >= y0 && oy <= y1) f(c.px, c.py);
+    }
   }
 
  private:
@@ -276,12 +315,10 @@ class SlowCells {
     double qx, qy;
     Eigen::Vector2d v_robot;
   };
-  std::size_t bucket(int bx, int by) const {
-    return static_cast<std::size_t>(by) * static_cast<std::size_t>(gw_) +
-           static_cast<std::size_t>(bx);
-  }
-  void build() {
-    built_ = true;
+  static constexpr std::uint32_t unknown = 0xffffffffu;
+
+  void velocities() {
+    stage_ = 1;
     const double dv = h_.dv();
     reach_ = std::max(h_.threshold() / dv, 0.0) * (1 + 1e-9) + 1e-9;
     const auto& occ = h_.occupied(k_);
@@ -292,38 +329,73 @@ class SlowCells {
           const Eigen::Vector2d v = h_.robot_velocity(i, j, k_);
           cells_.push_back({i, j, i - v.x() / dv, j - v.y() / dv, v});
         }
-    double qx0 = cells_[0].qx, qx1 = qx0, qy0 = cells_[0].qy, qy1 = qy0;
     double vx0 = cells_[0].v_robot.x(), vx1 = vx0, vy0 = cells_[0].v_robot.y(), vy1 = vy0;
     for (const auto& c : cells_) {
-      qx0 = std::min(qx0, c.qx), qx1 = std::max(qx1, c.qx);
-      qy0 = std::min(qy0, c.qy), qy1 = std::max(qy1, c.qy);
       vx0 = std::min(vx0, c.v_robot.x()), vx1 = std::max(vx1, c.v_robot.x());
       vy0 = std::min(vy0, c.v_robot.y()), vy1 = std::max(vy1, c.v_robot.y());
     }
     cx0_ = vx0 / dv, cx1_ = vx1 / dv, cy0_ = vy0 / dv, cy1_ = vy1 / dv;
+  }
+  void buckets() {
+    stage_ = 2;
+    double qx0 = cells_[0].qx, qx1 = qx0, qy0 = cells_[0].qy, qy1 = qy0;
+    for (const auto& c : cells_) {
+      qx0 = std::min(qx0, c.qx), qx1 = std::max(qx1, c.qx);
+      qy0 = std::min(qy0, c.qy), qy1 = std::max(qy1, c.qy);
+    }
     gx0_ = static_cast<int>(std::floor(qx0)), gy0_ = static_cast<int>(std::floor(qy0));
     gw_ = static_cast<int>(std::floor(qx1)) - gx0_ + 1;
     gh_ = static_cast<int>(std::floor(qy1)) - gy0_ + 1;
-    auto bucket_of = [&](const Cell& c) {
-      return bucket(static_cast<int>(std::floor(c.qx)) - gx0_,
-                    static_cast<int>(std::floor(c.qy)) - gy0_);
-    };
     start_.assign(static_cast<std::size_t>(gw_) * static_cast<std::size_t>(gh_) + 1, 0);
     for (const auto& c : cells_) ++start_[bucket_of(c) + 1];
     for (std::size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
     order_.resize(cells_.size());
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::uint32_t c = 0; c < cells_.size(); ++c) order_[fill[bucket_of(cells_[c])]++] = c;
+    // The P that can have slow cells lie within reach of the q's box.
+    mx0_ = static_cast<int>(std::ceil(qx0 - reach_)), my0_ = static_cast<int>(std::ceil(qy0 - reach_));
+    mw_ = std::max(static_cast<int>(std::floor(qx1 + reach_)) - mx0_ + 1, 0);
+    mh_ = std::max(static_cast<int>(std::floor(qy1 + reach_)) - my0_ + 1, 0);
+    memo_.assign(static_cast<std::size_t>(mw_) * static_cast<std::size_t>(mh_), {unknown, unknown});
+  }
+  std::size_t bucket_of(const Cell& c) const {
+    return static_cast<std::size_t>(static_cast<int>(std::floor(c.qy)) - gy0_) *
+               static_cast<std::size_t>(gw_) +
+           static_cast<std::size_t>(static_cast<int>(std::floor(c.qx)) - gx0_);
+  }
+  /// The slow cells of P, appended to the pool.
+  std::pair<std::uint32_t, std::uint32_t> find(int px, int py) {
+    const auto first = static_cast<std::uint32_t>(pool_.size());
+    const int bx0 = std::max(static_cast<int>(std::floor(px - reach_)) - gx0_, 0);
+    const int bx1 = std::min(static_cast<int>(std::floor(px + reach_)) - gx0_, gw_ - 1);
+    const int by0 = std::max(static_cast<int>(std::floor(py - reach_)) - gy0_, 0);
+    const int by1 = std::min(static_cast<int>(std::floor(py + reach_)) - gy0_, gh_ - 1);
+    for (int by = by0; by <= by1; ++by)
+      for (int bx = bx0; bx <= bx1; ++bx) {
+        const auto b = static_cast<std::size_t>(by) * static_cast<std::size_t>(gw_) +
+                       static_cast<std::size_t>(bx);
+        for (std::uint32_t o = start_[b]; o < start_[b + 1]; ++o) {
+          const Cell& c = cells_[order_[o]];
+          const double ex = c.qx - px, ey = c.qy - py;
+          // The disc (with its margin) finds the candidates; the atom's own test decides.
+          if (ex * ex + ey * ey <= reach_ * reach_ &&
+              !h_.fast_enough(c.px - px, c.py - py, c.v_robot))
+            pool_.push_back(order_[o]);
+        }
+      }
+    return {first, static_cast<std::uint32_t>(pool_.size())};
   }
 
   const Horizon& h_;
   std::size_t k_;
-  bool built_ = false;
+  int stage_ = 0;  // 0: nothing, 1: velocities, 2: buckets
   double reach_ = 0;
   double cx0_ = 0, cx1_ = 0, cy0_ = 0, cy1_ = 0;  // robot velocity / dv, bounding box
-  int gx0_ = 0, gy0_ = 0, gw_ = 0, gh_ = 0;
+  int gx0_ = 0, gy0_ = 0, gw_ = 0, gh_ = 0;        // buckets over floor(q)
+  int mx0_ = 0, my0_ = 0, mw_ = 0, mh_ = 0;        // memo over P
   std::vector<Cell> cells_;
-  std::vector<std::uint32_t> start_, order_;
+  std::vector<std::uint32_t> start_, order_, pool_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> memo_;
 };
 
 }  // namespace
@@ -357,6 +429,31 @@ Prediction CollisionPredictor::predict(
   // where the human would move with the robot. Adds w times the bad, safe and truncated parts.
   const bool by_rows = options_.row_sums && tables.aligned && m >= 1;
   SlowCells slow(horizon, m);
+  // Calls f(row, i0, i1) for each row of the kernel of slot `sl` (placed at P) that meets the
+  // robot at step m, with the columns [i0, i1] it covers there.
+  const models::CellSet& last_cells = horizon.occupied(m);
+  auto for_rows = [&](const Tables::Slot& sl, int px, int py, auto&& f) {
+    if (last_cells.empty()) return;
+    const double* pre = tables.rows(sl);
+    const auto stride = static_cast<std::size_t>(sl.w + 1);
+    const int r0 = std::max(0, last_cells.row_min() - py - sl.by0);
+    const int r1 = std::min(sl.h - 1, last_cells.row_max() - py - sl.by0);
+    const int x0 = px + sl.bx0, last = sl.w - 1;
+    const auto& spans = horizon.spans(m);
+    if (!spans.empty()) {
+      const models::CellInterval* iv = spans.data() + (py + sl.by0 - last_cells.row_min());
+      for (int r = r0; r <= r1; ++r) {
+        const int i0 = std::max(iv[r].lo - x0, 0), i1 = std::min(iv[r].hi - x0, last);
+        if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
+      }
+    } else {
+      for (int r = r0; r <= r1; ++r)
+        for (const auto& iv : last_cells.row(py + sl.by0 + r)) {
+          const int i0 = std::max(iv.lo - x0, 0), i1 = std::min(iv.hi - x0, last);
+          if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
+        }
+    }
+  };
   // `new_state`: the state comes straight from step m - 2: it is absorbed as safe when its
   // successor box (the one-step reachable box) misses the robot, as is_safe would, and
   // counted otherwise.
@@ -369,23 +466,12 @@ Prediction CollisionPredictor::predict(
       return;
     }
     const auto& sl = tables.slots[si];
-    const models::CellSet& cells = horizon.occupied(m);
-    const double* pre = tables.prefix.data() + sl.prefix;
-    const auto stride = static_cast<std::size_t>(sl.w + 1);
     double bad = 0;
     bool meets = false;
-    if (!cells.empty()) {
-      const int r0 = std::max(0, cells.row_min() - py - sl.by0);
-      const int r1 = std::min(sl.h - 1, cells.row_max() - py - sl.by0);
-      for (int r = r0; r <= r1; ++r) {
-        const double* row = pre + static_cast<std::size_t>(r) * stride;
-        for (const auto& iv : cells.row(py + sl.by0 + r)) {
-          const int i0 = std::max(iv.lo - px - sl.bx0, 0);
-          const int i1 = std::min(iv.hi - px - sl.bx0, sl.w - 1);
-          if (i0 <= i1) bad += row[i1 + 1] - row[i0], meets = true;
-        }
-      }
-    }
+    for_rows(sl, px, py, [&](const double* row, int i0, int i1) {
+      bad += row[i1 + 1] - row[i0];
+      meets = true;
+    });
     if (new_state) {
       if (!meets && options_.safe_absorption) {
         out.safe += w;
@@ -393,20 +479,25 @@ Prediction CollisionPredictor::predict(
       }
       ++out.states_touched;
     }
-    if (bad > 0)
+    const double total = tables.total(sl);
+    if (bad > 0) {
+      const double* pre = tables.rows(sl);
+      const auto stride = static_cast<std::size_t>(sl.w + 1);
+      double slow_mass = 0;
       slow.for_candidates(px, py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
-                          [&](int cx, int cy, const Eigen::Vector2d& v_robot) {
+                          [&](int cx, int cy) {
                             const int dpx = cx - px, dpy = cy - py;  // = V'
-                            if (horizon.fast_enough(dpx, dpy, v_robot)) return;
                             const double* row =
                                 pre + static_cast<std::size_t>(dpy - sl.by0) * stride;
                             const int i = dpx - sl.bx0;
-                            bad -= row[i + 1] - row[i];
+                            slow_mass += row[i + 1] - row[i];
                           });
-    bad = std::clamp(bad, 0.0, sl.total);
-    out.truncation += w * sl.truncation;
+      bad -= slow_mass;
+    }
+    bad = std::clamp(bad, 0.0, total);
+    out.truncation += w * tables.truncation(sl);
     out.bad += w * bad;
-    out.safe += w * (sl.total - bad);
+    out.safe += w * (total - bad);
     out.states_touched += sl.count;
   };
 
