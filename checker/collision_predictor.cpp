@@ -554,6 +554,13 @@ Prediction CollisionPredictor::predict(
     bool decided = false;
     const bool fused = by_rows && k + 2 == m;
     buffer.clear();
+    // Where every state expanded now is settled for good (the last one or two steps), the
+    // heaviest go first: the verdict "cannot reach the threshold" comes as soon as the mass
+    // left falls below the margin, which then leaves the many light states undone; and mass
+    // that turns out bad reaches the threshold sooner.
+    if (options_.early_exit && (fused || (by_rows && k + 1 == m)))
+      std::stable_sort(mass.begin(), mass.end(),
+                       [](const auto& a, const auto& b) { return a.second > b.second; });
     std::size_t advanced = k + 1;
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
