@@ -595,15 +595,19 @@ Prediction CollisionPredictor::predict(
       if (!buffer.empty()) {
         // The successors found bad at step m - 1 may decide it first (above); now their
         // siblings' last steps.
-        for (const auto& [t, mass_t] : buffer) last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
+        advanced = m;
+        for (const auto& [t, mass_t] : buffer) {
+          last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
+          pending -= mass_t;
+          if (options_.early_exit && (out.bad + out.truncation >= theta ||
+                                      out.bad + out.truncation + remaining + pending < theta)) {
+            decided = true;
+            break;
+          }
+        }
+        if (decided) break;
         buffer.clear();
         pending = 0;
-        advanced = m;
-        if (options_.early_exit && (out.bad + out.truncation >= theta ||
-                                    out.bad + out.truncation + remaining < theta)) {
-          decided = true;
-          break;
-        }
       }
     }
     if (decided) {
