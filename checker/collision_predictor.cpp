@@ -95,6 +95,10 @@ struct CollisionPredictor::Tables {
   /// columns [i0, i1]: rows(s)[r (w + 1) + i1 + 1] - rows(s)[r (w + 1) + i0]).
   std::vector<double> data;
   std::vector<models::CellOffsetBox> reach;  // slot * steps + r - 1
+  /// Per slot, its successors' indices by decreasing probability (order[order_start[slot]..]),
+  /// for the best-first last two steps; empty when a kernel has over 65,535 successors.
+  std::vector<std::uint32_t> order_start;
+  std::vector<std::uint16_t> order;
 
   double total(const Slot& s) const { return data[s.blob]; }
   double truncation(const Slot& s) const { return data[s.blob + 1]; }
@@ -114,6 +118,8 @@ struct CollisionPredictor::Tables {
     slots.resize(side * side * ncls);
     reach.resize(slots.size() * static_cast<std::size_t>(steps));
     std::vector<double> dense;
+    order_start.assign(slots.size() + 1, 0);
+    bool orderable = true;
     for (int vx = -nv; vx <= nv; ++vx)
       for (int vy = -nv; vy <= nv; ++vy)
         for (std::uint32_t c = 0; c < ncls; ++c) {
@@ -124,6 +130,18 @@ struct CollisionPredictor::Tables {
                 t.reachable(vx, vy, c, r);
           double eps = 1;
           const auto succ = t.successors(vx, vy, c, eps);
+          if (succ.size() > 0xffff || order.size() + succ.size() > 0xffffffffu) orderable = false;
+          if (orderable) {
+            order_start[i] = static_cast<std::uint32_t>(order.size());
+            const std::size_t first = order.size();
+            for (std::size_t j = 0; j < succ.size(); ++j)
+              order.push_back(static_cast<std::uint16_t>(j));
+            std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(first), order.end(),
+                             [&](std::uint16_t a, std::uint16_t b) {
+                               return succ[a].probability > succ[b].probability;
+                             });
+            order_start[i + 1] = static_cast<std::uint32_t>(order.size());
+          }
           if (succ.empty()) continue;
           sl.count = static_cast<std::uint32_t>(succ.size());
           int x0 = succ[0].dpx, x1 = x0, y0 = succ[0].dpy, y1 = y0;
@@ -159,10 +177,15 @@ struct CollisionPredictor::Tables {
             }
           }
         }
+    if (!orderable) {
+      std::vector<std::uint32_t>().swap(order_start);
+      std::vector<std::uint16_t>().swap(order);
+    }
   }
   std::size_t bytes() const {
     return slots.size() * sizeof(Slot) + data.size() * sizeof(double) +
-           reach.size() * sizeof(models::CellOffsetBox);
+           reach.size() * sizeof(models::CellOffsetBox) +
+           order_start.size() * sizeof(std::uint32_t) + order.size() * sizeof(std::uint16_t);
   }
 };
 
@@ -502,6 +525,64 @@ Prediction CollisionPredictor::predict(
   };
 
   const double theta = options_.halt_threshold;
+  // The last two steps best first (with early exit, row sums and m >= 2): the successors of
+  // the states at step m - 2 are taken in decreasing mass, in sweeps over a falling mass
+  // floor (each state's successors sorted once in the tables), so that the verdict comes
+  // after the heavy ones and the many light ones are never looked at. Each successor is bad
+  // at step m - 1 or goes through its last step at once. Returns whether the verdict was
+  // reached before all were done; `remaining` is the mass not yet looked at.
+  struct Head {
+    Key s;
+    double w;
+    const models::CellSuccessor* succ;
+    const std::uint16_t* order;
+    std::uint32_t count, next;
+  };
+  std::vector<Head> heads;
+  auto best_first = [&](const Mass& states, double& remaining, std::size_t& advanced) {
+    heads.clear();
+    double floor = 0;
+    for (const auto& [key, w] : states) {
+      const Key s = unpack(key);
+      double eps = 1;
+      const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
+      out.truncation += w * eps;
+      remaining -= w * eps;
+      const std::size_t si = tables.slot(s.vx, s.vy, s.cls);
+      if (succ.empty() || si == Tables::none) continue;
+      heads.push_back({s, w, succ.data(), tables.order.data() + tables.order_start[si],
+                       static_cast<std::uint32_t>(succ.size()), 0});
+      floor = std::max(floor, w * succ[heads.back().order[0]].probability);
+    }
+    auto settled = [&] {
+      return out.bad + out.truncation >= theta || out.bad + out.truncation + remaining < theta;
+    };
+    if (settled()) return true;
+    const std::size_t m1 = m - 1;
+    for (bool left = !heads.empty(); left;) {
+      left = false;
+      floor *= 1.0 / 16;
+      if (floor < 1e-300) floor = -1;  // the last sweep takes everything
+      for (auto& h : heads) {
+        for (; h.next < h.count; ++h.next) {
+          const auto& a = h.succ[h.order[h.next]];
+          const double mass_t = h.w * a.probability;
+          if (mass_t < floor) break;
+          const Key t{h.s.px + a.dpx, h.s.py + a.dpy, a.vx, a.vy, a.next_class};
+          if (horizon.bad(t.px, t.py, t.vx, t.vy, m1)) {
+            out.bad += mass_t;
+          } else {
+            last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
+            advanced = m;
+          }
+          remaining -= mass_t;
+          if (settled()) return true;
+        }
+        left = left || h.next < h.count;
+      }
+    }
+    return false;
+  };
   Mass mass, next;
   std::vector<std::pair<Key, double>> buffer;  // one state's successors awaiting their last step
   for (const auto& [s, w] : start)
@@ -562,6 +643,10 @@ Prediction CollisionPredictor::predict(
       std::stable_sort(mass.begin(), mass.end(),
                        [](const auto& a, const auto& b) { return a.second > b.second; });
     std::size_t advanced = k + 1;
+    if (fused && options_.early_exit && !tables.order.empty()) {
+      decided = best_first(mass, remaining, advanced);
+      pending = 0;
+    } else
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
       if (by_rows && k + 1 == m) {
