@@ -561,7 +561,7 @@ Prediction CollisionPredictor::predict(
     const std::size_t m1 = m - 1;
     for (bool left = !heads.empty(); left;) {
       left = false;
-      floor *= 1.0 / 16;
+      floor *= 1.0 / 4;
       if (floor < 1e-300) floor = -1;  // the last sweep takes everything
       for (auto& h : heads) {
         for (; h.next < h.count; ++h.next) {

@@ -130,6 +130,71 @@ TEST(PredictorOnAbstraction, RowSumsEqualTheSuccessorBySuccessorSum) {
   }
 }
 
+TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdict) {
+  // The early exit on the real kernels: the last two steps best first (heaviest successors
+  // first, the light ones never looked at once the verdict is known), at several thresholds.
+  ShoeCell cell;
+  PredictorOptions options;
+  options.steps = cell.scenario.steps();
+  options.relspeed_threshold = cell.scenario.relative_speed_threshold;
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
+  int halts = 0, skipped = 0, n = 0;
+  for (const double theta : {0.001, 0.05, 0.5}) {
+    options.halt_threshold = theta;
+    options.early_exit = true;
+    const CollisionPredictor early(*cell.transitions, cell.robot, cell.plan, options);
+    options.early_exit = false;
+    const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
+    for (int trial = 0; trial < 150; ++trial, ++n) {
+      const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+      const double t0 = t(rng);
+      const auto a = early.predict(s, t0), b = full.predict(s, t0);
+      ASSERT_EQ(a.halt, b.halt) << theta << " " << trial;
+      EXPECT_LE(a.bad, b.bad + 1e-14);
+      EXPECT_LE(b.bad + b.truncation, a.upper() + 1e-14);
+      EXPECT_NEAR(b.bad + b.safe + b.truncation, 1.0, 1e-12);
+      halts += a.halt;
+      skipped += a.stopped_early && a.steps_run == options.steps;  // stopped in the last two
+    }
+  }
+  EXPECT_GT(halts, n / 20);  // both verdicts are well represented
+  EXPECT_LT(halts, n - n / 20);
+  EXPECT_GT(skipped, 10);  // and the best-first pass did stop early
+}
+
+TEST(PredictorOnAbstraction, EarlyExitIsRightJustAboveAndBelowTheAnswer) {
+  // The hardest thresholds for the early exit: a hair above and below each state's own
+  // bad + truncation, where any bound that is off by a little flips the verdict.
+  ShoeCell cell;
+  PredictorOptions options;
+  options.steps = cell.scenario.steps();
+  options.relspeed_threshold = cell.scenario.relative_speed_threshold;
+  options.early_exit = false;
+  const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
+  options.early_exit = true;
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> px(1.0, 3.0), py(0.5, 2.5), v(-1.2, 1.2), t(0, 60);
+  int tested = 0;
+  for (int trial = 0; trial < 120 && tested < 40; ++trial) {
+    const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+    const double t0 = t(rng);
+    const auto b = full.predict(s, t0);
+    const double answer = b.bad + b.truncation;
+    if (answer < 1e-6 || answer > 0.999) continue;
+    ++tested;
+    options.halt_threshold = answer * (1 + 1e-9);
+    const auto above = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options)
+                           .predict(s, t0);
+    EXPECT_FALSE(above.halt) << trial << " " << answer;
+    options.halt_threshold = answer * (1 - 1e-9);
+    const auto below = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options)
+                           .predict(s, t0);
+    EXPECT_TRUE(below.halt) << trial << " " << answer;
+  }
+  EXPECT_GE(tested, 20);
+}
+
 TEST(PredictorOnAbstraction, RowSumsLeaveOutAPersonMovingWithTheArm) {
   // Mid fast move, a person on the link moving exactly with it: the cells around are occupied
   // but slow, so the impact probability is below the occupancy alone (threshold 0), and the
