@@ -86,7 +86,9 @@ TEST(CoarseGrid, PiecesRefineThePositionVelocityAndAccelerationCells) {
     EXPECT_GE(pieces.back().hi, 6.8);
     for (std::size_t i = 0; i < pieces.size(); ++i) {
       const AccelPiece& p = pieces[i];
-      if (i > 0) EXPECT_EQ(p.lo, pieces[i - 1].hi);
+      if (i > 0) {
+        EXPECT_EQ(p.lo, pieces[i - 1].hi);
+      }
       for (double t : {0.0, 0.3, 0.7, 0.999}) {
         const double alpha = p.lo + t * (p.hi - p.lo);
         EXPECT_EQ(std::floor(alpha + 0.5), p.j);
@@ -131,7 +133,9 @@ TEST(CoarseGrid, StoredSuccessorsRoundTrip) {
       EXPECT_EQ(d.jy, s.jy);
       EXPECT_EQ(d.mx, s.mx);
       EXPECT_EQ(d.my, s.my);
-      if (kv == 1 && ka == 1) EXPECT_EQ(StoredSuccessor::encode(s, 1, 1).djx, 0);
+      if (kv == 1 && ka == 1) {
+        EXPECT_EQ(StoredSuccessor::encode(s, 1, 1).djx, 0);
+      }
     }
   }
 }
