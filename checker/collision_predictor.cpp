@@ -421,168 +421,199 @@ class SlowCells {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> memo_;
 };
 
-}  // namespace
+/// One prediction: the forward propagation of DESIGN.md §4 with its running sums.
+class Propagation {
+ public:
+  using Tables = CollisionPredictor::Tables;
 
-Prediction CollisionPredictor::predict(
-    const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
-  const std::size_t m = options_.steps;
-  const Horizon horizon(robot_, plan_, options_, t0, transitions_.dx(), transitions_.dt(),
-                        transitions_.dv());
-  const Tables& tables = *tables_;
-  auto is_safe = [&](const Key& s, std::size_t k) {
-    if (k == m) return true;  // not bad at the horizon: no step left to go wrong
-    if (!options_.safe_absorption || s.cls == models::CellTransitions::no_class) return false;
-    const int r = static_cast<int>(m - k);
-    const std::size_t slot = tables.slot(s.vx, s.vy, s.cls);
-    const auto box = slot != Tables::none && r <= tables.steps
-                         ? tables.reach[slot * static_cast<std::size_t>(tables.steps) +
-                                        static_cast<std::size_t>(r - 1)]
-                         : transitions_.reachable(s.vx, s.vy, s.cls, r);
-    for (std::size_t j = k + 1; j <= m; ++j)
-      if (box_meets(horizon.occupied(j), s.px + box.x0, s.py + box.y0, s.px + box.x1,
-                    s.py + box.y1))
-        return false;
-    return true;
-  };
+  Propagation(const models::CellTransitions& transitions, const Tables& tables,
+              const models::PlanarRobot& robot, const models::Plan& plan,
+              const PredictorOptions& options, double t0)
+      : transitions_(transitions),
+        tables_(tables),
+        options_(options),
+        horizon_(robot, plan, options, t0, transitions.dx(), transitions.dt(), transitions.dv()),
+        m_(options.steps),
+        theta_(options.halt_threshold),
+        by_rows_(options.row_sums && tables.aligned && options.steps >= 1),
+        slow_(horizon_, options.steps) {}
 
-  Prediction out;
-  // The last step of a state (P, V, class) at step m - 1 by row sums (PredictorOptions::
-  // row_sums): the bad mass is the kernel's mass over the occupied cells of its successor box,
-  // summed per kernel row from prefix sums over the robot's intervals, less the occupied cells
-  // where the human would move with the robot. Adds w times the bad, safe and truncated parts.
-  const bool by_rows = options_.row_sums && tables.aligned && m >= 1;
-  SlowCells slow(horizon, m);
-  // Calls f(row, i0, i1) for each row of the kernel of slot `sl` (placed at P) that meets the
-  // robot at step m, with the columns [i0, i1] it covers there.
-  const models::CellSet& last_cells = horizon.occupied(m);
-  auto for_rows = [&](const Tables::Slot& sl, int px, int py, auto&& f) {
-    if (last_cells.empty()) return;
-    const double* pre = tables.rows(sl);
-    const auto stride = static_cast<std::size_t>(sl.w + 1);
-    const int r0 = std::max(0, last_cells.row_min() - py - sl.by0);
-    const int r1 = std::min(sl.h - 1, last_cells.row_max() - py - sl.by0);
-    const int x0 = px + sl.bx0, last = sl.w - 1;
-    const auto& spans = horizon.spans(m);
-    if (!spans.empty()) {
-      const models::CellInterval* iv = spans.data() + (py + sl.by0 - last_cells.row_min());
-      for (int r = r0; r <= r1; ++r) {
-        const int i0 = std::max(iv[r].lo - x0, 0), i1 = std::min(iv[r].hi - x0, last);
-        if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
-      }
-    } else {
-      for (int r = r0; r <= r1; ++r)
-        for (const auto& iv : last_cells.row(py + sl.by0 + r)) {
-          const int i0 = std::max(iv.lo - x0, 0), i1 = std::min(iv.hi - x0, last);
-          if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
-        }
-    }
-  };
-  // `new_state`: the state comes straight from step m - 2: it is absorbed as safe when its
-  // successor box (the one-step reachable box) misses the robot, as is_safe would, and
-  // counted otherwise.
-  auto last_step = [&](int px, int py, int vx, int vy, std::uint32_t cls, double w,
-                       bool new_state) {
-    const std::size_t si = tables.slot(vx, vy, cls);
-    if (si == Tables::none || tables.slots[si].count == 0) {
-      out.truncation += w;  // no kernel: all of it left the abstraction
-      out.states_touched += new_state;
-      return;
-    }
-    const auto& sl = tables.slots[si];
-    double bad = 0;
-    bool meets = false;
-    for_rows(sl, px, py, [&](const double* row, int i0, int i1) {
-      bad += row[i1 + 1] - row[i0];
-      meets = true;
-    });
-    if (new_state) {
-      if (!meets && options_.safe_absorption) {
-        out.safe += w;
-        return;
-      }
-      ++out.states_touched;
-    }
-    const double total = tables.total(sl);
-    if (bad > 0) {
-      const double* pre = tables.rows(sl);
-      const auto stride = static_cast<std::size_t>(sl.w + 1);
-      double slow_mass = 0;
-      slow.for_candidates(px, py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
-                          [&](int cx, int cy) {
-                            const int dpx = cx - px, dpy = cy - py;  // = V'
-                            const double* row =
-                                pre + static_cast<std::size_t>(dpy - sl.by0) * stride;
-                            const int i = dpx - sl.bx0;
-                            slow_mass += row[i + 1] - row[i];
-                          });
-      bad -= slow_mass;
-    }
-    bad = std::clamp(bad, 0.0, total);
-    out.truncation += w * tables.truncation(sl);
-    out.bad += w * bad;
-    out.safe += w * (total - bad);
-    out.states_touched += sl.count;
-  };
+  Prediction run(const std::vector<std::pair<models::CellState, double>>& start);
 
-  const double theta = options_.halt_threshold;
-  // The last two steps best first (with early exit, row sums and m >= 2): the successors of
-  // the states at step m - 2 are taken in decreasing mass, in sweeps over a falling mass
-  // floor (each state's successors sorted once in the tables), so that the verdict comes
-  // after the heavy ones and the many light ones are never looked at. Each successor is bad
-  // at step m - 1 or goes through its last step at once. Returns whether the verdict was
-  // reached before all were done; `remaining` is the mass not yet looked at.
-  struct Head {
+ private:
+  /// The verdict is known: bad + truncation reached θ, or cannot with `open` mass still open.
+  bool settled(double open) const {
+    return out_.bad + out_.truncation >= theta_ || out_.bad + out_.truncation + open < theta_;
+  }
+  bool is_safe(const Key& s, std::size_t k) const;
+  template <class F>
+  void for_rows(const Tables::Slot& sl, int px, int py, F&& f) const;
+  void last_step(const Key& t, double w, bool new_state);
+  bool best_first(const Mass& states, double& remaining, std::size_t& advanced);
+
+  const models::CellTransitions& transitions_;
+  const Tables& tables_;
+  const PredictorOptions& options_;
+  const Horizon horizon_;
+  const std::size_t m_;
+  const double theta_;
+  const bool by_rows_;  // the last step by row sums (PredictorOptions::row_sums)
+  SlowCells slow_;
+  Prediction out_;
+
+  struct Head {  // a state at step m - 2 in best_first, and how far its successors went
     Key s;
     double w;
     const models::CellSuccessor* succ;
     const std::uint16_t* order;
     std::uint32_t count, next;
   };
-  std::vector<Head> heads;
-  auto best_first = [&](const Mass& states, double& remaining, std::size_t& advanced) {
-    heads.clear();
-    double floor = 0;
-    for (const auto& [key, w] : states) {
-      const Key s = unpack(key);
-      double eps = 1;
-      const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
-      out.truncation += w * eps;
-      remaining -= w * eps;
-      const std::size_t si = tables.slot(s.vx, s.vy, s.cls);
-      if (succ.empty() || si == Tables::none) continue;
-      heads.push_back({s, w, succ.data(), tables.order.data() + tables.order_start[si],
-                       static_cast<std::uint32_t>(succ.size()), 0});
-      floor = std::max(floor, w * succ[heads.back().order[0]].probability);
+  std::vector<Head> heads_;
+};
+
+/// Absorbed as safe at step k: the state's reachable region for the remaining steps meets
+/// none of the robot's occupancies.
+bool Propagation::is_safe(const Key& s, std::size_t k) const {
+  if (k == m_) return true;  // not bad at the horizon: no step left to go wrong
+  if (!options_.safe_absorption || s.cls == models::CellTransitions::no_class) return false;
+  const int r = static_cast<int>(m_ - k);
+  const std::size_t slot = tables_.slot(s.vx, s.vy, s.cls);
+  const auto box = slot != Tables::none && r <= tables_.steps
+                       ? tables_.reach[slot * static_cast<std::size_t>(tables_.steps) +
+                                       static_cast<std::size_t>(r - 1)]
+                       : transitions_.reachable(s.vx, s.vy, s.cls, r);
+  for (std::size_t j = k + 1; j <= m_; ++j)
+    if (box_meets(horizon_.occupied(j), s.px + box.x0, s.py + box.y0, s.px + box.x1,
+                  s.py + box.y1))
+      return false;
+  return true;
+}
+
+/// Calls f(row, i0, i1) for each row of the kernel of slot `sl` (placed at P) that meets the
+/// robot at step m, with the columns [i0, i1] it covers there.
+template <class F>
+void Propagation::for_rows(const Tables::Slot& sl, int px, int py, F&& f) const {
+  const models::CellSet& cells = horizon_.occupied(m_);
+  if (cells.empty()) return;
+  const double* pre = tables_.rows(sl);
+  const auto stride = static_cast<std::size_t>(sl.w + 1);
+  const int r0 = std::max(0, cells.row_min() - py - sl.by0);
+  const int r1 = std::min(sl.h - 1, cells.row_max() - py - sl.by0);
+  const int x0 = px + sl.bx0, last = sl.w - 1;
+  const auto& spans = horizon_.spans(m_);
+  if (!spans.empty()) {
+    const models::CellInterval* iv = spans.data() + (py + sl.by0 - cells.row_min());
+    for (int r = r0; r <= r1; ++r) {
+      const int i0 = std::max(iv[r].lo - x0, 0), i1 = std::min(iv[r].hi - x0, last);
+      if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
     }
-    auto settled = [&] {
-      return out.bad + out.truncation >= theta || out.bad + out.truncation + remaining < theta;
-    };
-    if (settled()) return true;
-    const std::size_t m1 = m - 1;
-    for (bool left = !heads.empty(); left;) {
-      left = false;
-      floor *= 1.0 / 4;
-      if (floor < 1e-300) floor = -1;  // the last sweep takes everything
-      for (auto& h : heads) {
-        for (; h.next < h.count; ++h.next) {
-          const auto& a = h.succ[h.order[h.next]];
-          const double mass_t = h.w * a.probability;
-          if (mass_t < floor) break;
-          const Key t{h.s.px + a.dpx, h.s.py + a.dpy, a.vx, a.vy, a.next_class};
-          if (horizon.bad(t.px, t.py, t.vx, t.vy, m1)) {
-            out.bad += mass_t;
-          } else {
-            last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
-            advanced = m;
-          }
-          remaining -= mass_t;
-          if (settled()) return true;
-        }
-        left = left || h.next < h.count;
+  } else {
+    for (int r = r0; r <= r1; ++r)
+      for (const auto& iv : cells.row(py + sl.by0 + r)) {
+        const int i0 = std::max(iv.lo - x0, 0), i1 = std::min(iv.hi - x0, last);
+        if (i0 <= i1) f(pre + static_cast<std::size_t>(r) * stride, i0, i1);
       }
+  }
+}
+
+/// The last step of the state t at step m - 1, with mass w, by row sums: the bad mass is the
+/// kernel's mass over the occupied cells of its successor box, summed per kernel row from
+/// prefix sums over the robot's intervals, less the occupied cells where the human would move
+/// with the robot; adds w times the bad, safe and truncated parts. `new_state`: t comes
+/// straight from step m - 2, so it is absorbed as safe when its successor box (the one-step
+/// reachable box) misses the robot, as is_safe would, and counted otherwise.
+void Propagation::last_step(const Key& t, double w, bool new_state) {
+  const std::size_t si = tables_.slot(t.vx, t.vy, t.cls);
+  if (si == Tables::none || tables_.slots[si].count == 0) {
+    out_.truncation += w;  // no kernel: all of it left the abstraction
+    out_.states_touched += new_state;
+    return;
+  }
+  const auto& sl = tables_.slots[si];
+  double bad = 0;
+  bool meets = false;
+  for_rows(sl, t.px, t.py, [&](const double* row, int i0, int i1) {
+    bad += row[i1 + 1] - row[i0];
+    meets = true;
+  });
+  if (new_state) {
+    if (!meets && options_.safe_absorption) {
+      out_.safe += w;
+      return;
     }
-    return false;
-  };
+    ++out_.states_touched;
+  }
+  const double total = tables_.total(sl);
+  if (bad > 0) {
+    const double* pre = tables_.rows(sl);
+    const auto stride = static_cast<std::size_t>(sl.w + 1);
+    double slow_mass = 0;
+    slow_.for_candidates(t.px, t.py, sl.bx0, sl.by0, sl.bx0 + sl.w - 1, sl.by0 + sl.h - 1,
+                         [&](int cx, int cy) {
+                           const int dpx = cx - t.px, dpy = cy - t.py;  // = V'
+                           const double* row =
+                               pre + static_cast<std::size_t>(dpy - sl.by0) * stride;
+                           const int i = dpx - sl.bx0;
+                           slow_mass += row[i + 1] - row[i];
+                         });
+    bad -= slow_mass;
+  }
+  bad = std::clamp(bad, 0.0, total);
+  out_.truncation += w * tables_.truncation(sl);
+  out_.bad += w * bad;
+  out_.safe += w * (total - bad);
+  out_.states_touched += sl.count;
+}
+
+/// The last two steps best first (with early exit, row sums and m >= 2): the successors of
+/// the states at step m - 2 are taken in decreasing mass, in sweeps over a falling mass floor
+/// (each kernel's successors sorted once in the tables), so that the verdict comes after the
+/// heavy ones and the many light ones are never looked at. Each successor is bad at step
+/// m - 1 or goes through its last step at once. Returns whether the verdict was reached
+/// before all were done; `remaining` is then the mass not yet looked at.
+bool Propagation::best_first(const Mass& states, double& remaining, std::size_t& advanced) {
+  heads_.clear();
+  double floor = 0;
+  for (const auto& [key, w] : states) {
+    const Key s = unpack(key);
+    double eps = 1;
+    const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
+    out_.truncation += w * eps;
+    remaining -= w * eps;
+    const std::size_t si = tables_.slot(s.vx, s.vy, s.cls);
+    if (succ.empty() || si == Tables::none) continue;
+    heads_.push_back({s, w, succ.data(), tables_.order.data() + tables_.order_start[si],
+                      static_cast<std::uint32_t>(succ.size()), 0});
+    floor = std::max(floor, w * succ[heads_.back().order[0]].probability);
+  }
+  if (settled(remaining)) return true;
+  for (bool left = !heads_.empty(); left;) {
+    left = false;
+    floor *= 1.0 / 4;
+    if (floor < 1e-300) floor = -1;  // the last sweep takes everything
+    for (auto& h : heads_) {
+      for (; h.next < h.count; ++h.next) {
+        const auto& a = h.succ[h.order[h.next]];
+        const double mass_t = h.w * a.probability;
+        if (mass_t < floor) break;
+        const Key t{h.s.px + a.dpx, h.s.py + a.dpy, a.vx, a.vy, a.next_class};
+        if (horizon_.bad(t.px, t.py, t.vx, t.vy, m_ - 1)) {
+          out_.bad += mass_t;
+        } else {
+          last_step(t, mass_t, true);
+          advanced = m_;
+        }
+        remaining -= mass_t;
+        if (settled(remaining)) return true;
+      }
+      left = left || h.next < h.count;
+    }
+  }
+  return false;
+}
+
+Prediction Propagation::run(const std::vector<std::pair<models::CellState, double>>& start) {
+  const std::size_t m = m_;
   Mass mass, next;
   std::vector<std::pair<Key, double>> buffer;  // one state's successors awaiting their last step
   for (const auto& [s, w] : start)
@@ -590,37 +621,37 @@ Prediction CollisionPredictor::predict(
                       w);
   merge(mass);
   for (std::size_t k = 0;; ++k) {
-    out.states_touched += mass.size();
+    out_.states_touched += mass.size();
     double undecided = 0;
     std::size_t kept = 0;
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
-      if (horizon.bad(s.px, s.py, s.vx, s.vy, k))
-        out.bad += w;
+      if (horizon_.bad(s.px, s.py, s.vx, s.vy, k))
+        out_.bad += w;
       else if (is_safe(s, k))
-        out.safe += w;
+        out_.safe += w;
       else {
         undecided += w;
         mass[kept++] = {key, w};
       }
     }
     mass.resize(kept);
-    out.undecided = undecided;
-    out.steps_run = k;
+    out_.undecided = undecided;
+    out_.steps_run = k;
     // Both bounds only move towards each other: bad + truncation grows, the upper bound
     // shrinks. So the verdict is known as soon as both fall on one side of the threshold.
-    if (out.bad + out.truncation >= theta) {
-      out.halt = true;
-      out.decided_by = "threshold reached";
+    if (out_.bad + out_.truncation >= theta_) {
+      out_.halt = true;
+      out_.decided_by = "threshold reached";
       if (options_.early_exit || mass.empty() || k == m) break;
-    } else if (out.upper() < theta) {
-      out.halt = false;
-      out.decided_by = "cannot reach threshold";
+    } else if (out_.upper() < theta_) {
+      out_.halt = false;
+      out_.decided_by = "cannot reach threshold";
       if (options_.early_exit || mass.empty() || k == m) break;
     }
     if (mass.empty() || k == m) {
-      out.halt = out.bad + out.truncation >= theta;
-      out.decided_by = "horizon";
+      out_.halt = out_.bad + out_.truncation >= theta_;
+      out_.decided_by = "horizon";
       break;
     }
     // Successors that are bad or safe at step k + 1 are absorbed at once (the classification
@@ -633,83 +664,81 @@ Prediction CollisionPredictor::predict(
     next.clear();
     double remaining = undecided, pending = 0;
     bool decided = false;
-    const bool fused = by_rows && k + 2 == m;
+    const bool fused = by_rows_ && k + 2 == m;
     buffer.clear();
     // Where every state expanded now is settled for good (the last one or two steps), the
     // heaviest go first: the verdict "cannot reach the threshold" comes as soon as the mass
     // left falls below the margin, which then leaves the many light states undone; and mass
     // that turns out bad reaches the threshold sooner.
-    if (options_.early_exit && (fused || (by_rows && k + 1 == m)))
+    if (options_.early_exit && (fused || (by_rows_ && k + 1 == m)))
       std::stable_sort(mass.begin(), mass.end(),
                        [](const auto& a, const auto& b) { return a.second > b.second; });
     std::size_t advanced = k + 1;
-    if (fused && options_.early_exit && !tables.order.empty()) {
+    if (fused && options_.early_exit && !tables_.order.empty()) {
       decided = best_first(mass, remaining, advanced);
-      pending = 0;
-    } else
-    for (const auto& [key, w] : mass) {
-      const auto s = unpack(key);
-      if (by_rows && k + 1 == m) {
-        last_step(s.px, s.py, s.vx, s.vy, s.cls, w, false);
-      } else {
-        double eps = 0;
-        const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
-        out.truncation += w * eps;
-        for (const auto& a : succ) {
-          const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
-          const double mass_t = w * a.probability;
-          if (horizon.bad(t.px, t.py, t.vx, t.vy, k + 1))
-            out.bad += mass_t;
-          else if (fused)
-            buffer.emplace_back(t, mass_t), pending += mass_t;
-          else if (is_safe(t, k + 1))
-            out.safe += mass_t;
-          else {
-            next.emplace_back(pack(t), mass_t);
-            pending += mass_t;
+    } else {
+      for (const auto& [key, w] : mass) {
+        const auto s = unpack(key);
+        if (by_rows_ && k + 1 == m) {
+          last_step(s, w, false);
+        } else {
+          double eps = 0;
+          const auto succ = transitions_.successors(s.vx, s.vy, s.cls, eps);
+          out_.truncation += w * eps;
+          for (const auto& a : succ) {
+            const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
+            const double mass_t = w * a.probability;
+            if (horizon_.bad(t.px, t.py, t.vx, t.vy, k + 1))
+              out_.bad += mass_t;
+            else if (fused)
+              buffer.emplace_back(t, mass_t), pending += mass_t;
+            else if (is_safe(t, k + 1))
+              out_.safe += mass_t;
+            else {
+              next.emplace_back(pack(t), mass_t);
+              pending += mass_t;
+            }
           }
+          if (k + 1 == m) out_.states_touched += succ.size();
         }
-        if (k + 1 == m) out.states_touched += succ.size();
-      }
-      remaining -= w;
-      if (options_.early_exit && (out.bad + out.truncation >= theta ||
-                                  out.bad + out.truncation + remaining + pending < theta)) {
-        decided = true;
-        break;
-      }
-      if (!buffer.empty()) {
-        // The successors found bad at step m - 1 may decide it first (above); now their
-        // siblings' last steps.
-        advanced = m;
-        for (const auto& [t, mass_t] : buffer) {
-          last_step(t.px, t.py, t.vx, t.vy, t.cls, mass_t, true);
-          pending -= mass_t;
-          if (options_.early_exit && (out.bad + out.truncation >= theta ||
-                                      out.bad + out.truncation + remaining + pending < theta)) {
-            decided = true;
-            break;
+        remaining -= w;
+        if (options_.early_exit && settled(remaining + pending)) {
+          decided = true;
+          break;
+        }
+        if (!buffer.empty()) {
+          // The successors found bad at step m - 1 may decide it first (above); now their
+          // siblings' last steps.
+          advanced = m;
+          for (const auto& [t, mass_t] : buffer) {
+            last_step(t, mass_t, true);
+            pending -= mass_t;
+            if (options_.early_exit && settled(remaining + pending)) {
+              decided = true;
+              break;
+            }
           }
+          if (decided) break;
+          buffer.clear();
+          pending = 0;
         }
-        if (decided) break;
-        buffer.clear();
-        pending = 0;
       }
     }
     if (decided) {
       // Rounding in the running difference must not leave a phantom undecided mass.
-      out.undecided = remaining + pending > 1e-15 * undecided ? remaining + pending : 0;
-      out.steps_run = advanced;
-      out.halt = out.bad + out.truncation >= theta;
-      out.decided_by = out.halt ? "threshold reached" : "cannot reach threshold";
-      out.states_touched += next.size();
+      out_.undecided = remaining + pending > 1e-15 * undecided ? remaining + pending : 0;
+      out_.steps_run = advanced;
+      out_.halt = out_.bad + out_.truncation >= theta_;
+      out_.decided_by = out_.halt ? "threshold reached" : "cannot reach threshold";
+      out_.states_touched += next.size();
       break;
     }
     if (fused) {
       // Every successor went through its last step: nothing is left undecided.
-      out.undecided = 0;
-      out.steps_run = advanced;
-      out.halt = out.bad + out.truncation >= theta;
-      out.decided_by = "horizon";
+      out_.undecided = 0;
+      out_.steps_run = advanced;
+      out_.halt = out_.bad + out_.truncation >= theta_;
+      out_.decided_by = "horizon";
       break;
     }
     merge(next);
@@ -717,8 +746,15 @@ Prediction CollisionPredictor::predict(
   }
   // At the horizon every state left is safe (is_safe), so undecided mass remains only when the
   // verdict was known earlier.
-  out.stopped_early = out.undecided > 0;
-  return out;
+  out_.stopped_early = out_.undecided > 0;
+  return out_;
+}
+
+}  // namespace
+
+Prediction CollisionPredictor::predict(
+    const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
+  return Propagation(transitions_, *tables_, robot_, plan_, options_, t0).run(start);
 }
 
 }  // namespace hrisk::checker
