@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <tuple>
 
 #include "abstraction/kernel.hpp"
 #include "abstraction/kernel_transitions.hpp"
@@ -49,8 +50,9 @@ struct ShoeCell {
 
 /// Up to `trials` random states around the robot: the predictor (early exit off) against
 /// P=? [ F<=m "impact" ] on the exported local DTMC. Returns how many had a non-zero answer.
-int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t seed) {
-  const std::size_t m = cell.scenario.steps();
+int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t seed,
+                              std::size_t m = 0) {
+  if (m == 0) m = cell.scenario.steps();
   PredictorOptions options;
   options.steps = m;
   options.relspeed_threshold = cell.scenario.relative_speed_threshold;
@@ -71,9 +73,9 @@ int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t se
     auto env = models::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
     EXPECT_TRUE(env) << error;
     if (!env) return nonzero;
-    auto general = testing::check_text(
-        "label \"impact\" = occupied & relspeed > 0.25; P=? [ F<=3 \"impact\" ]", local->dtmc,
-        &*env);
+    auto general = testing::check_text("label \"impact\" = occupied & relspeed > 0.25; P=? [ F<=" +
+                                           std::to_string(m) + " \"impact\" ]",
+                                       local->dtmc, &*env);
     EXPECT_TRUE(general.error.empty()) << general.error;
     const auto fast = predictor.predict(s, t0);
     EXPECT_NEAR(fast.bad, general.value, 1e-12) << trial;
@@ -85,6 +87,46 @@ int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t se
 TEST(PredictorOnAbstraction, EqualsTheGeneralPathOnTheExportedLocalDtmc) {
   ShoeCell cell;
   EXPECT_GE(compare_with_general_path(cell, 8, 11), 2);  // not all trivially zero
+}
+
+TEST(PredictorOnAbstraction, EqualsTheGeneralPathForOtherHorizons) {
+  // m = 1: the last step straight from the start; m = 2: the last two steps from the start;
+  // m = 4: two ordinary steps before them.
+  ShoeCell cell;
+  for (const std::size_t m : {1u, 2u, 4u})
+    EXPECT_GE(compare_with_general_path(cell, 5, 13 + m, m), 1) << m;
+}
+
+TEST(PredictorOnAbstraction, ASpreadStartIsTheMixtureOfItsCells) {
+  // A measurement spread over neighbouring cells: states merge from the first step on, and
+  // the answer is the weighted sum of the cells' answers.
+  ShoeCell cell;
+  PredictorOptions options;
+  options.steps = cell.scenario.steps();
+  options.relspeed_threshold = cell.scenario.relative_speed_threshold;
+  options.early_exit = false;
+  const CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
+  std::mt19937_64 rng(51);
+  std::uniform_real_distribution<double> px(1.0, 3.0), py(0.5, 2.5), v(-1.0, 1.0), t(0, 60);
+  int nonzero = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const auto c = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+    const double t0 = t(rng);
+    std::vector<std::pair<models::CellState, double>> spread;
+    double bad = 0, truncation = 0;
+    for (const auto& [dx, dy, w] : {std::tuple{0, 0, 0.5}, {1, 0, 0.2}, {0, -1, 0.2}, {1, 1, 0.1}}) {
+      auto s = c;
+      s.px += dx, s.py += dy;
+      spread.emplace_back(s, w);
+      const auto one = predictor.predict(s, t0);
+      bad += w * one.bad, truncation += w * one.truncation;
+    }
+    const auto mixed = predictor.predict(spread, t0);
+    EXPECT_NEAR(mixed.bad, bad, 1e-12) << trial;
+    EXPECT_NEAR(mixed.truncation, truncation, 1e-12) << trial;
+    nonzero += bad > 1e-6;
+  }
+  EXPECT_GE(nonzero, 2);
 }
 
 TEST(PredictorOnAbstraction, EqualsTheGeneralPathOnCoarserGrids) {
@@ -163,12 +205,14 @@ TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdict) {
   EXPECT_GT(skipped, 10);  // and the best-first pass did stop early
 }
 
-TEST(PredictorOnAbstraction, EarlyExitIsRightJustAboveAndBelowTheAnswer) {
+class EarlyExitAtTheAnswer : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(EarlyExitAtTheAnswer, IsRightJustAboveAndBelow) {
   // The hardest thresholds for the early exit: a hair above and below each state's own
   // bad + truncation, where any bound that is off by a little flips the verdict.
   ShoeCell cell;
   PredictorOptions options;
-  options.steps = cell.scenario.steps();
+  options.steps = GetParam();
   options.relspeed_threshold = cell.scenario.relative_speed_threshold;
   options.early_exit = false;
   const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
@@ -194,6 +238,8 @@ TEST(PredictorOnAbstraction, EarlyExitIsRightJustAboveAndBelowTheAnswer) {
   }
   EXPECT_GE(tested, 20);
 }
+
+INSTANTIATE_TEST_SUITE_P(Horizons, EarlyExitAtTheAnswer, ::testing::Values(2u, 3u, 4u));
 
 TEST(PredictorOnAbstraction, RowSumsLeaveOutAPersonMovingWithTheArm) {
   // Mid fast move, a person on the link moving exactly with it: the cells around are occupied
