@@ -1,8 +1,13 @@
 #pragma once
 // Small motion models for the abstraction tests.
 
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <initializer_list>
 #include <string>
 
+#include "abstraction/local_dtmc.hpp"
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "models/human_motion.hpp"
@@ -34,6 +39,28 @@ inline models::HumanMotionParameters example_model() {
   const MotionModelLoad m = load_motion_model(example_model_path());
   if (!m.model) throw std::runtime_error(m.error);
   return to_parameters(m.model->fit, PdfChoice::selected);
+}
+
+/// The precomputed reachable regions of `a` from each of `starts`, for 0..3 remaining steps,
+/// are exactly the bounding boxes of the positions in the local DTMC of that many steps.
+inline void expect_exact_reachable_regions(const Abstraction& a,
+                                           std::initializer_list<CellState> starts) {
+  const ReachableRegions rr = ReachableRegions::compute(a, 3);
+  for (const CellState s : starts) {
+    for (int r = 0; r <= 3; ++r) {
+      std::string err;
+      const auto local = build_local_dtmc(a, s, r, std::nullopt, err);
+      ASSERT_TRUE(local) << err;
+      CellBox b{0, 0, 0, 0};
+      for (std::size_t i = 0; i + 1 < local->states.size(); ++i) {  // the last is the sink
+        b.x0 = std::min(b.x0, local->states[i].px - s.px);
+        b.x1 = std::max(b.x1, local->states[i].px - s.px);
+        b.y0 = std::min(b.y0, local->states[i].py - s.py);
+        b.y1 = std::max(b.y1, local->states[i].py - s.py);
+      }
+      EXPECT_EQ(rr.within(s.vx, s.vy, s.ax, s.ay, r), b) << "r = " << r;
+    }
+  }
 }
 
 }  // namespace hrisk::abstraction::testing

@@ -404,23 +404,8 @@ TEST(CoarseGrid, LocalDtmcCheckedEqualsTheOnTheFlyResult) {
 }
 
 TEST(CoarseGrid, ReachableRegionsAreTheExactBounds) {
-  const Abstraction& a = example(2, 2);
-  const ReachableRegions rr = ReachableRegions::compute(a, 3);
-  for (const CellState s : {CellState{0, 0, 2, 0, 0, 0}, CellState{0, 0, -1, 1, 1, 0}}) {
-    for (int r = 0; r <= 3; ++r) {
-      std::string err;
-      const auto local = build_local_dtmc(a, s, r, std::nullopt, err);
-      ASSERT_TRUE(local) << err;
-      CellBox b{0, 0, 0, 0};
-      for (std::size_t i = 0; i + 1 < local->states.size(); ++i) {
-        b.x0 = std::min(b.x0, local->states[i].px - s.px);
-        b.x1 = std::max(b.x1, local->states[i].px - s.px);
-        b.y0 = std::min(b.y0, local->states[i].py - s.py);
-        b.y1 = std::max(b.y1, local->states[i].py - s.py);
-      }
-      EXPECT_EQ(rr.within(s.vx, s.vy, s.ax, s.ay, r), b) << "r = " << r;
-    }
-  }
+  testing::expect_exact_reachable_regions(
+      example(2, 2), {CellState{0, 0, 2, 0, 0, 0}, CellState{0, 0, -1, 1, 1, 0}});
 }
 
 // The checker's view: P' = P + dp with dp = kv V + j, V' = V + m, and the next class from
