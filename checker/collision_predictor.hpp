@@ -63,6 +63,9 @@ struct Prediction {
 class CollisionPredictor {
  public:
   /// Keeps references to `transitions`, `robot` and `plan`: they must outlive the predictor.
+  /// Builds its per-(V, class) tables once (reachable boxes, row prefix sums, successors by
+  /// mass; for the shoe cell 9 MB in 0.06 s at 5 cm, 0.28 GB in 2.2 s at 2 cm); copies share
+  /// them. predict() is const and may run from several threads.
   CollisionPredictor(const models::CellTransitions& transitions, const models::PlanarRobot& robot,
                      const models::Plan& plan, PredictorOptions options);
 
@@ -76,7 +79,7 @@ class CollisionPredictor {
   /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).
   std::size_t table_bytes() const;
 
-  struct Tables;  // collision_predictor.cpp
+  struct Tables;  // an implementation detail of collision_predictor.cpp (named there only)
 
  private:
   const models::CellTransitions& transitions_;
