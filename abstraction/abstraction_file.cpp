@@ -46,22 +46,9 @@ struct Header {
 };
 static_assert(sizeof(Header) <= kHeaderBytes);
 
-// Version 2: the same without the grid factors (an aligned grid).
-struct HeaderV2 {
-  char magic[8];
-  std::uint32_t version;
-  std::uint32_t header_bytes;
-  double dx, dt, max_speed, max_accel, cut, standing_speed;
-  std::int32_t nv, na;
-  std::uint32_t num_pdfs, standing_pdf;
-  std::uint64_t n_speed_edges, n_par_edges, n_perp_edges, n_cell_pdf;
-  std::uint64_t n_kernel_of, n_kernels, n_successors;
-  std::uint64_t payload_bytes;
-  char model_sha256[64];
-  std::uint64_t payload_checksum;
-  std::uint64_t header_checksum;
-};
-static_assert(offsetof(HeaderV2, header_checksum) == offsetof(Header, dv_factor));
+// Version 2 is the same without the grid factors (an aligned grid): its header checksum sits
+// where version 3 keeps dv_factor, over the bytes before it.
+constexpr std::size_t kV2ChecksumAt = offsetof(Header, dv_factor);
 
 constexpr std::uint64_t P1 = 0x9E3779B185EBCA87ULL, P2 = 0xC2B2AE3D27D4EB4FULL,
                         P3 = 0x165667B19E3779F9ULL, P4 = 0x85EBCA77C2B2AE63ULL;
@@ -212,9 +199,9 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
   std::memcpy(&h, b.data(), sizeof h);
   if (version == 2) {
     // The fields up to the payload checksum are laid out alike; the grid is aligned.
-    HeaderV2 h2;
-    std::memcpy(&h2, b.data(), sizeof h2);
-    if (checksum64({b.data(), offsetof(HeaderV2, header_checksum)}) != h2.header_checksum)
+    std::uint64_t v2_checksum = 0;
+    std::memcpy(&v2_checksum, b.data() + kV2ChecksumAt, sizeof v2_checksum);
+    if (checksum64({b.data(), kV2ChecksumAt}) != v2_checksum)
       return fail("corrupted header (checksum mismatch)");
     h.dv_factor = 1;
     h.da_factor = 1;

@@ -19,11 +19,8 @@ struct Key {
   std::uint32_t cls;
 };
 
-/// Keys packed into 64 bits for sorting and merging: 8 bits per velocity coordinate (biased),
-/// 16 for the class, 16 per position coordinate; the ranges are checked. Velocity and class
-/// lead, so that states are expanded in order of (V, class): consecutive states then look up
-/// neighbouring kernels, and their successors' kernels are mostly the same ones (the tables
-/// stay in cache; this alone made the 2 cm tail several times faster).
+/// Keys packed into 64 bits for sorting and merging: 16 bits per position coordinate, 8 per
+/// velocity coordinate (biased), 16 for the class. The ranges are checked.
 std::uint64_t pack(const Key& s) {
   auto field = [](long long v, long long bias, long long max) {
     if (v + bias < 0 || v + bias > max)
@@ -32,16 +29,16 @@ std::uint64_t pack(const Key& s) {
     return static_cast<std::uint64_t>(v + bias);
   };
   const long long cls = s.cls == models::CellTransitions::no_class ? 0xffff : s.cls;
-  return field(s.vx, 128, 255) << 56 | field(s.vy, 128, 255) << 48 | field(cls, 0, 0xffff) << 32 |
-         field(s.px, 32768, 65535) << 16 | field(s.py, 32768, 65535);
+  return field(s.px, 32768, 65535) << 48 | field(s.py, 32768, 65535) << 32 |
+         field(s.vx, 128, 255) << 24 | field(s.vy, 128, 255) << 16 | field(cls, 0, 0xffff);
 }
 
 Key unpack(std::uint64_t k) {
   auto f = [&](int shift, int bits, int bias) {
     return static_cast<int>((k >> shift) & ((1ull << bits) - 1)) - bias;
   };
-  const auto cls = static_cast<std::uint32_t>((k >> 32) & 0xffff);
-  return {f(16, 16, 32768), f(0, 16, 32768), f(56, 8, 128), f(48, 8, 128),
+  const auto cls = static_cast<std::uint32_t>(k & 0xffff);
+  return {f(48, 16, 32768), f(32, 16, 32768), f(24, 8, 128), f(16, 8, 128),
           cls == 0xffff ? models::CellTransitions::no_class : cls};
 }
 
@@ -96,7 +93,7 @@ struct CollisionPredictor::Tables {
   std::vector<double> data;
   std::vector<models::CellOffsetBox> reach;  // slot * steps + r - 1
   /// Per slot, its successors' indices by decreasing probability (order[order_start[slot]..]),
-  /// for the best-first last two steps; empty when a kernel has over 65,535 successors.
+  /// for the best-first last two steps.
   std::vector<std::uint32_t> order_start;
   std::vector<std::uint16_t> order;
 
@@ -119,7 +116,6 @@ struct CollisionPredictor::Tables {
     reach.resize(slots.size() * static_cast<std::size_t>(steps));
     std::vector<double> dense;
     order_start.assign(slots.size() + 1, 0);
-    bool orderable = true;
     for (int vx = -nv; vx <= nv; ++vx)
       for (int vy = -nv; vy <= nv; ++vy)
         for (std::uint32_t c = 0; c < ncls; ++c) {
@@ -130,18 +126,17 @@ struct CollisionPredictor::Tables {
                 t.reachable(vx, vy, c, r);
           double eps = 1;
           const auto succ = t.successors(vx, vy, c, eps);
-          if (succ.size() > 0xffff || order.size() + succ.size() > 0xffffffffu) orderable = false;
-          if (orderable) {
-            order_start[i] = static_cast<std::uint32_t>(order.size());
-            const std::size_t first = order.size();
-            for (std::size_t j = 0; j < succ.size(); ++j)
-              order.push_back(static_cast<std::uint16_t>(j));
-            std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(first), order.end(),
-                             [&](std::uint16_t a, std::uint16_t b) {
-                               return succ[a].probability > succ[b].probability;
-                             });
-            order_start[i + 1] = static_cast<std::uint32_t>(order.size());
-          }
+          if (succ.size() > 0xffff || order.size() + succ.size() > 0xffffffffu)
+            throw std::length_error(
+                "collision predictor: a kernel with over 65,535 successors, or over 2^32 in all");
+          order_start[i] = static_cast<std::uint32_t>(order.size());
+          for (std::size_t j = 0; j < succ.size(); ++j)
+            order.push_back(static_cast<std::uint16_t>(j));
+          std::stable_sort(order.begin() + static_cast<std::ptrdiff_t>(order_start[i]), order.end(),
+                           [&](std::uint16_t a, std::uint16_t b) {
+                             return succ[a].probability > succ[b].probability;
+                           });
+          order_start[i + 1] = static_cast<std::uint32_t>(order.size());
           if (succ.empty()) continue;
           sl.count = static_cast<std::uint32_t>(succ.size());
           int x0 = succ[0].dpx, x1 = x0, y0 = succ[0].dpy, y1 = y0;
@@ -177,10 +172,6 @@ struct CollisionPredictor::Tables {
             }
           }
         }
-    if (!orderable) {
-      std::vector<std::uint32_t>().swap(order_start);
-      std::vector<std::uint16_t>().swap(order);
-    }
   }
   std::size_t bytes() const {
     return slots.size() * sizeof(Slot) + data.size() * sizeof(double) +
@@ -449,7 +440,7 @@ class Propagation {
   template <class F>
   void for_rows(const Tables::Slot& sl, int px, int py, F&& f) const;
   void last_step(const Key& t, double w, bool new_state);
-  bool best_first(const Mass& states, double& remaining, std::size_t& advanced);
+  bool last_two_steps(const Mass& states, double& remaining, std::size_t& advanced);
 
   const models::CellTransitions& transitions_;
   const Tables& tables_;
@@ -461,7 +452,7 @@ class Propagation {
   SlowCells slow_;
   Prediction out_;
 
-  struct Head {  // a state at step m - 2 in best_first, and how far its successors went
+  struct Head {  // a state at step m - 2 in last_two_steps, and how far its successors went
     Key s;
     double w;
     const models::CellSuccessor* succ;
@@ -565,13 +556,15 @@ void Propagation::last_step(const Key& t, double w, bool new_state) {
   out_.states_touched += sl.count;
 }
 
-/// The last two steps best first (with early exit, row sums and m >= 2): the successors of
-/// the states at step m - 2 are taken in decreasing mass, in sweeps over a falling mass floor
-/// (each kernel's successors sorted once in the tables), so that the verdict comes after the
-/// heavy ones and the many light ones are never looked at. Each successor is bad at step
-/// m - 1 or goes through its last step at once. Returns whether the verdict was reached
-/// before all were done; `remaining` is then the mass not yet looked at.
-bool Propagation::best_first(const Mass& states, double& remaining, std::size_t& advanced) {
+/// The last two steps in one pass (row sums, m >= 2): each successor of a state at step m - 2
+/// is bad at step m - 1 or goes through its last step at once (the states of step m - 1 are
+/// never built). With early exit they are taken best first, in decreasing mass, in sweeps over
+/// a falling mass floor (each kernel's successors sorted once in the tables), so that the
+/// verdict comes after the heavy ones and the many light ones are never looked at. Returns
+/// whether the verdict was reached before all were done; `remaining` is then the mass not yet
+/// looked at.
+bool Propagation::last_two_steps(const Mass& states, double& remaining,
+                                 std::size_t& advanced) {
   heads_.clear();
   double floor = 0;
   for (const auto& [key, w] : states) {
@@ -586,14 +579,17 @@ bool Propagation::best_first(const Mass& states, double& remaining, std::size_t&
                       static_cast<std::uint32_t>(succ.size()), 0});
     floor = std::max(floor, w * succ[heads_.back().order[0]].probability);
   }
-  if (settled(remaining)) return true;
+  const bool early = options_.early_exit;
+  if (early && settled(remaining)) return true;
   for (bool left = !heads_.empty(); left;) {
     left = false;
     floor *= 1.0 / 4;
-    if (floor < 1e-300) floor = -1;  // the last sweep takes everything
+    if (!early || floor < 1e-300) floor = -1;  // the last sweep takes everything
     for (auto& h : heads_) {
       for (; h.next < h.count; ++h.next) {
-        const auto& a = h.succ[h.order[h.next]];
+        // Without early exit the order does not matter: the kernel's own (by dp) is kinder
+        // to the caches than the sorted one.
+        const auto& a = h.succ[early ? h.order[h.next] : h.next];
         const double mass_t = h.w * a.probability;
         if (mass_t < floor) break;
         const Key t{h.s.px + a.dpx, h.s.py + a.dpy, a.vx, a.vy, a.next_class};
@@ -604,7 +600,7 @@ bool Propagation::best_first(const Mass& states, double& remaining, std::size_t&
           advanced = m_;
         }
         remaining -= mass_t;
-        if (settled(remaining)) return true;
+        if (early && settled(remaining)) return true;
       }
       left = left || h.next < h.count;
     }
@@ -615,7 +611,6 @@ bool Propagation::best_first(const Mass& states, double& remaining, std::size_t&
 Prediction Propagation::run(const std::vector<std::pair<models::CellState, double>>& start) {
   const std::size_t m = m_;
   Mass mass, next;
-  std::vector<std::pair<Key, double>> buffer;  // one state's successors awaiting their last step
   for (const auto& [s, w] : start)
     mass.emplace_back(pack({s.px, s.py, s.vx, s.vy, transitions_.class_of(s.vx, s.vy, s.ax, s.ay)}),
                       w);
@@ -665,7 +660,6 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
     double remaining = undecided, pending = 0;
     bool decided = false;
     const bool fused = by_rows_ && k + 2 == m;
-    buffer.clear();
     // Where every state expanded now is settled for good (the last one or two steps), the
     // heaviest go first: the verdict "cannot reach the threshold" comes as soon as the mass
     // left falls below the margin, which then leaves the many light states undone; and mass
@@ -674,8 +668,8 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
       std::stable_sort(mass.begin(), mass.end(),
                        [](const auto& a, const auto& b) { return a.second > b.second; });
     std::size_t advanced = k + 1;
-    if (fused && options_.early_exit && !tables_.order.empty()) {
-      decided = best_first(mass, remaining, advanced);
+    if (fused) {
+      decided = last_two_steps(mass, remaining, advanced);
     } else {
       for (const auto& [key, w] : mass) {
         const auto s = unpack(key);
@@ -690,8 +684,6 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
             const double mass_t = w * a.probability;
             if (horizon_.bad(t.px, t.py, t.vx, t.vy, k + 1))
               out_.bad += mass_t;
-            else if (fused)
-              buffer.emplace_back(t, mass_t), pending += mass_t;
             else if (is_safe(t, k + 1))
               out_.safe += mass_t;
             else {
@@ -705,22 +697,6 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
         if (options_.early_exit && settled(remaining + pending)) {
           decided = true;
           break;
-        }
-        if (!buffer.empty()) {
-          // The successors found bad at step m - 1 may decide it first (above); now their
-          // siblings' last steps.
-          advanced = m;
-          for (const auto& [t, mass_t] : buffer) {
-            last_step(t, mass_t, true);
-            pending -= mass_t;
-            if (options_.early_exit && settled(remaining + pending)) {
-              decided = true;
-              break;
-            }
-          }
-          if (decided) break;
-          buffer.clear();
-          pending = 0;
         }
       }
     }
