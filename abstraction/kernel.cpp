@@ -337,10 +337,6 @@ double rect_probability(const models::MotionPdfs& pdfs, double c, double s, doub
 }
 
 StoredSuccessor StoredSuccessor::encode(const Successor& s, int kv, int ka) {
-  auto base = [kv](int j) {
-    const int n = 2 * j + kv, d = 2 * kv;
-    return n >= 0 ? n / d : -((-n + d - 1) / d);
-  };
   auto small = [](int v) {
     if (v < -128 || v > 127) throw std::out_of_range("StoredSuccessor: offset beyond 8 bits");
     return static_cast<std::int8_t>(v);
@@ -349,8 +345,8 @@ StoredSuccessor StoredSuccessor::encode(const Successor& s, int kv, int ka) {
           s.ay,
           small(s.jx - ka * s.ax),
           small(s.jy - ka * s.ay),
-          small(s.mx - base(s.jx)),
-          small(s.my - base(s.jy)),
+          small(s.mx - velocity_base(s.jx, kv)),
+          small(s.my - velocity_base(s.jy, kv)),
           s.probability};
 }
 

@@ -23,7 +23,19 @@ struct Successor {
   std::int16_t jx = 0, jy = 0;  ///< position offset beyond kv V, cells
   std::int16_t mx = 0, my = 0;  ///< velocity increment V' - V, cells
   double probability = 0;
+
+  /// The successor state of `s` (kv: Grid::dv_factor()): (P + kv V + j, V + m, A').
+  CellState next(const CellState& s, int kv) const {
+    return {s.px + kv * s.vx + jx, s.py + kv * s.vy + jy, s.vx + mx, s.vy + my, ax, ay};
+  }
 };
+
+/// floor(j / kv + 1/2) = floor((2 j + kv) / (2 kv)): the velocity increment a position offset
+/// j beyond kv V implies before the stored correction (StoredSuccessor).
+inline int velocity_base(int j, int kv) {
+  const int n = 2 * j + kv, d = 2 * kv;
+  return n >= 0 ? n / d : -((-n + d - 1) / d);
+}
 
 /// A successor as stored (16 bytes, the .hra record): A' and the probability, and the offsets
 /// that recover j and m on coarse grids (all zero on the aligned grid):
@@ -41,13 +53,9 @@ struct StoredSuccessor {
 
 inline Successor StoredSuccessor::decode(int kv, int ka) const {
   const int jx = ka * ax + djx, jy = ka * ay + djy;
-  // floor(j / kv + 1/2) = floor((2 j + kv) / (2 kv)).
-  auto base = [kv](int j) {
-    const int n = 2 * j + kv, d = 2 * kv;
-    return n >= 0 ? n / d : -((-n + d - 1) / d);
-  };
   auto c = [](int v) { return static_cast<std::int16_t>(v); };
-  return {ax, ay, c(jx), c(jy), c(base(jx) + dmx), c(base(jy) + dmy), probability};
+  return {ax,    ay, c(jx), c(jy), c(velocity_base(jx, kv) + dmx), c(velocity_base(jy, kv) + dmy),
+          probability};
 }
 
 /// The part of the motion model that decides which pdf serves a cell class (V, A).

@@ -27,14 +27,14 @@ KernelTransitions::KernelTransitions(const Abstraction& abstraction, int max_ste
         if (!kernel) continue;
         truncation_[s] = kernel->truncation();
         for (const Successor a : *kernel) {
-          const int nx = vx + a.mx, ny = vy + a.my;
+          const CellState t = a.next({0, 0, vx, vy, 0, 0}, kv);  // position relative to P
           // The kernel keeps only successors inside the velocity grid (the rest is epsilon).
-          const std::uint32_t next = grid.has_velocity(nx, ny) && grid.has_accel(a.ax, a.ay)
-                                         ? abstraction.pdf_of(nx, ny, a.ax, a.ay)
+          const std::uint32_t next = grid.has_velocity(t.vx, t.vy) && grid.has_accel(t.ax, t.ay)
+                                         ? abstraction.pdf_of(t.vx, t.vy, t.ax, t.ay)
                                          : no_class;
           auto c = [](int v) { return static_cast<std::int16_t>(v); };
-          successors_.push_back({c(kv * vx + a.jx), c(kv * vy + a.jy), c(nx), c(ny), a.ax, a.ay,
-                                 next, a.probability});
+          successors_.push_back(
+              {c(t.px), c(t.py), c(t.vx), c(t.vy), a.ax, a.ay, next, a.probability});
         }
       }
     }

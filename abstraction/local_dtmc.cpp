@@ -65,9 +65,7 @@ std::optional<LocalDtmc> build_local_dtmc(const Abstraction& a, const CellState&
     const KernelView k = a.successors(s.vx, s.vy, s.ax, s.ay);
     const int kv = g.dv_factor();
     for (const Successor& n : k) {
-      const CellState t{
-          s.px + kv * s.vx + n.jx, s.py + kv * s.vy + n.jy, s.vx + n.mx, s.vy + n.my, n.ax, n.ay};
-      const std::uint32_t j = add(t, depth[i] + 1);
+      const std::uint32_t j = add(n.next(s, kv), depth[i] + 1);
       edges.push_back({static_cast<std::uint32_t>(i), j, n.probability});
     }
     eps.push_back(k.truncation());

@@ -65,9 +65,10 @@ OneStepComparison compare_one_step(const Abstraction& a, const models::HumanMoti
   const int kv = g.dv_factor();
   using Key = std::array<int, 6>;  // dpx, dpy, vx', vy', ax', ay'
   std::map<Key, double> dtmc;
-  for (const Successor& n : k)
-    dtmc[{kv * s.vx + n.jx, kv * s.vy + n.jy, s.vx + n.mx, s.vy + n.my, n.ax, n.ay}] =
-        n.probability;
+  for (const Successor& n : k) {
+    const CellState t = n.next({0, 0, s.vx, s.vy, 0, 0}, kv);  // position relative to s
+    dtmc[{t.px, t.py, t.vx, t.vy, t.ax, t.ay}] = n.probability;
+  }
   out.dtmc_truncation = k.truncation();
   out.dtmc_seconds = since(t0);
 
