@@ -1,8 +1,10 @@
 # The simulated working day of a robot cell and the halt policies compared on it (issue 7).
 add_library(hrisk_sim
   baselines.cpp
+  matched.cpp
   operators.cpp
   policies.cpp
+  study.cpp
   working_day.cpp
 )
 target_include_directories(hrisk_sim PUBLIC
