@@ -378,7 +378,8 @@ std::optional<Resolved> Checker::identifier(const Expr& e, const Identifier& n,
     return Resolved{make_expr(e.span, Identifier{n.name, NameKind::atom}), it->second, {}, n.name};
   }
   std::string message = "unknown variable or constant '" + n.name + "'";
-  if (atoms_.empty() && (n.name == "occupied" || n.name == "relspeed" || n.name == "dist"))
+  if (atoms_.empty() && (n.name == "occupied" || n.name == "moving" || n.name == "relspeed" ||
+                         n.name == "dist"))
     message +=
         "; it is a time-varying atom of the robot environment, which this model has "
         "none of (check such properties with hrisk predict --props)";

@@ -8,6 +8,7 @@ add_library(hrisk_models
   robot.cpp
   task_program.cpp
   occupancy.cpp
+  robot_motion.cpp
   scenario.cpp
   robot_environment.cpp
 )

@@ -176,34 +176,87 @@ CellSet occupancy(const PlanarRobot& robot, const JointState& q, double dx) {
   return capsule_cells(link.base, link.tip, robot.inflation(), dx);
 }
 
+namespace {
+
+// The fast part of the link at pose q: the sub-segment λ ∈ (thr/S, 1], S the tip's speed.
+bool fast_part(const PlanarRobot& robot, const JointState& q, double tip_speed, double threshold,
+               LinkSegment& out) {
+  const LinkSegment link = robot.link(q);
+  if (!(tip_speed > threshold)) return false;
+  const double lambda = std::max(0.0, threshold) / tip_speed;
+  out = {link.base + lambda * (link.tip - link.base), link.tip};
+  return true;
+}
+
+}  // namespace
+
+StepCells instant_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau, double dx,
+                        double speed_threshold) {
+  const JointState q = motion.pose(tau);
+  StepCells out;
+  out.occupied = occupancy(robot, q, dx);
+  LinkSegment fast;
+  if (fast_part(robot, q, robot.point_velocity(q, motion.velocity(tau), 1.0).norm(),
+                speed_threshold, fast))
+    out.moving = capsule_cells(fast.base, fast.tip, robot.inflation(), dx);
+  return out;
+}
+
 CellSet swept_occupancy(const PlanarRobot& robot, const Plan& plan, double t0, double t1, double dx,
                         double tolerance) {
+  return swept_cells(robot, RobotMotion::plan_only(plan, 0), t0, t1, dx, tolerance,
+                     std::numeric_limits<double>::infinity())
+      .occupied;
+}
+
+StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau0, double tau1,
+                      double dx, double tolerance, double speed_threshold) {
   if (tolerance <= 0) tolerance = 0.5 * dx;
-  if (t1 < t0) std::swap(t0, t1);
-  // Samples h apart with v_max·h ≤ tolerance: every link point at any time of [t0, t1] is
+  if (tau1 < tau0) std::swap(tau0, tau1);
+  // Samples h apart with v_max·h ≤ tolerance: every link point at any time of [τ0, τ1] is
   // within tolerance/2 (along its path) of its place at the nearest sample.
-  const double travel = plan.max_point_speed(t0, t1) * (t1 - t0);
+  const double travel = motion.max_point_speed(tau0, tau1) * (tau1 - tau0);
   const double samples = std::ceil(travel / tolerance);
   const std::size_t n = samples > 0 ? static_cast<std::size_t>(std::min(samples, 1e5)) : 0;
   const double extra = n > 0 ? 0.5 * travel / static_cast<double>(n) : 0;
   const double radius = robot.inflation() + extra;
-  std::vector<LinkSegment> links;
+  std::vector<LinkSegment> links, fast;
   links.reserve(n + 1);
   double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
   for (std::size_t k = 0; k <= n; ++k) {
-    const double t = n > 0 ? t0 + (t1 - t0) * static_cast<double>(k) / static_cast<double>(n) : t0;
-    links.push_back(robot.link(plan.pose(t)));
+    const double tau =
+        n > 0 ? tau0 + (tau1 - tau0) * static_cast<double>(k) / static_cast<double>(n) : tau0;
+    const JointState q = motion.pose(tau);
+    links.push_back(robot.link(q));
     y_min = std::min({y_min, links.back().base.y(), links.back().tip.y()});
     y_max = std::max({y_max, links.back().base.y(), links.back().tip.y()});
+    // The instants nearest this sample lie within half a sample spacing of it: their tip
+    // speed is at most the motion's bound there, so the fast part is taken at that bound.
+    LinkSegment f;
+    const double half = n > 0 ? 0.5 * (tau1 - tau0) / static_cast<double>(n) : 0;
+    if (std::isfinite(speed_threshold) &&
+        fast_part(robot, q,
+                  std::max(robot.point_velocity(q, motion.velocity(tau), 1.0).norm(),
+                           n > 0 ? motion.max_point_speed(std::max(tau0, tau - half),
+                                                          std::min(tau1, tau + half))
+                                 : 0.0),
+                  speed_threshold, f))
+      fast.push_back(f);
   }
   const int j_lo = capsule_row_range({0, y_min}, {0, y_max}, radius + 1e-9, dx).first;
   const int j_hi = capsule_row_range({0, y_min}, {0, y_max}, radius + 1e-9, dx).second;
-  std::vector<std::vector<CellInterval>> rows(static_cast<std::size_t>(j_hi - j_lo + 1));
-  for (const auto& link : links)
-    for_each_capsule_row(link.base, link.tip, radius, dx, [&](int j, const CellInterval& iv) {
-      add_to_row(rows[static_cast<std::size_t>(j - j_lo)], iv);
-    });
-  return CellSet::from_rows(j_lo, std::move(rows));
+  auto cover = [&](const std::vector<LinkSegment>& segments) {
+    std::vector<std::vector<CellInterval>> rows(static_cast<std::size_t>(j_hi - j_lo + 1));
+    for (const auto& link : segments)
+      for_each_capsule_row(link.base, link.tip, radius, dx, [&](int j, const CellInterval& iv) {
+        add_to_row(rows[static_cast<std::size_t>(j - j_lo)], iv);
+      });
+    return CellSet::from_rows(j_lo, std::move(rows));
+  };
+  StepCells out;
+  out.occupied = cover(links);
+  if (!fast.empty()) out.moving = cover(fast);
+  return out;
 }
 
 }  // namespace hrisk::models

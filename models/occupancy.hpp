@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "models/robot.hpp"
+#include "models/robot_motion.hpp"
 #include "models/task_program.hpp"
 
 namespace hrisk::models {
@@ -81,5 +82,26 @@ CellSet occupancy(const PlanarRobot& robot, const JointState& q, double dx);
 /// Plan::max_point_speed), and each is inflated by tolerance/2 more. tolerance ≤ 0: Δx/2.
 CellSet swept_occupancy(const PlanarRobot& robot, const Plan& plan, double t0, double t1, double dx,
                         double tolerance = 0);
+
+/// What the robot covers during one step: `occupied`, the cells the inflated link covers, and
+/// `moving` ⊆ occupied, the cells covered by the inflated part of the link that moves faster
+/// than a speed threshold (the link point at fraction λ moves at λ·S, S the tip's speed, so
+/// that part is the sub-segment λ > threshold/S: a person there is touched by a link point
+/// faster than the threshold). A contact in `moving` is one that halting can prevent.
+struct StepCells {
+  CellSet occupied;
+  CellSet moving;
+};
+
+/// The cells of the inflated link at time τ of `motion` (an instant).
+StepCells instant_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau, double dx,
+                        double speed_threshold);
+
+/// The cells covered at some time of [τ0, τ1] of `motion`, sampled and inflated as
+/// swept_occupancy is (the same sets for the plan). `moving` is judged at the sample instants,
+/// which are at most `tolerance` of link travel apart: between samples the speed of a point
+/// is not bounded, only its place.
+StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau0, double tau1,
+                      double dx, double tolerance, double speed_threshold);
 
 }  // namespace hrisk::models

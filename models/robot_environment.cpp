@@ -4,11 +4,10 @@
 
 namespace hrisk::models {
 
-RobotEnvironment::RobotEnvironment(PlanarRobot robot, const Plan& plan, double t0,
-                                   HumanStates humans, RobotEnvironmentOptions options)
+RobotEnvironment::RobotEnvironment(PlanarRobot robot, RobotMotion motion, HumanStates humans,
+                                   RobotEnvironmentOptions options)
     : robot_(std::move(robot)),
-      plan_(&plan),
-      t0_(t0),
+      motion_(std::move(motion)),
       humans_(std::move(humans)),
       options_(options) {
   const std::size_t n = humans_.x.size();
@@ -19,15 +18,20 @@ RobotEnvironment::RobotEnvironment(PlanarRobot robot, const Plan& plan, double t
 }
 
 std::vector<AtomInfo> RobotEnvironment::atoms() const {
-  return {{"occupied", true}, {"relspeed", false}, {"dist", false}};
+  return {{"occupied", true}, {"relspeed", false}, {"dist", false}, {"moving", true}};
 }
 
-CellSet RobotEnvironment::occupancy_at(std::size_t step) const {
-  const double t = time(step);
-  if (options_.swept)
-    return swept_occupancy(robot_, *plan_, t, t + options_.dt, options_.dx,
-                           options_.sweep_tolerance);
-  return occupancy(robot_, plan_->pose(t), options_.dx);
+StepCells step_cells(const PlanarRobot& robot, const RobotMotion& motion, std::size_t step,
+                     const RobotEnvironmentOptions& options) {
+  const double tau = static_cast<double>(step) * options.dt;
+  if (options.swept)
+    return swept_cells(robot, motion, tau, tau + options.dt, options.dx, options.sweep_tolerance,
+                       options.robot_speed_threshold);
+  return instant_cells(robot, motion, tau, options.dx, options.robot_speed_threshold);
+}
+
+StepCells RobotEnvironment::cells_at(std::size_t step) const {
+  return step_cells(robot_, motion_, step, options_);
 }
 
 void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
@@ -36,17 +40,19 @@ void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
   if (values.size() != n)
     throw std::invalid_argument("RobotEnvironment::evaluate: " + std::to_string(values.size()) +
                                 " values for " + std::to_string(n) + " states");
-  const double t = time(step);
+  const double tau = this->tau(step);
   switch (atom) {
-    case occupied_atom: {
-      const CellSet cells = occupancy_at(step);
+    case occupied_atom:
+    case moving_atom: {
+      const StepCells c = cells_at(step);
+      const CellSet& cells = atom == occupied_atom ? c.occupied : c.moving;
       for (std::size_t s = 0; s < n; ++s)
         values[s] = cells.contains(cell_of(humans_.x[s], humans_.y[s], options_.dx)) ? 1 : 0;
       return;
     }
     case relspeed_atom: {
-      const JointState q = plan_->pose(t);
-      const JointRates qdot = plan_->velocity(t);
+      const JointState q = motion_.pose(tau);
+      const JointRates qdot = motion_.velocity(tau);
       for (std::size_t s = 0; s < n; ++s) {
         const Eigen::Vector2d p(humans_.x[s], humans_.y[s]);
         const Eigen::Vector2d v_robot =
@@ -56,7 +62,7 @@ void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
       return;
     }
     case dist_atom: {
-      const JointState q = plan_->pose(t);
+      const JointState q = motion_.pose(tau);
       for (std::size_t s = 0; s < n; ++s)
         values[s] = robot_.clearance(q, Eigen::Vector2d(humans_.x[s], humans_.y[s]));
       return;
@@ -90,12 +96,18 @@ std::optional<RobotEnvironment> make_robot_environment(const Scenario& scenario,
                                                        std::string& error) {
   auto humans = human_states(model, error);
   if (!humans) return std::nullopt;
+  return RobotEnvironment(scenario.planar_robot(), scenario.motion(plan, t0), std::move(*humans),
+                          environment_options(scenario));
+}
+
+RobotEnvironmentOptions environment_options(const Scenario& scenario) {
   RobotEnvironmentOptions options;
   options.dx = scenario.dx;
   options.dt = scenario.dt;
   options.swept = scenario.swept_occupancy;
   options.sweep_tolerance = scenario.sweep_tolerance;
-  return RobotEnvironment(scenario.planar_robot(), plan, t0, std::move(*humans), options);
+  options.robot_speed_threshold = scenario.robot_speed_threshold;
+  return options;
 }
 
 }  // namespace hrisk::models

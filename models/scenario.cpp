@@ -13,6 +13,16 @@
 
 namespace hrisk::models {
 
+std::size_t Scenario::steps() const {
+  if (question == Question::plan) return horizon_steps(stop_time, dt, stop_time_tolerance);
+  return horizon_steps(go_time() + stop_time, dt, 0);
+}
+
+RobotMotion Scenario::motion(const Plan& plan, double t0) const {
+  if (question == Question::plan) return RobotMotion::plan_only(plan, t0);
+  return RobotMotion::go_then_brake(plan, t0, go_time(), braking());
+}
+
 std::size_t horizon_steps(double stop_time, double dt, double tolerance) {
   if (!(dt > 0) || !(stop_time > 0)) return 0;
   const double ratio = (stop_time - tolerance) / dt;
@@ -60,9 +70,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-std::string join(const std::vector<std::string>& names) {
+std::string join(const std::vector<std::string>& names, const std::string& sep = ", ") {
   std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  for (const auto& n : names) out += (out.empty() ? "" : sep) + n;
   return out;
 }
 
@@ -426,10 +436,67 @@ void read_task(Reader& r, const YAML::Node& node, Scenario& s, bool reach_known)
                 s.program.stations[s.program.start].name + "'");
 }
 
+// braking: {profile: [[u, r], ...]}: from (0, 1) to (1, 0), u increasing, r not increasing.
+void read_braking(Reader& r, const YAML::Node& node, Scenario& s) {
+  if (!r.mapping(node, "braking", {"profile"})) return;
+  const auto prof = r.child(node, "profile", "braking");
+  if (!prof) return;
+  if (!prof->IsSequence() || prof->size() < 2) {
+    r.error(prof->Mark(), "'braking.profile' must be a list of at least two [time fraction, "
+                          "speed fraction] points, from [0, 1] to [1, 0]");
+    return;
+  }
+  std::vector<std::pair<double, double>> points;
+  for (std::size_t i = 0; i < prof->size(); ++i) {
+    const std::string path = "braking.profile[" + std::to_string(i) + "]";
+    const YAML::Node p = (*prof)[i];
+    if (!p.IsSequence() || p.size() != 2) {
+      r.error(p.Mark(), "'" + path + "' must be a pair [time fraction, speed fraction]");
+      return;
+    }
+    const auto u = r.number(p[0], path + "[0]");
+    const auto v = r.number(p[1], path + "[1]");
+    if (!u || !v) return;
+    if (*u < 0 || *u > 1 || *v < 0 || *v > 1) {
+      r.error(p.Mark(), "'" + path + "' must have both fractions in [0, 1], got [" +
+                            number_text(*u) + ", " + number_text(*v) + "]");
+      return;
+    }
+    if (!points.empty() && (!(*u > points.back().first) || *v > points.back().second)) {
+      r.error(p.Mark(), "'" + path + "': the time fraction must increase and the speed "
+                                     "fraction must not (a brake does not speed up)");
+      return;
+    }
+    points.emplace_back(*u, *v);
+  }
+  if (points.front() != std::pair{0.0, 1.0} || points.back() != std::pair{1.0, 0.0}) {
+    r.error(prof->Mark(), "'braking.profile' must start at [0, 1] (full speed when the halt "
+                          "acts) and end at [1, 0] (at rest after stop_time)");
+    return;
+  }
+  s.braking_profile = std::move(points);
+}
+
+// A name among `choices`; returns its index.
+std::optional<std::size_t> read_choice(Reader& r, const YAML::Node& map, const std::string& key,
+                                       const std::string& path,
+                                       const std::vector<std::string>& choices) {
+  const auto c = r.child(map, key, path, false);
+  if (!c) return std::nullopt;
+  const auto name = r.text(*c, key_path(path, key));
+  if (!name) return std::nullopt;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    if (*name == choices[i]) return i;
+  r.error(c->Mark(), "'" + key_path(path, key) + "' must be " + join(choices, " or ") + ", got '" + *name +
+                         "'" + suggestion(*name, choices, "expected one of"));
+  return std::nullopt;
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
   if (!r.mapping(root, "",
-                 {"name", "workspace", "grid", "stop_time", "stop_time_tolerance", "human",
-                  "thresholds", "occupancy", "robot", "task"}))
+                 {"name", "workspace", "grid", "stop_time", "stop_time_tolerance",
+                  "decision_latency", "braking", "prediction", "human", "thresholds", "occupancy",
+                  "robot", "task"}))
     return;
   if (auto name = r.child(root, "name", "", false))
     if (auto n = r.text(*name, "name")) s.name = *n;
@@ -456,12 +523,25 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
       r.error(root["stop_time_tolerance"].Mark(),
               "'stop_time_tolerance' must be smaller than 'stop_time', got " + number_text(*v));
   }
+  if (auto v = r.number(root, "decision_latency", "", false, '0')) s.decision_latency = *v;
+  if (auto b = r.child(root, "braking", "", false)) read_braking(r, *b, s);
+  if (auto pr = r.child(root, "prediction", "", false)) {
+    if (r.mapping(*pr, "prediction", {"question"}))
+      if (auto q = read_choice(r, *pr, "question", "prediction", {"go_commitment", "plan"}))
+        s.question = *q == 0 ? Question::go_commitment : Question::plan;
+  }
   if (auto human = r.child(root, "human", "")) {
     if (r.mapping(*human, "human", {"radius"}))
       if (auto v = r.number(*human, "radius", "human", true, '0')) s.human_radius = *v;
   }
   if (auto th = r.child(root, "thresholds", "")) {
-    if (r.mapping(*th, "thresholds", {"relative_speed", "halt_probability"})) {
+    if (r.mapping(*th, "thresholds",
+                  {"relative_speed", "robot_speed", "impact", "halt_probability"})) {
+      if (auto v = r.number(*th, "robot_speed", "thresholds", false, '0'))
+        s.robot_speed_threshold = *v;
+      if (auto rule =
+              read_choice(r, *th, "impact", "thresholds", {"robot_speed", "relative_speed"}))
+        s.impact_rule = *rule == 0 ? ImpactRule::robot_speed : ImpactRule::relative_speed;
       if (auto v = r.number(*th, "relative_speed", "thresholds", true, '0'))
         s.relative_speed_threshold = *v;
       if (auto v = r.number(*th, "halt_probability", "thresholds", true, '+')) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "models/robot.hpp"
+#include "models/robot_motion.hpp"
 #include "models/task_program.hpp"
 
 namespace hrisk::models {
@@ -24,6 +25,18 @@ struct Workspace {
 /// relative guard so that e.g. 0.3 / 0.1 gives 3, not 4.
 std::size_t horizon_steps(double stop_time, double dt, double tolerance = 0);
 
+/// The question a prediction answers (docs/prediction.md). `go_commitment`: if the robot goes
+/// on now, follows its plan until the next decision can take effect (Δt + decision latency)
+/// and is then commanded to stop, is there an impact before it is at rest? `plan`: the
+/// paper's question, the full-speed plan over m = ⌈T_stop/Δt⌉ steps.
+enum class Question { go_commitment, plan };
+
+/// What makes a contact an impact for the predictor. `robot_speed`: the robot's own speed at
+/// the contact exceeds thresholds.robot_speed (what a halt can prevent; ISO/TS 15066 treats a
+/// stationary robot apart). `relative_speed`: ‖v_human − v_robot‖ exceeds
+/// thresholds.relative_speed (the paper's rule; it also counts people walking into a still arm).
+enum class ImpactRule { robot_speed, relative_speed };
+
 /// A robot cell: grid, timing, robot, task program and thresholds (docs/scenario.md).
 /// Angles are stored in radians (the file gives degrees).
 struct Scenario {
@@ -32,17 +45,34 @@ struct Scenario {
   double dx = 0.05;                        // m, cell side (Δx = Δy)
   double dt = 0.33;                        // s, time step
   double stop_time = 1;                    // s, T_stop
-  double stop_time_tolerance = 0;          // s, see horizon_steps
+  double stop_time_tolerance = 0;          // s, see horizon_steps (question: plan only)
+  double decision_latency = 0;             // s, from a tracker sample to the command acting
+  std::vector<std::pair<double, double>> braking_profile{{0.0, 1.0}, {1.0, 0.0}};  // BrakingProfile
+  Question question = Question::go_commitment;
+  ImpactRule impact_rule = ImpactRule::robot_speed;
+  double robot_speed_threshold = 0.25;     // m/s: a robot slower at the contact is not an impact
   double human_radius = 0.25;              // m
   double relative_speed_threshold = 0.25;  // m/s: slower contacts are tolerated
   double halt_threshold = 0.05;            // probability of an impact that halts the robot
-  bool swept_occupancy = false;            // occupied = covered at some time of [t, t + Δt]
+  bool swept_occupancy = true;             // occupied = covered at some time of [t, t + Δt]
   double sweep_tolerance = 0;              // m, 0: Δx/2 (see swept_occupancy)
   RobotGeometry robot;
   TaskProgram program;
 
-  /// m = ⌈T_stop/Δt⌉ (see horizon_steps).
-  std::size_t steps() const { return horizon_steps(stop_time, dt, stop_time_tolerance); }
+  /// The prediction horizon in steps: for go_commitment the least m with m·Δt ≥ Δt +
+  /// decision latency + T_stop (no tolerance); for plan m = ⌈(T_stop − tolerance)/Δt⌉.
+  std::size_t steps() const;
+  /// s: how long a GO lets the robot follow its plan before a halt can take effect.
+  double go_time() const { return dt + decision_latency; }
+  BrakingProfile braking() const { return {stop_time, braking_profile}; }
+  /// The robot's motion a prediction at plan time t0 judges (question).
+  RobotMotion motion(const Plan& plan, double t0) const;
+  RobotMotion motion(const Plan&&, double) const = delete;
+  /// m/s: the threshold of the impact rule.
+  double impact_threshold() const {
+    return impact_rule == ImpactRule::robot_speed ? robot_speed_threshold
+                                                  : relative_speed_threshold;
+  }
   PlanarRobot planar_robot() const { return PlanarRobot(robot, human_radius); }
 };
 

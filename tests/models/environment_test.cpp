@@ -49,6 +49,8 @@ Scenario cell() {
   s.human_radius = 0.2;
   s.robot = {{1.0, 1.0}, 0.1, 0, 2};  // inflation 0.25
   s.program = quarter_turn();
+  s.question = Question::plan;  // the plan at the instants (the braking motion: below)
+  s.swept_occupancy = false;
   return s;
 }
 
@@ -66,12 +68,16 @@ TEST(RobotEnvironment, AtomsWhileTheRobotRests) {
   const auto env = make_robot_environment(s, plan, 0.0, model, error);
   ASSERT_TRUE(env) << error;
   const auto atoms = env->atoms();
-  ASSERT_EQ(atoms.size(), 3u);
+  ASSERT_EQ(atoms.size(), 4u);
   EXPECT_EQ(atoms[0].name, "occupied");
   EXPECT_TRUE(atoms[0].boolean);
   EXPECT_EQ(atoms[1].name, "relspeed");
   EXPECT_FALSE(atoms[1].boolean);
   EXPECT_EQ(atoms[2].name, "dist");
+  EXPECT_EQ(atoms[3].name, "moving");
+  EXPECT_TRUE(atoms[3].boolean);
+  // At rest, nothing is moving.
+  EXPECT_EQ(eval(*env, RobotEnvironment::moving_atom, 0), (std::vector<double>{0, 0, 0, 0}));
   // Link (1, 1)–(2, 1), inflated by 0.25. State 0 on the link, 1 above it, 2 beyond the tip,
   // 3 on the base.
   EXPECT_EQ(eval(*env, RobotEnvironment::occupied_atom, 0), (std::vector<double>{1, 0, 0, 1}));
@@ -142,6 +148,40 @@ TEST(RobotEnvironment, SweptOccupancyCoversTheWholeStep) {
   EXPECT_EQ(eval(*swept, 0, 0)[0], 0);  // [2.0, 2.5]: θ ≤ π/8
 }
 
+TEST(RobotEnvironment, AtomsFollowWhatAGoCommitsTo) {
+  // From t0 = 2.0 (the quarter turn starts), a GO runs the plan for Δt = 0.5 s, then brakes
+  // linearly for T_stop = 1 s: plan time 2.5 at step 1, 2.5 + 0.5 - 0.125 at step 2, and
+  // 2.5 + 0.5 = 3.0 from step 3 on, at rest.
+  const Dtmc model = four_humans();
+  Scenario s = cell();
+  s.question = Question::go_commitment;
+  const Plan plan = realize(s.program, 1, 10);
+  std::string error;
+  const auto env = make_robot_environment(s, plan, 2.0, model, error);
+  ASSERT_TRUE(env) << error;
+  EXPECT_EQ(env->time(1), 2.5);
+  EXPECT_DOUBLE_EQ(env->time(2), 2.875);
+  EXPECT_DOUBLE_EQ(env->time(3), 3.0);
+  EXPECT_DOUBLE_EQ(env->time(4), 3.0);
+  EXPECT_EQ(s.steps(), 3u);  // (0.5 + 1) / 0.5
+  // Braking halves the speed by τ = 1 s: the tip moves at π/2 · 0.5 m/s.
+  const JointState q = plan.pose(2.875);
+  const JointRates r = env->motion().velocity(1.0);
+  EXPECT_NEAR(r.theta, 0.5 * plan.velocity(2.875).theta, 1e-12);
+  // At rest: relspeed is the human's own speed, nothing moves.
+  const auto rel = eval(*env, RobotEnvironment::relspeed_atom, 3);
+  EXPECT_NEAR(rel[1], 0.5, 1e-12);
+  EXPECT_NEAR(rel[2], 1.0, 1e-12);
+  EXPECT_EQ(eval(*env, RobotEnvironment::moving_atom, 3), (std::vector<double>{0, 0, 0, 0}));
+  // Mid-turn the link moves: whoever it covers is touched by a part faster than 0.25 m/s
+  // (λ > 0.25 / (π/2) ≈ 0.16, within the inflation of the base too).
+  const auto moving1 = eval(*env, RobotEnvironment::moving_atom, 1);
+  const auto occupied1 = eval(*env, RobotEnvironment::occupied_atom, 1);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_LE(moving1[i], occupied1[i]);
+  EXPECT_EQ(moving1[3], 1);
+  (void)q;
+}
+
 // On the bundled cell, over random human states and times: `occupied` agrees with the exact
 // distance from the link to the human's cell square, `dist` with the distance to the segment,
 // and `relspeed` with a finite difference of the nearest link point's position.
@@ -162,7 +202,7 @@ TEST(RobotEnvironment, AgreesWithIndependentGeometryOnTheShoeCell) {
   }
   std::size_t occupied_count = 0;
   for (const double t0 : {0.0, 3.5, 10.9, 11.3, 24.6, 25.9}) {
-    const RobotEnvironment env(robot, plan, t0, h, {s.dx, s.dt, false, 0});
+    const RobotEnvironment env(robot, RobotMotion::plan_only(plan, t0), h, {s.dx, s.dt, false, 0});
     for (std::size_t step = 0; step <= s.steps(); ++step) {
       const auto occ = eval(env, RobotEnvironment::occupied_atom, step);
       const auto dist = eval(env, RobotEnvironment::dist_atom, step);
@@ -216,8 +256,8 @@ TEST(RobotEnvironment, ErrorsAndMisuse) {
   ASSERT_TRUE(scaled);
   EXPECT_DOUBLE_EQ(scaled->x[2], 30);
   EXPECT_DOUBLE_EQ(scaled->vx[2], -2);
-  const RobotEnvironment env(s.planar_robot(), plan, 0, *human_states(four_humans(), error),
-                             {0.1, 0.5, false, 0});
+  const RobotEnvironment env(s.planar_robot(), RobotMotion::plan_only(plan, 0),
+                             *human_states(four_humans(), error), {0.1, 0.5, false, 0});
   std::vector<double> wrong(3);
   EXPECT_THROW(env.evaluate(0, 0, wrong), std::invalid_argument);
   std::vector<double> right(4);

@@ -84,11 +84,19 @@ TEST(Scenario, MinimalFileLoads) {
   EXPECT_EQ(s.workspace.x_max, 4);
   EXPECT_EQ(s.workspace.y_max, 3);
   EXPECT_EQ(s.dx, 0.05);
-  EXPECT_EQ(s.steps(), 4u);
+  // The defaults: what a GO commits to, (0.25 + 0 + 1) / 0.25 = 5 steps, swept, robot speed.
+  EXPECT_EQ(s.question, Question::go_commitment);
+  EXPECT_EQ(s.decision_latency, 0);
+  EXPECT_EQ(s.go_time(), 0.25);
+  EXPECT_EQ(s.steps(), 5u);
   EXPECT_EQ(s.human_radius, 0.3);
   EXPECT_EQ(s.relative_speed_threshold, 0.2);
+  EXPECT_EQ(s.impact_rule, ImpactRule::robot_speed);
+  EXPECT_EQ(s.robot_speed_threshold, 0.25);
+  EXPECT_EQ(s.impact_threshold(), 0.25);
   EXPECT_EQ(s.halt_threshold, 0.01);
-  EXPECT_FALSE(s.swept_occupancy);
+  EXPECT_TRUE(s.swept_occupancy);
+  EXPECT_EQ(s.braking().rate(0.5), 0.5);  // linear by default
   EXPECT_EQ(s.robot.base.x(), 2);
   EXPECT_EQ(s.robot.link_width, 0.1);
   EXPECT_EQ(s.robot.rho_max, 1.2);
@@ -120,7 +128,16 @@ TEST(Scenario, BundledShoeCell) {
   EXPECT_EQ(s.dt, 0.33);
   EXPECT_EQ(s.stop_time, 1.0);
   EXPECT_EQ(s.dx, 0.05);
-  EXPECT_EQ(s.steps(), 3u);
+  EXPECT_EQ(s.decision_latency, 0.1);
+  EXPECT_EQ(s.steps(), 5u);  // ceil((0.33 + 0.1 + 1) / 0.33) = ceil(4.33)
+  EXPECT_EQ(s.question, Question::go_commitment);
+  EXPECT_EQ(s.impact_rule, ImpactRule::robot_speed);
+  EXPECT_TRUE(s.swept_occupancy);
+  // The tracker sees every policy's range: reach 1.4 m + a 2.3 m sensor range around the base.
+  EXPECT_LE(s.workspace.x_min, s.robot.base.x() - 3.7);
+  EXPECT_GE(s.workspace.x_max, s.robot.base.x() + 3.7);
+  EXPECT_LE(s.workspace.y_min, s.robot.base.y() - 3.7);
+  EXPECT_GE(s.workspace.y_max, s.robot.base.y() + 3.7);
   EXPECT_EQ(s.program.stations.size(), 4u);
   EXPECT_EQ(s.human_radius, 0.25);
   EXPECT_EQ(s.relative_speed_threshold, 0.25);
@@ -149,6 +166,7 @@ TEST(Scenario, OptionalKeys) {
   const auto r =
       parse_scenario(edited("stop_time: 1.0\n",
                             "name: test cell\nstop_time: 1.0\nstop_time_tolerance: 0.05\n"
+                            "prediction: {question: plan}\n"
                             "occupancy: {swept: yes, sweep_tolerance: 0.01}\n") +
                          "  speed_classes:\n    slow: {speed: 0.5}\n",
                      "cell.yaml");
@@ -173,8 +191,8 @@ TEST(ScenarioErrors, UnknownKeys) {
             "  ^\n");
   EXPECT_EQ(errors("colour: blue\n" + minimal),
             "cell.yaml:1:1: error: unknown top-level key 'colour'; expected one of: name, "
-            "workspace, grid, stop_time, stop_time_tolerance, human, thresholds, occupancy, "
-            "robot, task\n"
+            "workspace, grid, stop_time, stop_time_tolerance, decision_latency, braking, "
+            "prediction, human, thresholds, occupancy, robot, task\n"
             "  colour: blue\n"
             "  ^\n");
   EXPECT_EQ(errors(edited("  dt: 0.25\n", "  dt: 0.25\n  dt: 0.5\n")),
@@ -346,6 +364,79 @@ TEST(ScenarioErrors, SyntaxAndFiles) {
   const ScenarioResult many =
       parse_scenario(edited("dx: 0.05", "dx: 0") + "extra: 1\n", "cell.yaml");
   EXPECT_EQ(many.issues.size(), 2u);
+}
+
+}  // namespace
+}  // namespace hrisk::models
+
+namespace hrisk::models {
+namespace {
+
+TEST(Scenario, BrakeLatencyQuestionAndImpactRule) {
+  const auto r = parse_scenario(
+      edited("stop_time: 1.0\n",
+             "stop_time: 1.0\ndecision_latency: 0.3\nbraking: {profile: [[0, 1], [0.5, 0.2], "
+             "[1, 0]]}\nprediction: {question: go_commitment}\n") ,
+      "cell.yaml");
+  ASSERT_TRUE(r.scenario) << errors(minimal);
+  const Scenario& s = *r.scenario;
+  EXPECT_EQ(s.go_time(), 0.55);
+  EXPECT_EQ(s.steps(), 7u);  // (0.25 + 0.3 + 1) / 0.25 = 6.2
+  ASSERT_EQ(s.braking_profile.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.braking().rate(0.25), 0.6);
+  const auto plan = parse_scenario(edited("stop_time: 1.0\n", "stop_time: 1.0\nprediction: "
+                                                              "{question: plan}\n"),
+                                   "cell.yaml");
+  ASSERT_TRUE(plan.scenario);
+  EXPECT_EQ(plan.scenario->steps(), 4u);
+  const Plan rest;
+  EXPECT_FALSE(plan.scenario->motion(rest, 0).braking());
+  EXPECT_TRUE(s.motion(rest, 0).braking());
+  const auto rel = parse_scenario(
+      edited("relative_speed: 0.2", "relative_speed: 0.2\n  impact: relative_speed\n  robot_speed: 0.1"),
+      "cell.yaml");
+  ASSERT_TRUE(rel.scenario);
+  EXPECT_EQ(rel.scenario->impact_rule, ImpactRule::relative_speed);
+  EXPECT_EQ(rel.scenario->robot_speed_threshold, 0.1);
+  EXPECT_EQ(rel.scenario->impact_threshold(), 0.2);
+}
+
+TEST(ScenarioErrors, BrakeLatencyQuestionAndImpactRule) {
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1.0\ndecision_latency: -0.1\n")),
+            "cell.yaml:8:19: error: 'decision_latency' must not be negative, got -0.1\n"
+            "  decision_latency: -0.1\n"
+            "                    ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1.0\nprediction: {question: plna}\n")),
+            "cell.yaml:8:24: error: 'prediction.question' must be go_commitment or plan, got "
+            "'plna'; did you mean 'plan'?\n"
+            "  prediction: {question: plna}\n"
+            "                         ^\n");
+  EXPECT_EQ(errors(edited("relative_speed: 0.2", "relative_speed: 0.2\n  impact: fast")),
+            "cell.yaml:12:11: error: 'thresholds.impact' must be robot_speed or relative_speed, "
+            "got 'fast'; expected one of: robot_speed, relative_speed\n"
+            "    impact: fast\n"
+            "            ^\n");
+  const std::string brake = "stop_time: 1.0\nbraking: {profile: ";
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", brake + "[[0, 1], [1, 0.5]]}\n")),
+            "cell.yaml:8:20: error: 'braking.profile' must start at [0, 1] (full speed when the "
+            "halt acts) and end at [1, 0] (at rest after stop_time)\n"
+            "  braking: {profile: [[0, 1], [1, 0.5]]}\n"
+            "                     ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", brake + "[[0, 1], [0.5, 0.2], [0.4, 0.1], [1, 0]]}\n")),
+            "cell.yaml:8:41: error: 'braking.profile[2]': the time fraction must increase and "
+            "the speed fraction must not (a brake does not speed up)\n"
+            "  braking: {profile: [[0, 1], [0.5, 0.2], [0.4, 0.1], [1, 0]]}\n"
+            "                                          ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", brake + "[[0, 1], [0.5, 1.2], [1, 0]]}\n")),
+            "cell.yaml:8:29: error: 'braking.profile[1]' must have both fractions in [0, 1], got "
+            "[0.5, 1.2]\n"
+            "  braking: {profile: [[0, 1], [0.5, 1.2], [1, 0]]}\n"
+            "                              ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", brake + "[[0, 1]]}\n")),
+            "cell.yaml:8:20: error: 'braking.profile' must be a list of at least two [time "
+            "fraction, speed fraction] points, from [0, 1] to [1, 0]\n"
+            "  braking: {profile: [[0, 1]]}\n"
+            "                     ^\n");
 }
 
 }  // namespace
