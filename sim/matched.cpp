@@ -108,6 +108,22 @@ PairedSummary paired_bootstrap(std::span<const double> a, std::span<const double
   return paired_bootstrap(a, b, bootstrap_resamples(a.size(), options), options.level);
 }
 
+RatioOfMeans ratio_of_means(std::span<const double> a, std::span<const double> b,
+                            std::span<const Resample> resamples, double level) {
+  if (a.size() != b.size()) throw std::invalid_argument("ratio_of_means: unequal day counts");
+  auto ratio = [&](std::span<const std::size_t> days) {
+    const double mb = mean_over(b, days);
+    return mb != 0 ? mean_over(a, days) / mb : kNaN;
+  };
+  RatioOfMeans r;
+  r.ratio = ratio({});
+  std::vector<double> rep;
+  rep.reserve(resamples.size());
+  for (const auto& days : resamples) rep.push_back(ratio(days));
+  r.ci = percentile_interval(std::move(rep), level);
+  return r;
+}
+
 std::vector<SweepPoint> monotone_envelope(std::span<const SweepPoint> sweep) {
   std::vector<SweepPoint> sorted(sweep.begin(), sweep.end());
   std::erase_if(sorted, [](const SweepPoint& p) {
@@ -221,7 +237,9 @@ Interval wilson_interval(std::size_t successes, std::size_t trials, double level
   const double z2 = z * z;
   const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z / (1 + z2 / n) * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n));
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The ends are exactly 0 at no success and 1 at no failure (the formula rounds near them).
+  return {successes == 0 ? 0.0 : std::max(0.0, centre - half),
+          successes == trials ? 1.0 : std::min(1.0, centre + half)};
 }
 
 }  // namespace hrisk::sim

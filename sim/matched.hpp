@@ -56,6 +56,15 @@ PairedSummary paired_bootstrap(std::span<const double> a, std::span<const double
 PairedSummary paired_bootstrap(std::span<const double> a, std::span<const double> b,
                                const BootstrapOptions& options = {});
 
+/// mean(a) / mean(b) on the same days, and its percentile bootstrap interval (each replicate
+/// resamples the days once for both); NaN where mean(b) = 0.
+struct RatioOfMeans {
+  double ratio = std::numeric_limits<double>::quiet_NaN();
+  Interval ci;
+};
+RatioOfMeans ratio_of_means(std::span<const double> a, std::span<const double> b,
+                            std::span<const Resample> resamples, double level);
+
 /// One setting of a baseline's sweep: its knob (sensor range, assumed human speed) and what it
 /// achieved.
 struct SweepPoint {

@@ -144,6 +144,25 @@ TEST(PercentileInterval, InterpolatesBetweenOrderStatisticsAndKeepsInfinities) {
   EXPECT_TRUE(std::isinf(percentile_interval(r, 0.99).high));
 }
 
+TEST(RatioOfMeans, AConstantRatioPerDayHasAZeroWidthInterval) {
+  std::vector<double> a, b;
+  for (int d = 0; d < 15; ++d) {
+    b.push_back(1 + d % 4);
+    a.push_back(0.25 * b.back());
+  }
+  const auto resamples = bootstrap_resamples(15, {});
+  const auto r = ratio_of_means(a, b, resamples, 0.95);
+  EXPECT_DOUBLE_EQ(r.ratio, 0.25);
+  EXPECT_DOUBLE_EQ(r.ci.low, 0.25);
+  EXPECT_DOUBLE_EQ(r.ci.high, 0.25);
+  // Resampled apart, a's and b's means would not keep the ratio.
+  a[0] = 5;
+  const auto s = ratio_of_means(a, b, resamples, 0.95);
+  EXPECT_LT(s.ci.low, s.ratio);
+  EXPECT_GT(s.ci.high, s.ratio);
+  EXPECT_TRUE(std::isnan(ratio_of_means(a, std::vector<double>(15, 0.0), resamples, 0.95).ratio));
+}
+
 /// Per-day values of a sweep built around a predictor: setting 1 lets exactly the predictor's
 /// impacts through on every day and halts twice as long.
 struct Coupled {
@@ -203,7 +222,8 @@ TEST(WilsonInterval, MatchesTheClosedForm) {
   EXPECT_NEAR(i.low, 0.10779, 1e-5);
   EXPECT_NEAR(i.high, 0.60322, 1e-5);
   const auto zero = wilson_interval(0, 100);
-  EXPECT_NEAR(zero.low, 0, 1e-12);
+  EXPECT_EQ(zero.low, 0);
+  EXPECT_EQ(wilson_interval(7, 7).high, 1);
   EXPECT_NEAR(zero.high, 0.036995, 1e-5);
   EXPECT_EQ(wilson_interval(0, 0).high, 1);
 }

@@ -71,9 +71,10 @@ class SimulateCommand : public ::testing::Test {
     out_ = read(dir_.path() / "stdout");
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
-  std::string simulate(const std::string& out, const std::string& extra = "") {
+  std::string simulate(const std::string& out, const std::string& extra = "", int days = 2) {
     return "simulate --scenario " + scenario_ + " --abstraction " + abstraction_ +
-           " --hours 0.3 --thresholds 0.01,0.1 --seed 3 --arrivals-per-hour 120 --model " +
+           " --hours 0.3 --days " + std::to_string(days) +
+           " --thresholds 0.01,0.1 --seed 3 --arrivals-per-hour 120 --model " +
            HRISK_SOURCE_DIR "/examples/motion-model.json --no-plot --out " +
            (dir_.path() / out).string() + extra;
   }
@@ -83,29 +84,69 @@ class SimulateCommand : public ::testing::Test {
 
 TEST_F(SimulateCommand, WritesOutcomesThatAddUpAndRepeatBitForBit) {
   ASSERT_EQ(hrisk(simulate("a")), 0) << err_;
-  ASSERT_EQ(hrisk(simulate("b")), 0) << err_;
+  ASSERT_EQ(hrisk(simulate("b", " --threads 1")), 0) << err_;
   const fs::path a = dir_.path() / "a", b = dir_.path() / "b";
-  for (const char* f : {"trace.csv", "impacts.csv", "ratios.csv"})
+  // Any number of threads, the same numbers.
+  for (const char* f : {"trace.csv", "impacts.csv", "ratios.csv", "summary.csv", "paired.csv",
+                        "matched.csv", "matched.json", "calibration.csv"})
     EXPECT_EQ(read(a / f), read(b / f)) << f;
   EXPECT_EQ(without_timings(read(a / "outcomes.csv")), without_timings(read(b / "outcomes.csv")));
   const auto j = nlohmann::json::parse(read(a / "outcomes.json"));
-  // none, proximity, ISO, ISO measured, two thresholds
-  ASSERT_EQ(j["outcomes"].size(), 6u);
+  // none, 6 proximity ranges, 5 SSM speeds, SSM measured, two thresholds; two days each.
+  ASSERT_EQ(j["settings"].size(), 15u);
+  ASSERT_EQ(j["outcomes"].size(), 30u);
   bool tracked = false;
   for (const auto& o : j["outcomes"]) {
     EXPECT_DOUBLE_EQ(o["halted_s"].get<double>() + o["running_s"].get<double>(),
                      o["total_s"].get<double>())
-        << o["policy"];
-    EXPECT_LE(o["impacts"].get<int>(), o["contacts"].get<int>());
+        << o["setting"];
+    EXPECT_LE(o["impacts_robot_moving"].get<int>(), o["contacts"].get<int>());
     tracked = tracked || o["tracked_steps"].get<int>() > 0;
+    if (o["policy"] == "none") {
+      EXPECT_EQ(o["halted_s"], 0);
+    }
   }
   EXPECT_TRUE(tracked);
+  // Paired days: every setting sees the same operators on day d (and day 1 is another day).
+  for (const auto& o : j["outcomes"])
+    EXPECT_EQ(o["tracked_steps"], j["outcomes"][o["day"].get<int>()]["tracked_steps"])
+        << o["setting"] << " day " << o["day"];
+  EXPECT_NE(j["outcomes"][0]["tracked_steps"], j["outcomes"][1]["tracked_steps"]);
+  EXPECT_EQ(j["outcomes"][0]["setting"], "none");
+  EXPECT_EQ(j["outcomes"][2]["policy"], "proximity");
+  // The paper's range, from the paths, is one of the swept ranges.
+  const double range = j["proximity"]["range_m"];
+  EXPECT_GT(range, 1.0);
+  EXPECT_LT(range, 4.0);
+  EXPECT_DOUBLE_EQ(j["proximity"]["ranges_m"][3].get<double>(), range);
   EXPECT_EQ(j["ratios"].size(), 2u);
-  EXPECT_EQ(j["outcomes"][0]["policy"], "none");
-  EXPECT_EQ(j["outcomes"][0]["halted_s"], 0);
-  EXPECT_EQ(j["outcomes"][1]["policy"], "proximity");
-  EXPECT_EQ(j["proximity"]["range_m"], 1.6);
-  // Another seed, another day.
+  EXPECT_TRUE(j["provenance"]["held_out"].is_null());
+  EXPECT_EQ(j["provenance"]["operator_model"]["path"],
+            HRISK_SOURCE_DIR "/examples/motion-model.json");
+  // Matched safety: share × {proximity, iso_ssm} × θ, the keys in the documented order.
+  const auto m = nlohmann::ordered_json::parse(read(a / "matched.json"));
+  ASSERT_EQ(m.size(), 4u);
+  const std::vector<std::string> keys = {"fast_share",      "baseline",
+                                         "threshold",       "impacts_per_day",
+                                         "halted_fraction", "baseline_halted_fraction",
+                                         "ratio",           "ratio_ci95"};
+  for (const auto& row : m) {
+    std::vector<std::string> first;
+    for (auto it = row.begin(); it != row.end() && first.size() < keys.size(); ++it)
+      first.push_back(it.key());
+    EXPECT_EQ(first, keys);
+    EXPECT_EQ(row["ratio_ci95"].size(), 2u);
+    // A ratio exactly when the predictor's impact rate lies inside the sweep.
+    EXPECT_EQ(row["ratio"].is_null(), row["out_of_range"].get<bool>()) << row;
+  }
+  EXPECT_EQ(m[0]["baseline"], "proximity");
+  EXPECT_EQ(m[1]["baseline"], "iso_ssm");
+  EXPECT_EQ(read(a / "matched.csv").substr(0, read(a / "matched.csv").find('\n')),
+            "fast_share,baseline,threshold,impacts_per_day,halted_fraction,"
+            "baseline_halted_fraction,ratio,ratio_ci95_low,ratio_ci95_high,"
+            "impacts_per_day_ci95_low,impacts_per_day_ci95_high,halted_fraction_ci95_low,"
+            "halted_fraction_ci95_high,out_of_range,replicates_out_of_range");
+  // Another seed, other days.
   ASSERT_EQ(hrisk(simulate("c").replace(simulate("c").find("--seed 3"), 8, "--seed 4")), 0);
   EXPECT_NE(read(a / "trace.csv"), read(dir_.path() / "c" / "trace.csv"));
 }
@@ -119,6 +160,21 @@ TEST_F(SimulateCommand, RefusesADayWithoutPathsAndAnUnreachableFastShare) {
             "ETH/UCY) and/or --model motion-model.json\n");
   EXPECT_EQ(hrisk(simulate("y", " --fast-share 0.99")), 1);
   EXPECT_NE(err_.find("--fast-share 0.99: the task program of"), std::string::npos) << err_;
+  EXPECT_EQ(hrisk(simulate("z", "", 0)), 1);
+  EXPECT_EQ(err_, "hrisk simulate: error: --days must be at least 1\n");
+  EXPECT_EQ(hrisk(simulate("w", " --predictor-model " HRISK_SOURCE_DIR "/examples/shoe-cell.yaml")),
+            1);
+}
+
+TEST_F(SimulateCommand, SaysWhetherTheOperatorsAreHeldOutFromThePredictorsModel) {
+  // The operators are simulated from the very model the abstraction was built from.
+  ASSERT_EQ(
+      hrisk(simulate("v", " --predictor-model " HRISK_SOURCE_DIR "/examples/motion-model.json", 1)),
+      0)
+      << err_;
+  const auto j = nlohmann::json::parse(read(dir_.path() / "v" / "outcomes.json"));
+  EXPECT_EQ(j["provenance"]["held_out"], false);
+  EXPECT_FALSE(j["provenance"]["predictor_model"]["training_files"].empty());
 }
 
 }  // namespace
