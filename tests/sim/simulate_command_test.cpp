@@ -177,5 +177,37 @@ TEST_F(SimulateCommand, SaysWhetherTheOperatorsAreHeldOutFromThePredictorsModel)
   EXPECT_FALSE(j["provenance"]["predictor_model"]["training_files"].empty());
 }
 
+TEST_F(SimulateCommand, LeaveOneSceneOutOperatorsAreHeldOutAndTheRangeIsThePapers) {
+  const std::string data = HRISK_SHARED_DIR "/data/ethucy/";
+  if (!fs::exists(data + "biwi_hotel.txt")) GTEST_SKIP() << "no ETH/UCY data in " << data;
+  // A model fitted on three scenes; the operators walk the fourth.
+  const std::string model = (dir_.path() / "loso.json").string();
+  const std::string hra = (dir_.path() / "loso.hra").string();
+  ASSERT_EQ(hrisk("fit " + data + "crowds_zara01.txt " + data + "crowds_zara03.txt " + data +
+                  "students001.txt --out " + model),
+            0)
+      << err_;
+  ASSERT_EQ(hrisk("abstract " + model + " --dx 0.1 --dt 0.33 --out " + hra), 0) << err_;
+  auto run = [&](const std::string& out, const std::string& tracks) {
+    return hrisk("simulate --scenario " + scenario_ + " --abstraction " + hra +
+                 " --predictor-model " + model + " --trajectories " + tracks +
+                 " --hours 0.2 --thresholds 0.01 --no-plot --out " + (dir_.path() / out).string());
+  };
+  ASSERT_EQ(run("held", data + "biwi_hotel.txt"), 0) << err_;
+  auto j = nlohmann::json::parse(read(dir_.path() / "held" / "outcomes.json"));
+  EXPECT_EQ(j["provenance"]["held_out"], true);
+  EXPECT_EQ(j["provenance"]["operator_tracks"].size(), 1u);
+  EXPECT_EQ(j["provenance"]["operator_tracks"][0]["sha256"].get<std::string>().size(), 64u);
+  // The 99.9th percentile of the distance walked in T_stop = 1 s on the hotel scene: 2.2-2.3 m
+  // (issue 12), not the 1.6 m of 1.6 m/s × 1 s.
+  EXPECT_GT(j["proximity"]["range_m"].get<double>(), 2.2);
+  EXPECT_LT(j["proximity"]["range_m"].get<double>(), 2.35);
+  ASSERT_EQ(run("seen", data + "biwi_hotel.txt " + data + "students001.txt"), 0) << err_;
+  j = nlohmann::json::parse(read(dir_.path() / "seen" / "outcomes.json"));
+  EXPECT_EQ(j["provenance"]["held_out"], false);
+  EXPECT_NE(j["provenance"]["held_out_reason"].get<std::string>().find("students001.txt"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace hrisk::sim
