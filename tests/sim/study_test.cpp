@@ -163,7 +163,17 @@ TEST(Study, DaysArePairedAcrossSettingsAndDifferBetweenDays) {
   EXPECT_EQ(r.run(0, 1, 0).outcome.policy, "proximity");
   EXPECT_EQ(r.run(0, 0, 0).halted.size(), r.steps);
   EXPECT_TRUE(r.run(0, 0, 1).halted.empty());
-  EXPECT_FALSE(r.run(0, r.settings.size() - 1, 0).latencies_us.empty());
+  const auto& predictor = r.run(0, r.settings.size() - 1, 0);
+  EXPECT_FALSE(predictor.latencies_us.empty());
+  // Calibration keeps the GO decisions at steps the robot was commanded to run on.
+  ASSERT_FALSE(predictor.decisions.empty());
+  EXPECT_LT(predictor.decisions.size(), predictor.latencies_us.size());
+  for (const auto& d : predictor.decisions) {
+    EXPECT_FALSE(d.halt);
+    EXPECT_LT(d.upper, 0.05);
+    ASSERT_LT(d.step, predictor.halted.size());
+    EXPECT_EQ(predictor.halted[d.step], 0) << d.step;
+  }
   // The same study again, on one thread: identical.
   s.options.threads = 1;
   const auto again = run_study(s.cell, s.paths, s.options);
