@@ -111,16 +111,22 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["max_us"] = us.back();
 }
 
-void BM_Predict(benchmark::State& state, std::string dx, bool early_exit) {
+/// `go`: the scenario's question (what a GO commits to: m = 5 steps with the brake, swept
+/// occupancy, the robot-speed rule); otherwise the paper's (the plan over ceil(0.99 / 0.33) = 3
+/// steps at the instants, the relative-speed rule), as before issue 12.
+void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go) {
   Fixture* f = fixture(dx);
   if (f == nullptr || f->humans.empty()) {
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
     return;
   }
-  hrisk::checker::PredictorOptions o;
-  o.steps = f->scenario.steps();
-  o.relspeed_threshold = f->scenario.relative_speed_threshold;
-  o.halt_threshold = f->scenario.halt_threshold;
+  hrisk::checker::PredictorOptions o = hrisk::checker::predictor_options(f->scenario);
+  if (!go) {
+    o = {};
+    o.steps = hrisk::models::horizon_steps(f->scenario.stop_time, f->scenario.dt, 0.01);
+    o.relspeed_threshold = f->scenario.relative_speed_threshold;
+    o.halt_threshold = f->scenario.halt_threshold;
+  }
   o.early_exit = early_exit;
   hrisk::checker::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
   std::vector<double> us;
@@ -188,13 +194,11 @@ void BM_BackwardLocalDtmc(benchmark::State& state, std::string dx) {
       const auto t = std::chrono::steady_clock::now();
       std::vector<hrisk::models::StateSet> bad;
       const std::size_t n = local->dtmc.num_states();
-      std::vector<double> occ(n), rel(n);
+      std::vector<double> moving(n);
       for (std::size_t k = 0; k <= m; ++k) {
-        env->evaluate(0, k, occ);
-        env->evaluate(1, k, rel);
+        env->evaluate(hrisk::models::RobotEnvironment::moving_atom, k, moving);
         hrisk::models::StateSet b(n);
-        for (std::size_t s = 0; s < n; ++s)
-          b[s] = occ[s] != 0 && rel[s] > f->scenario.relative_speed_threshold;
+        for (std::size_t s = 0; s < n; ++s) b[s] = moving[s] != 0;
         bad.push_back(std::move(b));
       }
       auto x =
@@ -210,22 +214,40 @@ void BM_BackwardLocalDtmc(benchmark::State& state, std::string dx) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_Predict, dx10_early_exit, "0.10", true)
+BENCHMARK_CAPTURE(BM_Predict, dx10_go_early_exit, "0.10", true, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Predict, dx10_full, "0.10", false)
+BENCHMARK_CAPTURE(BM_Predict, dx10_go_full, "0.10", false, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Predict, dx5_early_exit, "0.05", true)
+BENCHMARK_CAPTURE(BM_Predict, dx10_plan_early_exit, "0.10", true, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Predict, dx5_full, "0.05", false)
+BENCHMARK_CAPTURE(BM_Predict, dx10_plan_full, "0.10", false, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Predict, dx2_early_exit, "0.02", true)
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_early_exit, "0.05", true, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Predict, dx2_full, "0.02", false)
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_full, "0.05", false, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx5_plan_early_exit, "0.05", true, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx5_plan_full, "0.05", false, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_early_exit, "0.02", true, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_full, "0.02", false, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_plan_early_exit, "0.02", true, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_plan_full, "0.02", false, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BackwardLocalDtmc, dx10, "0.10")->Iterations(1)->Unit(benchmark::kMillisecond);

@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
+
+#include "models/robot_environment.hpp"
 
 namespace hrisk::checker {
 
@@ -209,27 +212,39 @@ Prediction CollisionPredictor::predict(const models::CellState& start, double t0
 
 namespace {
 
-/// The robot over the horizon, as models::RobotEnvironment sees it: the occupied cells of
-/// every step and the velocity of the link at a cell. The arithmetic is models::PlanarRobot's
+/// The robot over the horizon, as models::RobotEnvironment sees it: the cells that can be bad
+/// at every step (`moving` under the robot-speed rule, `occupied` under the relative-speed
+/// rule) and the velocity of the link at a cell. The arithmetic is models::PlanarRobot's
 /// nearest_fraction and point_velocity, operation for operation (with the link direction of
 /// each step computed once, not per successor), so that the atoms agree bit for bit.
 class Horizon {
  public:
-  Horizon(const models::PlanarRobot& robot, const models::Plan& plan, const PredictorOptions& o,
-          double t0, double dx, double dt, double dv)
-      : dx_(dx), dv_(dv), threshold_(o.relspeed_threshold), base_(robot.geometry().base) {
+  Horizon(const models::PlanarRobot& robot, const models::RobotMotion& motion,
+          const PredictorOptions& o, double dx, double dt, double dv)
+      : dx_(dx),
+        dv_(dv),
+        threshold_(o.relspeed_threshold),
+        by_velocity_(o.impact == models::ImpactRule::relative_speed),
+        base_(robot.geometry().base) {
     const std::size_t m = o.steps;
     occupied_.resize(m + 1);
     pose_.resize(m + 1);
     rates_.resize(m + 1);
     unit_.resize(m + 1);
     normal_.resize(m + 1);
+    models::RobotEnvironmentOptions env;
+    env.dx = dx;
+    env.dt = dt;
+    env.swept = o.swept;
+    env.sweep_tolerance = o.sweep_tolerance;
+    env.robot_speed_threshold = by_velocity_ ? std::numeric_limits<double>::infinity()
+                                             : o.robot_speed_threshold;
     for (std::size_t k = 0; k <= m; ++k) {
-      const double t = t0 + static_cast<double>(k) * dt;
-      pose_[k] = plan.pose(t);
-      rates_[k] = plan.velocity(t);
-      occupied_[k] = o.swept ? models::swept_occupancy(robot, plan, t, t + dt, dx, o.sweep_tolerance)
-                             : models::occupancy(robot, pose_[k], dx);
+      const double tau = static_cast<double>(k) * dt;
+      pose_[k] = motion.pose(tau);
+      rates_[k] = motion.velocity(tau);
+      auto cells = models::step_cells(robot, motion, k, env);
+      occupied_[k] = by_velocity_ ? std::move(cells.occupied) : std::move(cells.moving);
       unit_[k] = Eigen::Vector2d(std::cos(pose_[k].theta), std::sin(pose_[k].theta));
       normal_[k] = Eigen::Vector2d(-unit_[k].y(), unit_[k].x());
     }
@@ -250,6 +265,8 @@ class Horizon {
     }
   }
 
+  /// The cells where a state can be bad at step k: occupied (relative-speed rule) or moving
+  /// (robot-speed rule, where every such cell is bad).
   const models::CellSet& occupied(std::size_t k) const { return occupied_[k]; }
   /// Row j's interval of step k, indexed j - occupied(k).row_min(), when every row of the step
   /// has at most one (empty otherwise).
@@ -274,13 +291,17 @@ class Horizon {
   bool fast_enough(int vx, int vy, const Eigen::Vector2d& v_robot) const {
     return (Eigen::Vector2d(vx * dv_, vy * dv_) - v_robot).norm() > threshold_;
   }
-  /// The bad atom: occupied at step k and relspeed above the threshold.
+  /// The bad atom: occupied at step k and relspeed above the threshold, or moving.
   bool bad(int px, int py, int vx, int vy, std::size_t k) const {
-    return is_occupied(px, py, k) && fast_enough(vx, vy, robot_velocity(px, py, k));
+    return is_occupied(px, py, k) &&
+           (!by_velocity_ || fast_enough(vx, vy, robot_velocity(px, py, k)));
   }
+  /// Whether badness depends on the human's velocity (the relative-speed rule).
+  bool by_velocity() const { return by_velocity_; }
 
  private:
   double dx_, dv_, threshold_;
+  bool by_velocity_;
   Eigen::Vector2d base_;
   std::vector<models::CellSet> occupied_;
   std::vector<std::vector<models::CellInterval>> spans_;
@@ -418,12 +439,12 @@ class Propagation {
   using Tables = CollisionPredictor::Tables;
 
   Propagation(const models::CellTransitions& transitions, const Tables& tables,
-              const models::PlanarRobot& robot, const models::Plan& plan,
-              const PredictorOptions& options, double t0)
+              const models::PlanarRobot& robot, const models::RobotMotion& motion,
+              const PredictorOptions& options)
       : transitions_(transitions),
         tables_(tables),
         options_(options),
-        horizon_(robot, plan, options, t0, transitions.dx(), transitions.dt(), transitions.dv()),
+        horizon_(robot, motion, options, transitions.dx(), transitions.dt(), transitions.dv()),
         m_(options.steps),
         theta_(options.halt_threshold),
         by_rows_(options.row_sums && tables.aligned && options.steps >= 1),
@@ -535,7 +556,7 @@ void Propagation::last_step(const Key& t, double w, bool new_state) {
     ++out_.states_touched;
   }
   const double total = tables_.total(sl);
-  if (bad > 0) {
+  if (bad > 0 && horizon_.by_velocity()) {
     const double* pre = tables_.rows(sl);
     const auto stride = static_cast<std::size_t>(sl.w + 1);
     double slow_mass = 0;
@@ -730,7 +751,26 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
 
 Prediction CollisionPredictor::predict(
     const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
-  return Propagation(transitions_, *tables_, robot_, plan_, options_, t0).run(start);
+  const models::RobotMotion motion =
+      options_.question == models::Question::plan
+          ? models::RobotMotion::plan_only(plan_, t0)
+          : models::RobotMotion::go_then_brake(plan_, t0, options_.go_time, options_.braking);
+  return Propagation(transitions_, *tables_, robot_, motion, options_).run(start);
+}
+
+PredictorOptions predictor_options(const models::Scenario& scenario) {
+  PredictorOptions o;
+  o.steps = scenario.steps();
+  o.question = scenario.question;
+  o.go_time = scenario.go_time();
+  o.braking = scenario.braking();
+  o.impact = scenario.impact_rule;
+  o.relspeed_threshold = scenario.relative_speed_threshold;
+  o.robot_speed_threshold = scenario.robot_speed_threshold;
+  o.halt_threshold = scenario.halt_threshold;
+  o.swept = scenario.swept_occupancy;
+  o.sweep_tolerance = scenario.sweep_tolerance;
+  return o;
 }
 
 }  // namespace hrisk::checker

@@ -9,14 +9,25 @@
 #include "models/cell_transitions.hpp"
 #include "models/occupancy.hpp"
 #include "models/robot.hpp"
+#include "models/robot_motion.hpp"
+#include "models/scenario.hpp"
 #include "models/task_program.hpp"
 
 namespace hrisk::checker {
 
-/// What makes a state bad, and when to stop.
+/// What makes a state bad, and when to stop. The defaults are the paper's question (the plan,
+/// relative speed, instants); predictor_options(scenario) gives a scenario's.
 struct PredictorOptions {
-  std::size_t steps = 3;             ///< m = ceil(T_stop / dt)
-  double relspeed_threshold = 0.25;  ///< m/s: bad = occupied & relspeed > this
+  std::size_t steps = 3;             ///< m: the horizon (Scenario::steps)
+  /// The robot's motion judged: the plan, or the plan for go_time then the brake.
+  models::Question question = models::Question::plan;
+  double go_time = 0;                ///< s, Scenario::go_time (go_commitment)
+  models::BrakingProfile braking;    ///< go_commitment
+  /// bad = occupied & relspeed > relspeed_threshold (relative_speed), or the cell is covered
+  /// by a part of the link faster than robot_speed_threshold (robot_speed: `moving`).
+  models::ImpactRule impact = models::ImpactRule::relative_speed;
+  double relspeed_threshold = 0.25;  ///< m/s
+  double robot_speed_threshold = 0.25;  ///< m/s
   double halt_threshold = 0.05;      ///< HALT when the impact probability can reach this
   bool swept = false;                ///< occupied over [t, t + dt], not only at t
   double sweep_tolerance = 0;        ///< m (models::swept_occupancy)
@@ -88,6 +99,9 @@ class CollisionPredictor {
   PredictorOptions options_;
   std::shared_ptr<const Tables> tables_;
 };
+
+/// A scenario's predictor: its horizon, question, braking, impact rule, thresholds, sweep.
+PredictorOptions predictor_options(const models::Scenario& scenario);
 
 /// The cell state of a continuous human state (p in m, v in m/s, a in m/s^2) on the grid of
 /// `transitions`: position cells [i dx, (i+1) dx), velocity and acceleration cells centred on

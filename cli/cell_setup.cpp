@@ -10,13 +10,7 @@
 namespace hrisk::cli {
 
 checker::PredictorOptions CellSetup::predictor_options() const {
-  checker::PredictorOptions o;
-  o.steps = scenario.steps();
-  o.relspeed_threshold = scenario.relative_speed_threshold;
-  o.halt_threshold = scenario.halt_threshold;
-  o.swept = scenario.swept_occupancy;
-  o.sweep_tolerance = scenario.sweep_tolerance;
-  return o;
+  return checker::predictor_options(scenario);
 }
 
 std::unique_ptr<CellSetup> load_cell(const std::string& scenario_path,

@@ -81,6 +81,11 @@ int run_predict(const PredictCommand& o) {
   j["robot_fast"] = cell->plan.fast_at(o.time);
   j["cell"] = {start.px, start.py, start.vx, start.vy, start.ax, start.ay};
   j["steps"] = options.steps;
+  j["question"] = sc.question == models::Question::plan ? "plan" : "go_commitment";
+  j["go_time"] = sc.question == models::Question::plan ? nlohmann::ordered_json(nullptr)
+                                                       : nlohmann::ordered_json(sc.go_time());
+  j["impact_rule"] = sc.impact_rule == models::ImpactRule::robot_speed ? "robot_speed"
+                                                                        : "relative_speed";
   j["probability"] = {p.bad, p.upper()};
   j["bad"] = p.bad;
   j["truncation"] = p.truncation;
@@ -146,6 +151,14 @@ int run_predict(const PredictCommand& o) {
       s[1], s[2], s[3], start.px, start.py, start.vx, start.vy, start.ax, start.ay);
   std::cout << fmt::format("Robot at t = {} s: {} ({})\n", o.time, cell->plan.phase_name(o.time),
                            cell->plan.fast_at(o.time) ? "fast" : "slow");
+  if (sc.question == models::Question::go_commitment)
+    std::cout << fmt::format(
+        "Judged: a GO runs the plan for {:.2f} s (dt + latency), then brakes for {} s; impact = "
+        "{}\n",
+        sc.go_time(), sc.stop_time,
+        sc.impact_rule == models::ImpactRule::robot_speed
+            ? fmt::format("contact with a link point faster than {} m/s", sc.robot_speed_threshold)
+            : fmt::format("relative speed above {} m/s", sc.relative_speed_threshold));
   std::cout << fmt::format("P(impact within {} steps = {:.2f} s) in [{}, {}]\n", options.steps,
                            options.steps * sc.dt, format_number(p.bad), format_number(p.upper()));
   std::cout << fmt::format("  bad {}, truncation {}, undecided {}, safe {}\n", format_number(p.bad),

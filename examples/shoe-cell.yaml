@@ -4,28 +4,35 @@
 # Units: metres, seconds, degrees (theta). See docs/scenario.md.
 name: shoe-cell
 
-workspace:            # the floor area the tracker covers, m
-  x: [0.0, 4.0]
-  y: [0.0, 3.0]
+workspace:            # the floor area the tracker covers, m: 8 m x 8 m around the base, so
+  x: [-2.0, 6.0]      # that every policy's range (arm reach 1.4 m + the proximity sensor's
+  y: [-2.5, 5.5]      # 2.3 m) lies inside the tracker's view
 
 grid:
   dx: 0.05            # m, cell side
   dt: 0.33            # s, tracker period and model step
 
-stop_time: 1.0        # s, the robot stops within T_stop
-# 0.33 s is the tracker's rounding of 1/3 s: with 10 ms of slack, m = 3 steps (3 x 0.33 = 0.99 s).
-# Without it, m = ceil(1.0 / 0.33) = 4.
-stop_time_tolerance: 0.01
+stop_time: 1.0        # s, the robot brakes to rest within T_stop once a halt acts
+decision_latency: 0.1 # s, from a tracker sample to the halt command acting on the drives
+braking:              # speed along the path while braking (fractions of T_stop and of speed)
+  profile: [[0, 1], [1, 0]]   # linear deceleration
+prediction:
+  # go_commitment: a GO lets the robot run until the next decision acts (dt + latency =
+  # 0.43 s) and then brake for T_stop: m = ceil(1.43 / 0.33) = 5 steps. plan: the paper's
+  # question, the full-speed plan over ceil(T_stop / dt) = 4 steps.
+  question: go_commitment
 
 human:
   radius: 0.25        # m, a standing person seen from above
 
 thresholds:
-  relative_speed: 0.25     # m/s: contacts slower than this are tolerated
+  impact: robot_speed      # an impact is a contact with a link point faster than robot_speed
+  robot_speed: 0.25        # m/s: a slower (or stopped) robot at the contact is not an impact
+  relative_speed: 0.25     # m/s: the paper's rule (impact: relative_speed) and the relspeed atom
   halt_probability: 0.05   # halt when P(impact within m steps) reaches this
 
 occupancy:
-  swept: false        # true: a cell is occupied if the link covers it at any time of a step
+  swept: true         # a cell is occupied if the link covers it at any time of a step
 
 robot:
   base: [2.0, 1.5]    # m, the revolute base joint

@@ -175,7 +175,7 @@ TEST(CollisionPredictor, EqualsTheGeneralPathOnTheLocalDtmc) {
     ASSERT_TRUE(local) << problems.front().message;
     std::string error;
     models::HumanStates humans{x.values, y.values, vx.values, vy.values};
-    models::RobotEnvironment env(cell.robot, cell.plan, t0, humans,
+    models::RobotEnvironment env(cell.robot, models::RobotMotion::plan_only(cell.plan, t0), humans,
                                  {kernel.dx(), kernel.dt(), false, 0});
     auto general = testing::check_text(
         "label \"impact\" = occupied & relspeed > 0.25; P=? [ F<=3 \"impact\" ]", *local, &env);

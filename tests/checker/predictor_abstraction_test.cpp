@@ -5,6 +5,7 @@
 // successor-by-successor sum.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 #include <tuple>
 
@@ -27,12 +28,21 @@ struct ShoeCell {
   models::PlanarRobot robot;
   models::Plan plan;
 
-  explicit ShoeCell(int dv_factor = 1, int da_factor = 1) {
+  /// `paper`: the paper's question (the plan over ceil(0.99 / 0.33) = 3 steps, at the
+  /// instants, relative speed), as before issue 12; otherwise the bundled cell's (a GO's
+  /// commitment with the brake over 5 steps, swept, robot speed).
+  explicit ShoeCell(int dv_factor = 1, int da_factor = 1, bool paper = true) {
     const std::string src = HRISK_SOURCE_DIR;
     auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
     EXPECT_TRUE(sc.scenario);
     scenario = *sc.scenario;
     scenario.dx = 0.10;
+    if (paper) {
+      scenario.question = models::Question::plan;
+      scenario.stop_time_tolerance = 0.01;
+      scenario.swept_occupancy = false;
+      scenario.impact_rule = models::ImpactRule::relative_speed;
+    }
     auto mm = abstraction::load_motion_model(src + "/examples/motion-model.json");
     EXPECT_TRUE(mm.model) << mm.error;
     const auto params = abstraction::to_parameters(mm.model->fit, abstraction::PdfChoice::selected);
@@ -53,10 +63,14 @@ struct ShoeCell {
 int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t seed,
                               std::size_t m = 0) {
   if (m == 0) m = cell.scenario.steps();
-  PredictorOptions options;
+  PredictorOptions options = predictor_options(cell.scenario);
   options.steps = m;
-  options.relspeed_threshold = cell.scenario.relative_speed_threshold;
   options.early_exit = false;
+  const bool by_robot = cell.scenario.impact_rule == models::ImpactRule::robot_speed;
+  // The local DTMC's truncation sink carries the start cell's variables: it is not an impact
+  // (the predictor reports that mass as truncation).
+  const std::string impact =
+      by_robot ? "moving & !\"truncated\"" : "occupied & relspeed > 0.25 & !\"truncated\"";
   CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
   std::mt19937_64 rng(seed);
   // Around the robot's base (2, 1.5), at times inside fast moves and dwells alike.
@@ -64,7 +78,10 @@ int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t se
   int nonzero = 0;
   for (int trial = 0; trial < trials; ++trial) {
     const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
-    const double t0 = t(rng);
+    double t0 = t(rng);
+    // Under the robot-speed rule only a moving arm can be bad: start around the moves.
+    if (by_robot)
+      while (!cell.plan.segment_at(t0 + 0.5).moving) t0 = t(rng);
     std::string error;
     auto local = abstraction::build_local_dtmc(*cell.abs, {s.px, s.py, s.vx, s.vy, s.ax, s.ay}, m,
                                                std::nullopt, error);
@@ -73,7 +90,7 @@ int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t se
     auto env = models::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
     EXPECT_TRUE(env) << error;
     if (!env) return nonzero;
-    auto general = testing::check_text("label \"impact\" = occupied & relspeed > 0.25; P=? [ F<=" +
+    auto general = testing::check_text("label \"impact\" = " + impact + "; P=? [ F<=" +
                                            std::to_string(m) + " \"impact\" ]",
                                        local->dtmc, &*env);
     EXPECT_TRUE(general.error.empty()) << general.error;
@@ -275,6 +292,102 @@ TEST(PredictorOnAbstraction, RowSumsLeaveOutAPersonMovingWithTheArm) {
       CollisionPredictor(*cell.transitions, cell.robot, cell.plan, options).predict(s, t0);
   EXPECT_LT(with_speed.bad, occupancy.bad - 0.01) << with_speed.bad << " " << occupancy.bad;
   EXPECT_GT(with_speed.bad, 0.01);  // the cells are occupied and some successors are fast
+}
+
+// What a GO commits to (issue 12): the plan until the next decision acts, then the brake, over
+// m = 5 steps, swept occupancy, impact = a link point faster than 0.25 m/s at the contact.
+TEST(PredictorOnAbstraction, EqualsTheGeneralPathForWhatAGoCommitsTo) {
+  ShoeCell cell(1, 1, false);
+  ASSERT_EQ(cell.scenario.steps(), 5u);
+  EXPECT_GE(compare_with_general_path(cell, 5, 61), 2);
+  EXPECT_GE(compare_with_general_path(cell, 3, 62, 3), 1);
+  ShoeCell coarse(2, 2, false);
+  EXPECT_GE(compare_with_general_path(coarse, 3, 63), 1);
+}
+
+TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdictOfAGo) {
+  ShoeCell cell(1, 1, false);
+  PredictorOptions options = predictor_options(cell.scenario);
+  std::mt19937_64 rng(71);
+  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
+  int halts = 0, n = 0;
+  for (const double theta : {0.001, 0.05, 0.5}) {
+    options.halt_threshold = theta;
+    options.early_exit = true;
+    const CollisionPredictor early(*cell.transitions, cell.robot, cell.plan, options);
+    options.early_exit = false;
+    const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
+    for (int trial = 0; trial < 60; ++trial, ++n) {
+      const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+      const double t0 = t(rng);
+      const auto a = early.predict(s, t0), b = full.predict(s, t0);
+      ASSERT_EQ(a.halt, b.halt) << theta << " " << trial;
+      EXPECT_LE(a.bad, b.bad + 1e-14);
+      EXPECT_LE(b.bad + b.truncation, a.upper() + 1e-14);
+      EXPECT_NEAR(b.bad + b.safe + b.truncation, 1.0, 1e-12);
+      halts += a.halt;
+    }
+  }
+  EXPECT_GT(halts, n / 20);
+  EXPECT_LT(halts, n - n / 20);
+}
+
+/// The first segment of `plan` after plan time `after` that satisfies `pred`.
+template <class Pred>
+const models::PlanSegment* find_segment(const models::Plan& plan, double after, Pred pred) {
+  for (const auto& seg : plan.segments())
+    if (seg.start >= after && pred(seg)) return &seg;
+  return nullptr;
+}
+
+TEST(PredictorOnAbstraction, StandingStillByAStoppedArmIsGo) {
+  ShoeCell cell(1, 1, false);
+  const PredictorOptions options = predictor_options(cell.scenario);
+  const CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
+  // Mid "glue press" (10-15 s): the arm rests at the glue station for the whole horizon.
+  const auto* press = find_segment(cell.plan, 0, [](const models::PlanSegment& s) {
+    return !s.moving && s.duration >= 10;
+  });
+  ASSERT_NE(press, nullptr);
+  const double t0 = press->start + 2;
+  const auto q = cell.plan.pose(t0);
+  const Eigen::Vector2d u(std::cos(q.theta), std::sin(q.theta));
+  // On the link itself, and just beside it.
+  for (const double side : {0.0, 0.3}) {
+    const Eigen::Vector2d p =
+        cell.robot.geometry().base + 0.7 * q.rho * u + side * Eigen::Vector2d(-u.y(), u.x());
+    const auto s = cell_state_of(*cell.transitions, p.x(), p.y(), 0, 0);
+    const auto r = predictor.predict(s, t0);
+    EXPECT_FALSE(r.halt) << side << ": [" << r.bad << ", " << r.upper() << "]";
+    EXPECT_EQ(r.bad, 0) << side;
+  }
+}
+
+TEST(PredictorOnAbstraction, StandingWhereTheBrakingArmWillSweepIsHalt) {
+  ShoeCell cell(1, 1, false);
+  const PredictorOptions options = predictor_options(cell.scenario);
+  const CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
+  // 50 ms before the fast move conveyor (180°) -> laser_in (90°) starts: a GO lets it run
+  // 0.43 s and then brake for 1 s, 0.88 s of the move's plan, about 55° of the turn. A person
+  // standing still 35° into the turn, 1 m from the base, is swept through while braking.
+  const auto* move = find_segment(cell.plan, 0, [](const models::PlanSegment& s) {
+    return s.fast && s.from.theta > s.to.theta + 1;
+  });
+  ASSERT_NE(move, nullptr);
+  const double t0 = move->start - 0.05;
+  const double angle = move->from.theta - 35 * std::numbers::pi / 180;
+  const Eigen::Vector2d p =
+      cell.robot.geometry().base + 1.0 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  const auto s = cell_state_of(*cell.transitions, p.x(), p.y(), 0, 0);
+  const auto r = predictor.predict(s, t0);
+  EXPECT_TRUE(r.halt) << "[" << r.bad << ", " << r.upper() << "]";
+  EXPECT_GT(r.bad, 0.5);
+  // Standing 90° away (beyond where the brake ends): the arm never gets there.
+  const double far = move->from.theta - 85 * std::numbers::pi / 180;
+  const Eigen::Vector2d p2 =
+      cell.robot.geometry().base + 1.0 * Eigen::Vector2d(std::cos(far), std::sin(far));
+  const auto r2 = predictor.predict(cell_state_of(*cell.transitions, p2.x(), p2.y(), 0, 0), t0);
+  EXPECT_FALSE(r2.halt) << "[" << r2.bad << ", " << r2.upper() << "]";
 }
 
 }  // namespace
