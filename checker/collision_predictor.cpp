@@ -296,6 +296,13 @@ class Horizon {
     return is_occupied(px, py, k) &&
            (!by_velocity_ || fast_enough(vx, vy, robot_velocity(px, py, k)));
   }
+  /// The last step ≤ m at which some cell can be bad: past it nothing can go wrong (the
+  /// braking robot is at rest, or moves slower than the threshold), so the propagation may
+  /// stop there with the same answer. 0 when no step has any.
+  std::size_t last_step(std::size_t m) const {
+    while (m > 0 && occupied_[m].empty()) --m;
+    return m;
+  }
   /// Whether badness depends on the human's velocity (the relative-speed rule).
   bool by_velocity() const { return by_velocity_; }
 
@@ -445,10 +452,10 @@ class Propagation {
         tables_(tables),
         options_(options),
         horizon_(robot, motion, options, transitions.dx(), transitions.dt(), transitions.dv()),
-        m_(options.steps),
+        m_(horizon_.last_step(options.steps)),
         theta_(options.halt_threshold),
-        by_rows_(options.row_sums && tables.aligned && options.steps >= 1),
-        slow_(horizon_, options.steps) {}
+        by_rows_(options.row_sums && tables.aligned && m_ >= 1),
+        slow_(horizon_, m_) {}
 
   Prediction run(const std::vector<std::pair<models::CellState, double>>& start);
 

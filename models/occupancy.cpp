@@ -1,6 +1,7 @@
 #include "models/occupancy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -209,53 +210,127 @@ CellSet swept_occupancy(const PlanarRobot& robot, const Plan& plan, double t0, d
       .occupied;
 }
 
+namespace {
+
+// Calls sink(j, interval) for each row j of the cells whose closed square meets the convex
+// polygon `pts` (in order) grown by `radius`. The extent of a convex set within a row strip is
+// attained on its boundary, which lies in the vertices' disks and the edges offset by
+// ±radius; all of those lie in the set, so the hull of their extents is exact (as for a
+// capsule).
+template <class Sink>
+void for_each_polygon_row(std::span<const Eigen::Vector2d> pts, double radius, double dx,
+                          Sink&& sink) {
+  const double r = std::max(0.0, radius) + 1e-9;
+  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
+  for (const auto& p : pts) y_min = std::min(y_min, p.y()), y_max = std::max(y_max, p.y());
+  const auto [j_lo, j_hi] = capsule_row_range({0, y_min}, {0, y_max}, r, dx);
+  std::array<Eigen::Vector2d, 8> normal;
+  std::array<bool, 8> has_edge{};
+  const std::size_t n = pts.size();
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d d = pts[(e + 1) % n] - pts[e];
+    const double len = d.norm();
+    has_edge[e] = len > 0;
+    normal[e] = len > 0 ? Eigen::Vector2d(-d.y() / len, d.x() / len) : Eigen::Vector2d::Zero();
+  }
+  for (int j = j_lo; j <= j_hi; ++j) {
+    const double y_lo = j * dx, y_hi = (j + 1) * dx;
+    Extent ext;
+    for (std::size_t e = 0; e < n; ++e) {
+      add_disk(ext, pts[e], r, y_lo, y_hi);
+      if (!has_edge[e]) continue;
+      const Eigen::Vector2d& p = pts[e];
+      const Eigen::Vector2d& q = pts[(e + 1) % n];
+      add_segment(ext, p + r * normal[e], q + r * normal[e], y_lo, y_hi);
+      add_segment(ext, p - r * normal[e], q - r * normal[e], y_lo, y_hi);
+    }
+    if (ext.empty()) continue;
+    sink(j, CellInterval{static_cast<int>(std::ceil(ext.lo / dx - 1)),
+                         static_cast<int>(std::floor(ext.hi / dx))});
+  }
+}
+
+}  // namespace
+
 StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau0, double tau1,
                       double dx, double tolerance, double speed_threshold) {
-  if (tolerance <= 0) tolerance = 0.5 * dx;
+  if (tolerance <= 0) tolerance = 0.25 * dx;
   if (tau1 < tau0) std::swap(tau0, tau1);
-  // Samples h apart with v_max·h ≤ tolerance: every link point at any time of [τ0, τ1] is
-  // within tolerance/2 (along its path) of its place at the nearest sample.
+  // Fine samples h apart with v_max·h ≤ tolerance: every link point at any time of [τ0, τ1] is
+  // within tolerance/2 (along its path) of its place at the nearest fine sample.
   const double travel = motion.max_point_speed(tau0, tau1) * (tau1 - tau0);
   const double samples = std::ceil(travel / tolerance);
   const std::size_t n = samples > 0 ? static_cast<std::size_t>(std::min(samples, 1e5)) : 0;
-  const double extra = n > 0 ? 0.5 * travel / static_cast<double>(n) : 0;
-  const double radius = robot.inflation() + extra;
-  std::vector<LinkSegment> links, fast;
-  links.reserve(n + 1);
-  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min;
+  const double half_gap = n > 0 ? 0.5 * travel / static_cast<double>(n) : 0;
+  const Eigen::Vector2d base = robot.geometry().base;
+  std::vector<Eigen::Vector2d> tips(n + 1);
+  std::vector<double> taus(n + 1);
   for (std::size_t k = 0; k <= n; ++k) {
-    const double tau =
-        n > 0 ? tau0 + (tau1 - tau0) * static_cast<double>(k) / static_cast<double>(n) : tau0;
-    const JointState q = motion.pose(tau);
-    links.push_back(robot.link(q));
-    y_min = std::min({y_min, links.back().base.y(), links.back().tip.y()});
-    y_max = std::max({y_max, links.back().base.y(), links.back().tip.y()});
-    // The instants nearest this sample lie within half a sample spacing of it: their tip
-    // speed is at most the motion's bound there, so the fast part is taken at that bound.
-    LinkSegment f;
-    const double half = n > 0 ? 0.5 * (tau1 - tau0) / static_cast<double>(n) : 0;
-    if (std::isfinite(speed_threshold) &&
-        fast_part(robot, q,
-                  std::max(robot.point_velocity(q, motion.velocity(tau), 1.0).norm(),
-                           n > 0 ? motion.max_point_speed(std::max(tau0, tau - half),
-                                                          std::min(tau1, tau + half))
-                                 : 0.0),
-                  speed_threshold, f))
-      fast.push_back(f);
+    taus[k] = n > 0 ? tau0 + (tau1 - tau0) * static_cast<double>(k) / static_cast<double>(n) : tau0;
+    tips[k] = robot.link(motion.pose(taus[k])).tip;
   }
-  const int j_lo = capsule_row_range({0, y_min}, {0, y_max}, radius + 1e-9, dx).first;
-  const int j_hi = capsule_row_range({0, y_min}, {0, y_max}, radius + 1e-9, dx).second;
-  auto cover = [&](const std::vector<LinkSegment>& segments) {
-    std::vector<std::vector<CellInterval>> rows(static_cast<std::size_t>(j_hi - j_lo + 1));
-    for (const auto& link : segments)
-      for_each_capsule_row(link.base, link.tip, radius, dx, [&](int j, const CellInterval& iv) {
-        add_to_row(rows[static_cast<std::size_t>(j - j_lo)], iv);
-      });
-    return CellSet::from_rows(j_lo, std::move(rows));
+  // The link is the segment from the fixed base to the tip, so the link at any time between
+  // fine samples a..b lies, up to the tips' distance d from the chord [T_a, T_b] plus
+  // tolerance/2, in the triangle (base, T_a, T_b): the point at fraction λ is λ of the way to
+  // a tip within that distance of the chord. Groups grow while d ≤ tolerance/2; each is
+  // covered by its triangle grown by the inflation + tolerance/2 + d. The fast part of the
+  // link during a group is λ > threshold / S with S the motion's speed bound over the group
+  // (and its half gaps): the triangle's part beyond that fraction, a convex quadrilateral.
+  const double radius0 = robot.inflation() + half_gap;
+  const bool want_moving = std::isfinite(speed_threshold);
+  std::vector<std::vector<CellInterval>> occ_rows, mov_rows;
+  int row0 = 0;
+  bool rows_ready = false;
+  auto add = [&](std::vector<std::vector<CellInterval>>& rows, std::span<const Eigen::Vector2d> pts,
+                 double radius) {
+    for_each_polygon_row(pts, radius, dx, [&](int j, const CellInterval& iv) {
+      if (!rows_ready) {
+        // Rows the whole step can touch: the tips' and the base's y range, grown.
+        double y_min = base.y(), y_max = base.y();
+        for (const auto& t : tips) y_min = std::min(y_min, t.y()), y_max = std::max(y_max, t.y());
+        const auto [lo, hi] = capsule_row_range({0, y_min}, {0, y_max},
+                                                radius0 + tolerance + 1e-9, dx);
+        row0 = lo;
+        occ_rows.resize(static_cast<std::size_t>(hi - lo + 1));
+        mov_rows.resize(occ_rows.size());
+        rows_ready = true;
+      }
+      add_to_row(rows[static_cast<std::size_t>(j - row0)], iv);
+    });
   };
+  std::size_t a = 0;
+  do {
+    std::size_t b = a;
+    double dev = 0;
+    // Extend the group while every fine tip of it stays within tolerance/2 of the chord.
+    while (b < n) {
+      double d = 0;
+      for (std::size_t k = a + 1; k <= b; ++k)
+        d = std::max(d, segment_distance(tips[k], tips[a], tips[b + 1]));
+      if (d > 0.5 * tolerance) break;
+      ++b;
+      dev = d;
+    }
+    const double radius = radius0 + dev;
+    const std::array<Eigen::Vector2d, 3> tri{base, tips[a], tips[b]};
+    add(occ_rows, tri, radius);
+    if (want_moving) {
+      const double h = n > 0 ? (tau1 - tau0) / static_cast<double>(n) : 0;
+      const double bound =
+          n > 0 ? motion.max_point_speed(std::max(tau0, taus[a] - h), std::min(tau1, taus[b] + h))
+                : robot.point_velocity(motion.pose(tau0), motion.velocity(tau0), 1.0).norm();
+      if (bound > speed_threshold) {
+        const double lambda = std::max(0.0, speed_threshold) / bound;
+        const std::array<Eigen::Vector2d, 4> quad{base + lambda * (tips[a] - base), tips[a],
+                                                  tips[b], base + lambda * (tips[b] - base)};
+        add(mov_rows, quad, radius);
+      }
+    }
+    a = b + (b == a ? 1 : 0);
+  } while (a < n);
   StepCells out;
-  out.occupied = cover(links);
-  if (!fast.empty()) out.moving = cover(fast);
+  out.occupied = CellSet::from_rows(row0, std::move(occ_rows));
+  out.moving = CellSet::from_rows(row0, std::move(mov_rows));
   return out;
 }
 

@@ -145,8 +145,14 @@ double Plan::fast_share() const {
 
 double Plan::max_point_speed(double t0, double t1) const {
   double best = 0;
-  for (const auto& s : segments_) {
-    if (!s.moving || s.end() < t0 || s.start > t1) continue;
+  // Segments are contiguous and sorted: start from the last one beginning at or before t0
+  // (the bound is asked for per sweep sample, on plans of hours).
+  auto first = std::upper_bound(segments_.begin(), segments_.end(), t0,
+                                [](double time, const PlanSegment& s) { return time < s.start; });
+  if (first != segments_.begin()) --first;
+  for (auto it = first; it != segments_.end() && it->start <= t1; ++it) {
+    const PlanSegment& s = *it;
+    if (!s.moving || s.end() < t0) continue;
     // Along a move both joint speeds peak together at profile.peak_speed·|Δq|, and ρ stays
     // between its end values.
     best = std::max(best,
