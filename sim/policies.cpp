@@ -30,14 +30,20 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   // each prediction the cell would make.
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
-    bool this_halt = true;
+    Decision d{robot.step, h.id, 0, 1, true, false};
     try {
       const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
                                             h.a.x(), h.a.y());
-      this_halt = predictor_.predict(s, robot.plan_time).halt;
+      const auto p = predictor_.predict(s, robot.plan_time);
+      d.bad = p.bad;
+      d.upper = p.upper();
+      d.halt = p.halt;
     } catch (const std::out_of_range&) {
       ++fail_safe_;  // a state the abstraction cannot represent: never GO
+      d.fail_safe = true;
     }
+    decisions_.push_back(d);
+    const bool this_halt = d.halt;
     const auto stop = std::chrono::steady_clock::now();
     latencies_us_.push_back(
         static_cast<float>(std::chrono::duration<double, std::micro>(stop - start).count()));

@@ -29,6 +29,7 @@ struct TrackedHuman {
 /// rates it will move with if it goes (the plan's, also while halted: a policy decides whether
 /// the robot may move, so it judges the motion it would allow).
 struct RobotView {
+  std::size_t step = 0;  ///< the tracker step of the decision
   double plan_time = 0;
   models::JointState q;
   models::JointRates planned_rates;
@@ -63,12 +64,22 @@ class PredictorPolicy final : public Policy {
   double threshold() const { return predictor_.options().halt_threshold; }
   /// Wall-clock time of each prediction, µs.
   const std::vector<float>& latencies_us() const { return latencies_us_; }
+  /// One prediction: the tracker step, the person, the impact probability's bounds.
+  struct Decision {
+    std::size_t step = 0;
+    std::size_t operator_id = 0;
+    double bad = 0, upper = 1;
+    bool halt = true;
+    bool fail_safe = false;  ///< the state could not be represented: halted without a number
+  };
+  const std::vector<Decision>& decisions() const { return decisions_; }
   std::size_t fail_safe_halts() const { return fail_safe_; }
 
  private:
   const models::CellTransitions& transitions_;
   checker::CollisionPredictor predictor_;
   std::vector<float> latencies_us_;
+  std::vector<Decision> decisions_;
   std::size_t fail_safe_ = 0;
 };
 

@@ -5,8 +5,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+
+#include "models/robot_motion.hpp"
 
 namespace hrisk::sim {
+
+DayOptions day_options(const models::Scenario& scenario, std::size_t steps) {
+  DayOptions o;
+  o.steps = steps;
+  o.braking_time = scenario.stop_time;
+  o.braking_profile = scenario.braking_profile;
+  o.decision_latency = scenario.decision_latency;
+  o.robot_speed_threshold = scenario.robot_speed_threshold;
+  const models::RobotLimits fast = scenario.program.limits_of(models::SpeedClass::fast);
+  o.resume_time = std::max(fast.theta.max_speed / fast.theta.max_accel,
+                           fast.rho.max_speed / fast.rho.max_accel);
+  return o;
+}
 
 std::size_t cycles_completed(const models::Plan& plan, double t) {
   std::size_t last_phase = 0;
@@ -40,6 +56,7 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
   std::vector<std::size_t> active;
   struct Episode {
     bool contact = false, impact = false, moving_impact = false;
+    std::size_t event = static_cast<std::size_t>(-1);  // index into out.impact_events
   };
   std::vector<Episode> episode(operators.size());
   auto close_episode = [&](Episode& e) {
@@ -50,9 +67,13 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
     e = {};
   };
 
+  const models::BrakingProfile braking{options.braking_time, options.braking_profile};
   double plan_time = 0;
   double rate = 1;  // plan seconds per wall second: 1 running, 0 stopped, between while braking
-  bool commanded_halt = false;
+  double brake_clock = 0;  // s into the braking profile, while a halt is in effect
+  bool commanded_halt = false;  // the policy's decision (halted time is counted on it)
+  bool halt_in_effect = false;  // the robot's state: the decision, `decision_latency` later
+  std::deque<std::pair<double, bool>> pending;  // (wall time it takes effect, halt)
   std::size_t go_streak = 0;
   std::vector<TrackedHuman> humans;
 
@@ -76,7 +97,7 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
     bool says_halt = false;
     if (!humans.empty()) {
       ++out.tracked_steps;
-      const RobotView view{plan_time, plan.pose(plan_time), plan.velocity(plan_time)};
+      const RobotView view{k, plan_time, plan.pose(plan_time), plan.velocity(plan_time)};
       says_halt = policy.halt(humans, view);
     }
     // The resume rule.
@@ -93,13 +114,34 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
     } else {
       ++out.running_steps;
     }
+    pending.emplace_back(static_cast<double>(k) * dt + options.decision_latency, commanded_halt);
 
     // The true motion over [k dt, (k+1) dt].
     for (int s = 1; s <= substeps; ++s) {
+      // Decisions take effect from the first substep starting at or after their time.
+      const double start = (static_cast<double>(k) + static_cast<double>(s - 1) / substeps) * dt;
+      while (!pending.empty() && pending.front().first <= start + 1e-9 * dt) {
+        if (pending.front().second && !halt_in_effect)
+          brake_clock = options.braking_time > 0 ? braking.time_at_rate(rate) : 0;
+        halt_in_effect = pending.front().second;
+        pending.pop_front();
+      }
       double next_rate = 1;
-      if (commanded_halt)
-        next_rate = options.braking_time > 0 ? std::max(0.0, rate - h / options.braking_time) : 0;
-      plan_time += 0.5 * (rate + next_rate) * h;
+      double advance = 0;
+      if (halt_in_effect) {
+        if (options.braking_time > 0) {
+          advance = braking.advance(brake_clock + h) - braking.advance(brake_clock);
+          brake_clock += h;
+          next_rate = braking.rate(brake_clock);
+        } else {
+          next_rate = 0;
+        }
+      } else {
+        next_rate = options.resume_time > 0 ? std::min(1.0, rate + h / options.resume_time) : 1.0;
+        advance = 0.5 * (rate + next_rate) * h;
+        if (options.resume_time <= 0) advance = h;
+      }
+      plan_time += advance;
       rate = next_rate;
       const models::JointState q = plan.pose(plan_time);
       models::JointRates qdot = plan.velocity(plan_time);
@@ -127,14 +169,26 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
         out.contact_time += h;
         const Eigen::Vector2d v_robot = robot.point_velocity(q, qdot, robot.nearest_fraction(q, p));
         const double relspeed = (v - v_robot).norm();
+        const double robot_speed = v_robot.norm();
         out.max_impact_speed = std::max(out.max_impact_speed, relspeed);
-        if (relspeed > scenario.relative_speed_threshold) {
-          if (!e.impact)
-            out.impact_events.push_back({i, k, relspeed, v_robot.norm(), commanded_halt});
+        const bool relative = relspeed > scenario.relative_speed_threshold;
+        const bool moving = robot_speed > options.robot_speed_threshold;
+        if (relative || moving) {
+          if (e.event == static_cast<std::size_t>(-1)) {
+            e.event = out.impact_events.size();
+            out.impact_events.push_back({i, k, relspeed, robot_speed, halt_in_effect});
+          }
+          ImpactEvent& ev = out.impact_events[e.event];
+          ev.relative_speed = std::max(ev.relative_speed, relspeed);
+          ev.robot_speed = std::max(ev.robot_speed, robot_speed);
+          ev.relative = ev.relative || relative;
+          ev.moving = ev.moving || moving;
+        }
+        if (relative) {
           e.impact = true;
           out.impact_time += h;
-          if (v_robot.norm() > scenario.relative_speed_threshold) e.moving_impact = true;
         }
+        if (moving) e.moving_impact = true;
       }
     }
     // Operators past their last sample leave the active set.

@@ -5,6 +5,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "models/scenario.hpp"
@@ -19,9 +20,19 @@ struct DayOptions {
   std::size_t steps = 0;  ///< steps of Δt in the day
   /// Checks of the true trajectories per step (contacts are looked for at Δt/substeps).
   int substeps = 10;
-  /// s: after a halt command the robot keeps following its path, slowing linearly to a stop
-  /// over this time (its plan time advancing at a rate falling from 1 to 0); 0: it stops at once.
+  /// s: after a halt command takes effect the robot keeps following its path, slowing to a
+  /// stop over this time along `braking_profile` (its plan time advancing at a rate falling
+  /// from 1 to 0; from a lower rate the profile is continued from that rate); 0: it stops at once.
   double braking_time = 0;
+  std::vector<std::pair<double, double>> braking_profile{{0.0, 1.0}, {1.0, 0.0}};
+  /// s: a decision taken at a tracker sample takes effect this long after it.
+  double decision_latency = 0;
+  /// s: a resuming robot's plan rate ramps linearly from its value to 1 over this time (the
+  /// time the plan's fast moves take to reach their cruise speed); 0: at once.
+  double resume_time = 0;
+  /// m/s: a contact is a moving-robot impact when the robot's link point nearest the operator
+  /// moves faster than this during it.
+  double robot_speed_threshold = 0.25;
   /// The resume rule: a halted robot moves again after this many consecutive go decisions
   /// (1: at the first step the policy says go). Steps without any tracked human count as go.
   std::size_t resume_after = 1;
@@ -29,13 +40,16 @@ struct DayOptions {
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
-/// One impact episode, at its first substep above the relative-speed threshold.
+/// One impact episode (a contact that is an impact by either rule), at its first substep
+/// above a threshold; the speeds are the largest of the episode.
 struct ImpactEvent {
   std::size_t operator_id = 0;
   std::size_t step = 0;
-  double relative_speed = 0;    ///< m/s
-  double robot_speed = 0;       ///< m/s, of the link point nearest the operator
-  bool halt_commanded = false;  ///< the robot was braking or stopped
+  double relative_speed = 0;    ///< m/s, largest in the episode
+  double robot_speed = 0;       ///< m/s, of the link point nearest the operator, largest
+  bool halt_commanded = false;  ///< a halt was in effect (braking or stopped) when it began
+  bool relative = false;        ///< relative speed above DayOutcome's threshold (impacts)
+  bool moving = false;          ///< robot speed above robot_speed_threshold (impacts_robot_moving)
 };
 
 /// What a policy did over the day. Times are wall-clock seconds; every step is either halted
@@ -58,10 +72,9 @@ struct DayOutcome {
   /// scenario's threshold during it. The robot's velocity is its actual one: zero once stopped.
   std::size_t contacts = 0;
   std::size_t impacts = 0;
-  /// Impacts during which the robot itself moved faster than the relative-speed threshold at
-  /// the contact point (the robot alone made it an impact). The others are operators walking
-  /// into a stopped or nearly stopped robot faster than the threshold, which no halt policy
-  /// can prevent.
+  /// Contacts during which the robot itself moved faster than DayOptions::robot_speed_threshold
+  /// at the contact point: the impacts a halt can prevent (the score of the comparison).
+  /// Operators walking into a stopped arm are impacts but not these.
   std::size_t impacts_robot_moving = 0;
   double contact_time = 0;
   double impact_time = 0;       ///< time with the relative speed above the threshold in contact
@@ -78,6 +91,11 @@ struct DayOutcome {
 DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& plan,
                         std::span<const Operator> operators, Policy& policy,
                         const DayOptions& options, std::vector<std::uint8_t>* halted = nullptr);
+
+/// The day options a scenario implies: braking over T_stop along its profile, its decision
+/// latency and robot-speed threshold, and a resume ramp as long as the fastest joint takes to
+/// reach its fast-class speed at its fast-class acceleration.
+DayOptions day_options(const models::Scenario& scenario, std::size_t steps);
 
 /// Cycles of `plan` completed by plan time t: the segments of the cycle's last phase ending
 /// at or before t.

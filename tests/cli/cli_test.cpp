@@ -147,7 +147,7 @@ TEST(Cli, CheckReportsPropertyErrorsWithFileLineAndColumn) {
 TEST(Cli, CheckExplainsRobotAtomsOnAModelWithoutEnvironment) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "collision.pctl");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.out.find("collision.pctl:8:19: error: unknown variable or constant 'occupied'; it is "
+  EXPECT_NE(r.out.find("collision.pctl:12:19: error: unknown variable or constant 'occupied'; it is "
                        "a time-varying atom of the robot environment, which this model has none "
                        "of (check such properties with hrisk predict --props)"),
             std::string::npos)

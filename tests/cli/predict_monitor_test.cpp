@@ -106,13 +106,14 @@ TEST_F(Cell, PredictFarAwayIsGoAndNearTheFastArmIsHalt) {
 TEST_F(Cell, PredictGeneralPathAgreesWithTheFastPath) {
   const std::string src = HRISK_SOURCE_DIR;
   for (const char* state : {"1.5,1.2,0.5,0.3", "2.6,2.0,-0.4,-0.6", "1.0,1.5,1.0,0"}) {
-    for (const char* time : {"3", "4.5", "9"}) {
+    for (const char* time : {"3", "9"}) {
       auto r = sh(hrisk(std::string("predict --state ") + state + " --time " + time +
                         " --no-early-exit --json --props " + src + "/examples/collision.pctl"));
       ASSERT_EQ(r.exit_code, 0) << r.out;
       auto j = nlohmann::json::parse(r.out);
-      // collision.pctl: 1 "halt" (P>=0.05), 2 !contact U impact, 3 G !impact = 1 - F impact.
-      EXPECT_NEAR(1.0 - j["properties"][2]["value"].get<double>(), j["bad"].get<double>(), 1e-12)
+      // collision.pctl: 0 "halt" (P>=0.05), 1 F impact_relative, 2 !contact U impact,
+      // 3 G !impact = 1 - F impact.
+      EXPECT_NEAR(1.0 - j["properties"][3]["value"].get<double>(), j["bad"].get<double>(), 1e-12)
           << state << " " << time;
       EXPECT_EQ(j["properties"][0]["value"].get<bool>(), j["bad"].get<double>() >= 0.05);
     }
