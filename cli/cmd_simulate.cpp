@@ -490,7 +490,7 @@ void write_events(const fs::path& dir, const sim::StudyResult& r, double dt) {
 void write_calibration(const fs::path& dir, const sim::StudyResult& r, std::size_t horizon) {
   std::ofstream csv(dir / "calibration.csv");
   csv << "fast_share,threshold,bin_low,bin_high,decisions,impacts,mean_bad,mean_upper,"
-         "observed_frequency,observed_ci95_low,observed_ci95_high\n";
+         "observed_frequency,observed_ci95_low,observed_ci95_high,realized_impacts\n";
   for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
     for (std::size_t p = 0; p < r.settings.size(); ++p) {
       if (r.settings[p].kind != sim::PolicyKind::predictor) continue;
@@ -502,10 +502,10 @@ void write_calibration(const fs::path& dir, const sim::StudyResult& r, std::size
       sim::finish_calibration(bins);
       for (const auto& b : bins) {
         const double n = static_cast<double>(b.decisions);
-        csv << fmt::format("{},{},{:g},{:g},{},{},{},{},{},{},{}\n", r.fast_shares[s],
+        csv << fmt::format("{},{},{:g},{:g},{},{},{},{},{},{},{},{}\n", r.fast_shares[s],
                            r.settings[p].knob, b.low, b.high, b.decisions, b.impacts,
                            num(b.sum_bad / n), num(b.sum_upper / n), num(b.observed()),
-                           num(b.observed_ci.low), num(b.observed_ci.high));
+                           num(b.observed_ci.low), num(b.observed_ci.high), b.realized_impacts);
       }
     }
 }

@@ -30,7 +30,7 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   // each prediction the cell would make.
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
-    Decision d{robot.step, h.id, 0, 1, true, false};
+    Decision d{robot.step, h.id, 0, 1, true, false, robot.plan_time, false};
     try {
       const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
                                             h.a.x(), h.a.y());

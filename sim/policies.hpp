@@ -71,6 +71,10 @@ class PredictorPolicy final : public Policy {
     double bad = 0, upper = 1;
     bool halt = true;
     bool fail_safe = false;  ///< the state could not be represented: halted without a number
+    double plan_time = 0;    ///< of the robot when it was decided
+    /// Set by the study: whether that person, on their true path, would have an impact with
+    /// the robot doing what this GO committed it to (sim::impact_on_motion).
+    bool committed_impact = false;
   };
   const std::vector<Decision>& decisions() const { return decisions_; }
   std::size_t fail_safe_halts() const { return fail_safe_; }

@@ -175,9 +175,15 @@ StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
   if (auto* p = dynamic_cast<const PredictorPolicy*>(policy.get())) {
     run.latencies_us = p->latencies_us();
     run.fail_safe_halts = p->fail_safe_halts();
-    for (const auto& d : p->decisions())
-      if (!d.halt && !d.fail_safe && d.step < halted.size() && !halted[d.step])
+    const models::Scenario& sc = *cell.scenario;
+    const double horizon = static_cast<double>(sc.steps()) * sc.dt;
+    for (auto d : p->decisions())
+      if (!d.halt && !d.fail_safe && d.step < halted.size() && !halted[d.step]) {
+        d.committed_impact =
+            impact_on_motion(sc, sc.motion(plan, d.plan_time), operators[d.operator_id], d.step,
+                             horizon, day.substeps, day.robot_speed_threshold);
         run.decisions.push_back(d);
+      }
   }
   if (trace) run.halted = std::move(halted);
   return run;
@@ -300,7 +306,8 @@ void add_to_calibration(std::vector<CalibrationBin>& bins, std::span<const Decis
     ++bin->decisions;
     bin->sum_bad += d.bad;
     bin->sum_upper += d.upper;
-    bin->impacts += std::any_of(impacts.begin(), impacts.end(), [&](const ImpactEvent& e) {
+    bin->impacts += d.committed_impact;
+    bin->realized_impacts += std::any_of(impacts.begin(), impacts.end(), [&](const ImpactEvent& e) {
       return e.moving && e.operator_id == d.operator_id && e.step >= d.step &&
              e.step < d.step + horizon;
     });

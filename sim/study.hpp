@@ -149,11 +149,14 @@ struct StudySummary {
 
 StudySummary summarize_study(const StudyResult& result, const BootstrapOptions& bootstrap);
 
-/// Decisions binned by their upper bound, and how often a moving-robot impact of that person
-/// followed within the horizon.
+/// GO decisions binned by their upper bound. `impacts`: how many of them the prediction got
+/// wrong in the sense it claims — the person, on their true path, would be hit by the robot
+/// doing what the GO committed it to (Decision::committed_impact; the calibration). Also
+/// `realized_impacts`: a moving-robot impact of that person did start within the horizon in
+/// the day as it ran (which later GO decisions, not this one, may have allowed).
 struct CalibrationBin {
   double low = 0, high = 0;  ///< [low, high) of the upper bound (the last bin includes 1)
-  std::size_t decisions = 0, impacts = 0;
+  std::size_t decisions = 0, impacts = 0, realized_impacts = 0;
   double sum_bad = 0, sum_upper = 0;  ///< of Decision::bad and ::upper
   double observed() const;            ///< impacts / decisions (NaN without decisions)
   Interval observed_ci;               ///< Wilson 95 %, set by finish_calibration
@@ -162,8 +165,9 @@ struct CalibrationBin {
 /// Empty log-spaced bins: [0, 1e-6), then `per_decade` bins per decade from 1e-6 up to 1.
 std::vector<CalibrationBin> calibration_bins(int per_decade = 1);
 
-/// Adds one day's decisions: an impact follows a decision at step k if a moving-robot
-/// ImpactEvent (`moving`) of the same operator starts at a step in [k, k + horizon).
+/// Adds one day's decisions: `impacts` counts Decision::committed_impact; a realized impact
+/// follows a decision at step k if a moving-robot ImpactEvent (`moving`) of the same operator
+/// starts at a step in [k, k + horizon).
 void add_to_calibration(std::vector<CalibrationBin>& bins, std::span<const Decision> decisions,
                         std::span<const ImpactEvent> impacts, std::size_t horizon);
 

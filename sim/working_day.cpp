@@ -24,6 +24,31 @@ DayOptions day_options(const models::Scenario& scenario, std::size_t steps) {
   return o;
 }
 
+bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotion& motion,
+                      const Operator& op, std::size_t k, double horizon, int substeps,
+                      double robot_speed_threshold) {
+  if (k < op.enter_step || k > op.leave_step() || op.p.size() < 2) return false;
+  const models::PlanarRobot robot = scenario.planar_robot();
+  const double h = scenario.dt / std::max(1, substeps);
+  const auto j0 = static_cast<double>(k - op.enter_step);
+  const auto n = static_cast<long>(std::ceil(horizon / h - 1e-9));
+  for (long i = 0; i <= n; ++i) {
+    const double tau = static_cast<double>(i) * h;
+    // The operator at sample j0 + τ/Δt, linearly between samples; gone after the last.
+    const double u = j0 + tau / scenario.dt;
+    if (u > static_cast<double>(op.p.size() - 1) + 1e-9) break;
+    const auto j = std::min(static_cast<std::size_t>(u), op.p.size() - 2);
+    const double f = u - static_cast<double>(j);
+    const Eigen::Vector2d p = (1 - f) * op.p[j] + f * op.p[j + 1];
+    const models::JointState q = motion.pose(tau);
+    if (robot.clearance(q, p) > 0) continue;
+    const Eigen::Vector2d v_robot =
+        robot.point_velocity(q, motion.velocity(tau), robot.nearest_fraction(q, p));
+    if (v_robot.norm() > robot_speed_threshold) return true;
+  }
+  return false;
+}
+
 std::size_t cycles_completed(const models::Plan& plan, double t) {
   std::size_t last_phase = 0;
   for (const auto& s : plan.segments()) last_phase = std::max(last_phase, s.phase);

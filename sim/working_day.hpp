@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "models/robot_motion.hpp"
 #include "models/scenario.hpp"
 #include "models/task_program.hpp"
 #include "sim/operators.hpp"
@@ -96,6 +97,15 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
 /// latency and robot-speed threshold, and a resume ramp as long as the fastest joint takes to
 /// reach its fast-class speed at its fast-class acceleration.
 DayOptions day_options(const models::Scenario& scenario, std::size_t steps);
+
+/// The outcome a prediction at tracker step k claims to forecast: whether `op`, on its true
+/// path from wall time k·Δt, comes into contact with the robot following `motion` (e.g. what
+/// a GO at k commits it to: models::Scenario::motion) while the link point nearest it moves
+/// faster than `robot_speed_threshold`, within motion time [0, horizon]. Checked every
+/// Δt/substeps, as the day's impacts are; positions between samples are interpolated.
+bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotion& motion,
+                      const Operator& op, std::size_t k, double horizon, int substeps,
+                      double robot_speed_threshold);
 
 /// Cycles of `plan` completed by plan time t: the segments of the cycle's last phase ending
 /// at or before t.

@@ -81,7 +81,7 @@ TEST(CalibrationBins, CountTheImpactsThatFollowAGoWithinTheHorizon) {
     d.halt = false;
     return d;
   };
-  const std::vector<Decision> decisions = {
+  std::vector<Decision> decisions = {
       go(10, 1, 0.0, 0.0),    // bin 0; operator 1 impacted at step 12: within 3 steps
       go(10, 2, 0.01, 0.02),  // bin 5; operator 2 impacted at step 13: too late
       go(20, 3, 0.1, 0.5),    // bin 6; operator 3 impacted at 20, the robot not moving
@@ -96,14 +96,21 @@ TEST(CalibrationBins, CountTheImpactsThatFollowAGoWithinTheHorizon) {
   };
   const std::vector<ImpactEvent> impacts = {impact(1, 12, true), impact(2, 13, true),
                                             impact(3, 20, false), impact(4, 32, true)};
+  // The counterfactual outcomes (what each GO committed to, on the true paths): the first
+  // and the last were wrong.
+  decisions[0].committed_impact = true;
+  decisions[3].committed_impact = true;
   add_to_calibration(bins, decisions, impacts, 3);
   finish_calibration(bins);
   EXPECT_EQ(bins[0].decisions, 1u);
   EXPECT_EQ(bins[0].impacts, 1u);
+  EXPECT_EQ(bins[0].realized_impacts, 1u);
   EXPECT_EQ(bins[5].decisions, 1u);
   EXPECT_EQ(bins[5].impacts, 0u);
+  EXPECT_EQ(bins[5].realized_impacts, 0u);
   EXPECT_EQ(bins[6].decisions, 2u);
   EXPECT_EQ(bins[6].impacts, 1u);
+  EXPECT_EQ(bins[6].realized_impacts, 1u);
   EXPECT_DOUBLE_EQ(bins[6].observed(), 0.5);
   EXPECT_DOUBLE_EQ(bins[6].sum_upper, 1.5);
   EXPECT_NEAR(bins[6].observed_ci.low, 0.0945, 1e-4);  // Wilson 1 of 2

@@ -181,3 +181,39 @@ TEST(WorkingDay, PredictorHaltsLessThanTheProximitySensorAndRecordsLatencies) {
 
 }  // namespace
 }  // namespace hrisk::sim
+
+namespace hrisk::sim {
+namespace {
+
+// The outcome a GO's prediction forecasts, on a person standing 45° into the fast turn from
+// the conveyor (180°) to the laser (90°), 1.1 m out.
+TEST(ImpactOnMotion, IsTheContactWithTheRobotDoingWhatTheGoCommittedTo) {
+  Cell cell;
+  const models::Scenario& s = cell.scenario;
+  const Operator op = standing_in_the_path(s, 100);
+  const models::PlanSegment* move = nullptr;
+  for (const auto& seg : cell.plan.segments())
+    if (seg.fast && seg.from.theta > seg.to.theta + 1) {
+      move = &seg;
+      break;
+    }
+  ASSERT_NE(move, nullptr);
+  const double horizon = static_cast<double>(s.steps()) * s.dt;
+  auto hit = [&](const models::RobotMotion& m) {
+    return impact_on_motion(s, m, op, 10, horizon, 10, s.robot_speed_threshold);
+  };
+  // 50 ms before the turn: 0.43 s of plan, then 0.5 s of braking path, ~55° of the turn.
+  EXPECT_TRUE(hit(s.motion(cell.plan, move->start - 0.05)));
+  // 0.5 s before: the brake ends 16° into the turn; the plan alone would get there.
+  EXPECT_FALSE(hit(s.motion(cell.plan, move->start - 0.5)));
+  EXPECT_TRUE(hit(models::RobotMotion::plan_only(cell.plan, move->start - 0.5)));
+  // A robot slower than any threshold never impacts; a person already gone neither.
+  EXPECT_FALSE(impact_on_motion(s, s.motion(cell.plan, move->start - 0.05), op, 10, horizon, 10,
+                                100.0));
+  const Operator gone{0, 0, "gone", std::vector<Eigen::Vector2d>(5, op.p[0])};
+  EXPECT_FALSE(impact_on_motion(s, s.motion(cell.plan, move->start - 0.05), gone, 10, horizon, 10,
+                                s.robot_speed_threshold));
+}
+
+}  // namespace
+}  // namespace hrisk::sim
