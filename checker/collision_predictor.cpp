@@ -758,10 +758,21 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
 
 Prediction CollisionPredictor::predict(
     const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
+  return predict(start, models::RobotState{t0, 1, false});
+}
+
+Prediction CollisionPredictor::predict(const models::CellState& start,
+                                       const models::RobotState& robot) const {
+  return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, robot);
+}
+
+Prediction CollisionPredictor::predict(
+    const std::vector<std::pair<models::CellState, double>>& start,
+    const models::RobotState& robot) const {
   const models::RobotMotion motion =
       options_.question == models::Question::plan
-          ? models::RobotMotion::plan_only(plan_, t0)
-          : models::RobotMotion::go_then_brake(plan_, t0, options_.go_time, options_.braking);
+          ? models::RobotMotion::plan_only(plan_, robot.plan_time)
+          : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
   return Propagation(transitions_, *tables_, robot_, motion, options_).run(start);
 }
 
@@ -769,8 +780,7 @@ PredictorOptions predictor_options(const models::Scenario& scenario) {
   PredictorOptions o;
   o.steps = scenario.steps();
   o.question = scenario.question;
-  o.go_time = scenario.go_time();
-  o.braking = scenario.braking();
+  o.go = scenario.go_timing();
   o.impact = scenario.impact_rule;
   o.relspeed_threshold = scenario.relative_speed_threshold;
   o.robot_speed_threshold = scenario.robot_speed_threshold;

@@ -21,8 +21,7 @@ struct PredictorOptions {
   std::size_t steps = 3;             ///< m: the horizon (Scenario::steps)
   /// The robot's motion judged: the plan, or the plan for go_time then the brake.
   models::Question question = models::Question::plan;
-  double go_time = 0;                ///< s, Scenario::go_time (go_commitment)
-  models::BrakingProfile braking;    ///< go_commitment
+  models::GoTiming go;               ///< go_commitment: latency, go_time, resume, braking
   /// bad = occupied & relspeed > relspeed_threshold (relative_speed), or the cell is covered
   /// by a part of the link faster than robot_speed_threshold (robot_speed: `moving`).
   models::ImpactRule impact = models::ImpactRule::relative_speed;
@@ -80,11 +79,16 @@ class CollisionPredictor {
   CollisionPredictor(const models::CellTransitions& transitions, const models::PlanarRobot& robot,
                      const models::Plan& plan, PredictorOptions options);
 
-  /// From one cell state at plan time t0.
+  /// From one cell state, the robot running at plan time t0.
   Prediction predict(const models::CellState& start, double t0) const;
   /// From a distribution over cell states (e.g. a measurement spread by noise).
   Prediction predict(const std::vector<std::pair<models::CellState, double>>& start,
                      double t0) const;
+  /// From the robot's actual state (braking, at rest or resuming: what a GO commits to
+  /// starts from there).
+  Prediction predict(const models::CellState& start, const models::RobotState& robot) const;
+  Prediction predict(const std::vector<std::pair<models::CellState, double>>& start,
+                     const models::RobotState& robot) const;
 
   const PredictorOptions& options() const { return options_; }
   /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).

@@ -61,6 +61,7 @@ struct SimulateCommand {
   std::string model, predictor_model;
   double arrivals_per_hour = 30;
   double approach_radius = 1.8;
+  std::optional<double> entry_distance;
   double min_path_length = 2.0;
   std::size_t model_paths = 200;
   double model_path_duration = 40;
@@ -568,6 +569,7 @@ Json run_constants(const SimulateCommand& o, const CellSetup& cell, const sim::S
                     {"count_per_day", Json::array()},
                     {"arrivals_per_hour", o.arrivals_per_hour},
                     {"approach_radius_m", o.approach_radius},
+                    {"entry_distance_m", so.operators.min_entry_distance},
                     {"trajectories", o.trajectories},
                     {"model", o.model}};
   for (const auto& day : r.operators) j["operators"]["count_per_day"].push_back(day.size());
@@ -703,6 +705,9 @@ sim::StudyOptions study_options(const SimulateCommand& o, const models::Scenario
   so.threads = o.threads;
   so.operators.arrivals_per_hour = o.arrivals_per_hour;
   so.operators.approach_radius = o.approach_radius;
+  // People walk into the view: first seen beyond the reference sensor's range of the arm.
+  so.operators.min_entry_distance = o.entry_distance.value_or(
+      sc.robot.rho_max + sc.planar_robot().inflation() + sweeps.reference_range);
   so.day = sim::day_options(sc, 0);
   if (o.braking_time) so.day.braking_time = *o.braking_time;
   so.day.substeps = o.substeps;
@@ -846,6 +851,10 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "rate of the Poisson process of operators entering (default 30)");
   cmd->add_option("--approach-radius", o->approach_radius,
                   "m: paths are centred uniformly within this distance of the base (default 1.8)");
+  cmd->add_option("--entry-distance", o->entry_distance,
+                  "m: operators are first seen at least this far from the base (default: reach + "
+                  "inflation + the reference proximity range, so every policy sees them coming; "
+                  "0: anywhere, as a recorded track may start mid-scene)");
   cmd->add_option("--min-path-length", o->min_path_length,
                   "m: shorter paths are not used (default 2)");
   cmd->add_option("--braking-time", o->braking_time,

@@ -4,9 +4,9 @@
 # Units: metres, seconds, degrees (theta). See docs/scenario.md.
 name: shoe-cell
 
-workspace:            # the floor area the tracker covers, m: 8 m x 8 m around the base, so
-  x: [-2.0, 6.0]      # that every policy's range (arm reach 1.4 m + the proximity sensor's
-  y: [-2.5, 5.5]      # 2.3 m) lies inside the tracker's view
+workspace:            # the floor area the tracker covers, m: 10 m x 10 m around the base, so
+  x: [-3.0, 7.0]      # that every policy's range (arm reach 1.4 m + up to 1.5 x the proximity
+  y: [-3.5, 6.5]      # sensor's 2.3 m) lies inside the tracker's view
 
 grid:
   dx: 0.05            # m, cell side

@@ -49,21 +49,59 @@ RobotMotion RobotMotion::plan_only(const Plan& plan, double t0) { return RobotMo
 
 RobotMotion RobotMotion::go_then_brake(const Plan& plan, double t0, double go_time,
                                        BrakingProfile braking) {
-  RobotMotion m(plan, t0);
+  GoTiming go;
+  go.go_time = go_time;
+  go.braking = std::move(braking);
+  return go_then_brake(plan, RobotState{t0, 1, false}, go);
+}
+
+RobotMotion RobotMotion::go_then_brake(const Plan& plan, const RobotState& now,
+                                       const GoTiming& go) {
+  RobotMotion m(plan, now.plan_time);
   m.brakes_ = true;
-  m.go_time_ = std::max(0.0, go_time);
-  m.braking_ = std::move(braking);
+  m.go_time_ = std::max(0.0, go.go_time);
+  m.resume_time_ = std::max(0.0, go.resume_time);
+  m.braking_ = go.braking;
+  const double r0 = std::clamp(now.rate, 0.0, 1.0);
+  if (now.halting) {
+    m.tau_a_ = std::min(std::max(0.0, go.latency), m.go_time_);
+    m.c0_ = m.braking_.time_at_rate(r0);
+    m.r_a_ = m.braking_.rate(m.c0_ + m.tau_a_);
+    m.adv_a_ = m.braking_.advance(m.c0_ + m.tau_a_) - m.braking_.advance(m.c0_);
+  } else {
+    m.r_a_ = r0;
+  }
+  m.adv_b_ = m.adv_a_ + m.ramp_advance(m.go_time_ - m.tau_a_);
+  m.c1_ = m.braking_.time_at_rate(m.ramp_rate(m.go_time_ - m.tau_a_));
   return m;
 }
 
+double RobotMotion::ramp_rate(double s) const {
+  if (resume_time_ <= 0) return 1;
+  return std::min(1.0, r_a_ + s / resume_time_);
+}
+
+double RobotMotion::ramp_advance(double s) const {
+  if (resume_time_ <= 0) return s;
+  // r_a + s/T until it reaches 1 (after s_full), then 1.
+  const double s_full = std::max(0.0, (1 - r_a_) * resume_time_);
+  const double ramp = std::min(s, s_full);
+  return r_a_ * ramp + 0.5 * ramp * ramp / resume_time_ + std::max(0.0, s - s_full);
+}
+
 double RobotMotion::plan_time(double tau) const {
-  if (!brakes_ || tau <= go_time_) return t0_ + tau;
-  return t0_ + go_time_ + braking_.advance(tau - go_time_);
+  if (!brakes_) return t0_ + tau;
+  if (tau < tau_a_)
+    return t0_ + braking_.advance(c0_ + tau) - braking_.advance(c0_);
+  if (tau <= go_time_) return t0_ + adv_a_ + ramp_advance(tau - tau_a_);
+  return t0_ + adv_b_ + braking_.advance(c1_ + tau - go_time_) - braking_.advance(c1_);
 }
 
 double RobotMotion::rate(double tau) const {
-  if (!brakes_ || tau <= go_time_) return 1;
-  return braking_.rate(tau - go_time_);
+  if (!brakes_) return 1;
+  if (tau < tau_a_) return braking_.rate(c0_ + tau);
+  if (tau <= go_time_) return ramp_rate(tau - tau_a_);
+  return braking_.rate(c1_ + tau - go_time_);
 }
 
 JointRates RobotMotion::velocity(double tau) const {
@@ -76,13 +114,15 @@ JointRates RobotMotion::velocity(double tau) const {
 
 double RobotMotion::max_point_speed(double tau0, double tau1) const {
   if (tau1 < tau0) std::swap(tau0, tau1);
-  // The rate never rises, so it is largest at τ0; the path covered is the plan's between the
-  // two plan times.
-  return plan_->max_point_speed(plan_time(tau0), plan_time(tau1)) * rate(tau0);
+  // The rate falls, rises (the ramp), falls: its largest value on [τ0, τ1] is at an end or
+  // where the ramp ends (go_time). The path covered is the plan's between the two plan times.
+  double r = std::max(rate(tau0), rate(tau1));
+  if (brakes_ && tau0 < go_time_ && go_time_ < tau1) r = std::max(r, rate(go_time_));
+  return plan_->max_point_speed(plan_time(tau0), plan_time(tau1)) * r;
 }
 
 double RobotMotion::rest_time() const {
-  return brakes_ ? go_time_ + braking_.stop_time : std::numeric_limits<double>::infinity();
+  return brakes_ ? go_time_ + braking_.stop_time - c1_ : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace hrisk::models

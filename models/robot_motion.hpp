@@ -24,6 +24,24 @@ struct BrakingProfile {
   double time_at_rate(double r) const;
 };
 
+/// The robot when a prediction is made: where it is on its plan, how fast it goes along it,
+/// and whether a halt is in effect (it is braking, or at rest).
+struct RobotState {
+  double plan_time = 0;
+  double rate = 1;       ///< fraction of the plan's speed (< 1 while braking or resuming)
+  bool halting = false;  ///< a halt is in effect: it keeps braking until a GO acts
+};
+
+/// How a GO plays out, from the scenario: the command acts `latency` after the decision, a
+/// resuming robot ramps its rate up linearly over `resume_time` (0: at once), the next
+/// decision's halt acts at `go_time` (one tracker period plus the latency), then `braking`.
+struct GoTiming {
+  double latency = 0;
+  double go_time = 0;
+  double resume_time = 0;
+  BrakingProfile braking;
+};
+
 /// The robot's motion over a prediction horizon, in time τ ≥ 0 from now (plan time t0):
 /// either the plan itself (the paper's question), or what a GO commits the robot to — the
 /// plan for `go_time` (until the next decision can take effect: one tracker period plus the
@@ -35,8 +53,14 @@ class RobotMotion {
   /// The plan from t0 for go_time seconds, then braking along the path.
   static RobotMotion go_then_brake(const Plan& plan, double t0, double go_time,
                                    BrakingProfile braking);
+  /// What a GO commits to from the robot's actual state: until the GO acts (`latency`) a
+  /// halting robot keeps braking; then its rate ramps up (resume_time) until go_time; then it
+  /// brakes along the profile from the rate it reached. go_then_brake(plan, t0, ...) is this
+  /// from {t0, 1, false}.
+  static RobotMotion go_then_brake(const Plan& plan, const RobotState& now, const GoTiming& go);
   static RobotMotion plan_only(const Plan&&, double) = delete;  // the plan would dangle
   static RobotMotion go_then_brake(const Plan&&, double, double, BrakingProfile) = delete;
+  static RobotMotion go_then_brake(const Plan&&, const RobotState&, const GoTiming&) = delete;
 
   /// Plan time reached at τ.
   double plan_time(double tau) const;
@@ -53,11 +77,18 @@ class RobotMotion {
 
  private:
   RobotMotion(const Plan& plan, double t0) : plan_(&plan), t0_(t0) {}
+  double ramp_rate(double s) const;
+  double ramp_advance(double s) const;
   const Plan* plan_;
   double t0_;
   bool brakes_ = false;
   double go_time_ = 0;
+  double resume_time_ = 0;
   BrakingProfile braking_;
+  // The three pieces: [0, tau_a) still braking from brake clock c0 (a halt in effect), then
+  // the ramp from rate r_a (plan advanced adv_a) until go_time, then braking from clock c1
+  // (plan advanced adv_b by go_time).
+  double tau_a_ = 0, c0_ = 0, r_a_ = 1, adv_a_ = 0, adv_b_ = 0, c1_ = 0;
 };
 
 }  // namespace hrisk::models

@@ -19,8 +19,22 @@ std::size_t Scenario::steps() const {
 }
 
 RobotMotion Scenario::motion(const Plan& plan, double t0) const {
-  if (question == Question::plan) return RobotMotion::plan_only(plan, t0);
-  return RobotMotion::go_then_brake(plan, t0, go_time(), braking());
+  return motion(plan, RobotState{t0, 1, false});
+}
+
+RobotMotion Scenario::motion(const Plan& plan, const RobotState& now) const {
+  if (question == Question::plan) return RobotMotion::plan_only(plan, now.plan_time);
+  return RobotMotion::go_then_brake(plan, now, go_timing());
+}
+
+double Scenario::resume_time() const {
+  const RobotLimits fast = program.limits_of(SpeedClass::fast);
+  return std::max(fast.theta.max_speed / fast.theta.max_accel,
+                  fast.rho.max_speed / fast.rho.max_accel);
+}
+
+GoTiming Scenario::go_timing() const {
+  return {decision_latency, go_time(), resume_time(), braking()};
 }
 
 std::size_t horizon_steps(double stop_time, double dt, double tolerance) {

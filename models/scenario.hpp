@@ -65,9 +65,17 @@ struct Scenario {
   /// s: how long a GO lets the robot follow its plan before a halt can take effect.
   double go_time() const { return dt + decision_latency; }
   BrakingProfile braking() const { return {stop_time, braking_profile}; }
-  /// The robot's motion a prediction at plan time t0 judges (question).
+  /// s: a resuming robot's rate ramps from 0 to 1 in this time: the longest any joint takes
+  /// to reach its fast-class speed at its fast-class acceleration.
+  double resume_time() const;
+  /// How a GO plays out (latency, go_time, resume ramp, braking).
+  GoTiming go_timing() const;
+  /// The robot's motion a prediction at plan time t0 judges (question), the robot running.
   RobotMotion motion(const Plan& plan, double t0) const;
+  /// ... from the robot's actual state (braking, at rest, resuming).
+  RobotMotion motion(const Plan& plan, const RobotState& now) const;
   RobotMotion motion(const Plan&&, double) const = delete;
+  RobotMotion motion(const Plan&&, const RobotState&) const = delete;
   /// m/s: the threshold of the impact rule.
   double impact_threshold() const {
     return impact_rule == ImpactRule::robot_speed ? robot_speed_threshold

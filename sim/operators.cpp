@@ -91,32 +91,46 @@ std::vector<Operator> schedule_operators(const std::vector<SourcePath>& paths,
   for (;;) {
     t += -std::log1p(-uniform(rng)) / rate;
     if (t >= day) break;
-    const SourcePath& path = paths[static_cast<std::size_t>(uniform(rng) * paths.size())];
-    const double angle = 2 * std::numbers::pi * uniform(rng);
-    // The anchor: uniform in the disc around the base, redrawn until inside the workspace.
-    Eigen::Vector2d anchor = base;
-    for (int tries = 0; tries < 100; ++tries) {
-      const double r = options.approach_radius * std::sqrt(uniform(rng));
-      const double phi = 2 * std::numbers::pi * uniform(rng);
-      anchor = base + r * Eigen::Vector2d(std::cos(phi), std::sin(phi));
-      if (ws.contains(anchor.x(), anchor.y())) break;
-    }
-    // The path's middle by arc length.
-    const double half = path_length(path.points) / 2;
-    std::size_t mid = 0;
-    for (double walked = 0; mid + 1 < path.points.size(); ++mid) {
-      walked += (path.points[mid + 1] - path.points[mid]).norm();
-      if (walked >= half) break;
-    }
-    const Eigen::Rotation2Dd rotation(angle);
+    // A placement: a path, a rotation and an anchor; redrawn while the person would appear
+    // closer to the base than min_entry_distance.
+    const SourcePath* chosen = nullptr;
+    std::vector<Eigen::Vector2d>::const_iterator first, last;
     std::vector<Eigen::Vector2d> placed;
-    placed.reserve(path.points.size());
-    for (const auto& p : path.points) placed.push_back(anchor + rotation * (p - path.points[mid]));
-    // The tracker sees the operator from the first to the last sample inside the workspace.
-    auto inside = [&](const Eigen::Vector2d& p) { return ws.contains(p.x(), p.y()); };
-    const auto first = std::find_if(placed.begin(), placed.end(), inside);
-    if (first == placed.end()) continue;
-    const auto last = std::find_if(placed.rbegin(), placed.rend(), inside).base();
+    for (int attempt = 0; attempt < 100 && chosen == nullptr; ++attempt) {
+      const SourcePath& path = paths[static_cast<std::size_t>(uniform(rng) * paths.size())];
+      const double angle = 2 * std::numbers::pi * uniform(rng);
+      // The anchor: uniform in the disc around the base, redrawn until inside the workspace.
+      Eigen::Vector2d anchor = base;
+      for (int tries = 0; tries < 100; ++tries) {
+        const double r = options.approach_radius * std::sqrt(uniform(rng));
+        const double phi = 2 * std::numbers::pi * uniform(rng);
+        anchor = base + r * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+        if (ws.contains(anchor.x(), anchor.y())) break;
+      }
+      // The path's middle by arc length.
+      const double half = path_length(path.points) / 2;
+      std::size_t mid = 0;
+      for (double walked = 0; mid + 1 < path.points.size(); ++mid) {
+        walked += (path.points[mid + 1] - path.points[mid]).norm();
+        if (walked >= half) break;
+      }
+      const Eigen::Rotation2Dd rotation(angle);
+      placed.clear();
+      placed.reserve(path.points.size());
+      for (const auto& p : path.points) placed.push_back(anchor + rotation * (p - path.points[mid]));
+      // The tracker sees the operator from the first to the last sample inside the workspace.
+      auto inside = [&](const Eigen::Vector2d& p) { return ws.contains(p.x(), p.y()); };
+      first = std::find_if(placed.cbegin(), placed.cend(), inside);
+      if (first == placed.cend()) {
+        if (options.min_entry_distance <= 0) break;  // as before: this arrival never shows
+        continue;
+      }
+      if ((*first - base).norm() < options.min_entry_distance) continue;
+      last = std::find_if(placed.crbegin(), placed.crend(), inside).base();
+      chosen = &path;
+    }
+    if (chosen == nullptr) continue;
+    const SourcePath& path = *chosen;
     Operator op;
     op.id = out.size();
     op.enter_step = static_cast<std::size_t>(std::ceil(t / scenario.dt));

@@ -59,6 +59,11 @@ struct OperatorOptions {
   /// around the robot's base (inside the workspace), the path rotated uniformly: paths pass
   /// near the robot, and those anchored inside its reach cross its working area.
   double approach_radius = 1.8;  ///< m
+  /// m: the first tracked sample must be at least this far from the robot's base, so that a
+  /// person walks into the tracker's view instead of appearing next to the arm (a recorded
+  /// track may start anywhere in its scene). Placements are redrawn (path, rotation, anchor)
+  /// up to 100 times; an arrival that finds none is dropped. 0: any start.
+  double min_entry_distance = 0;
 };
 
 /// The operators of a day of `steps` steps of `dt`: entry times from a seeded Poisson process

@@ -30,11 +30,12 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   // each prediction the cell would make.
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
-    Decision d{robot.step, h.id, 0, 1, true, false, robot.plan_time, false};
+    const models::RobotState state{robot.plan_time, robot.rate, robot.halting};
+    Decision d{robot.step, h.id, 0, 1, true, false, robot.plan_time, state, false};
     try {
       const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
                                             h.a.x(), h.a.y());
-      const auto p = predictor_.predict(s, robot.plan_time);
+      const auto p = predictor_.predict(s, state);
       d.bad = p.bad;
       d.upper = p.upper();
       d.halt = p.halt;

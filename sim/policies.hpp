@@ -31,6 +31,8 @@ struct TrackedHuman {
 struct RobotView {
   std::size_t step = 0;  ///< the tracker step of the decision
   double plan_time = 0;
+  double rate = 1;       ///< the robot's speed along its plan, a fraction of the plan's
+  bool halting = false;  ///< a halt is in effect (braking or at rest)
   models::JointState q;
   models::JointRates planned_rates;
 };
@@ -72,6 +74,7 @@ class PredictorPolicy final : public Policy {
     bool halt = true;
     bool fail_safe = false;  ///< the state could not be represented: halted without a number
     double plan_time = 0;    ///< of the robot when it was decided
+    models::RobotState robot;  ///< the robot when it was decided
     /// Set by the study: whether that person, on their true path, would have an impact with
     /// the robot doing what this GO committed it to (sim::impact_on_motion).
     bool committed_impact = false;

@@ -180,7 +180,7 @@ StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
     for (auto d : p->decisions())
       if (!d.halt && !d.fail_safe && d.step < halted.size() && !halted[d.step]) {
         d.committed_impact =
-            impact_on_motion(sc, sc.motion(plan, d.plan_time), operators[d.operator_id], d.step,
+            impact_on_motion(sc, sc.motion(plan, d.robot), operators[d.operator_id], d.step,
                              horizon, day.substeps, day.robot_speed_threshold);
         run.decisions.push_back(d);
       }

@@ -18,9 +18,7 @@ DayOptions day_options(const models::Scenario& scenario, std::size_t steps) {
   o.braking_profile = scenario.braking_profile;
   o.decision_latency = scenario.decision_latency;
   o.robot_speed_threshold = scenario.robot_speed_threshold;
-  const models::RobotLimits fast = scenario.program.limits_of(models::SpeedClass::fast);
-  o.resume_time = std::max(fast.theta.max_speed / fast.theta.max_accel,
-                           fast.rho.max_speed / fast.rho.max_accel);
+  o.resume_time = scenario.resume_time();
   return o;
 }
 
@@ -122,7 +120,8 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
     bool says_halt = false;
     if (!humans.empty()) {
       ++out.tracked_steps;
-      const RobotView view{k, plan_time, plan.pose(plan_time), plan.velocity(plan_time)};
+      const RobotView view{k, plan_time, rate, halt_in_effect, plan.pose(plan_time),
+                           plan.velocity(plan_time)};
       says_halt = policy.halt(humans, view);
     }
     // The resume rule.

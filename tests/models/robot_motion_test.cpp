@@ -77,6 +77,35 @@ TEST(RobotMotion, GoThenBrakeIsTheHandComputedTrapezoid) {
   EXPECT_FALSE(p.braking());
 }
 
+TEST(RobotMotion, AGoFromRestWaitsForTheLatencyRampsUpThenBrakes) {
+  // At rest with a halt in effect, cruising part of the plan: the GO acts after 0.1 s, the
+  // rate ramps 0 -> 1 over 0.5 s, so by go_time = 0.43 s it is 0.66; then a linear brake from
+  // 0.66 (1 s from full speed: 0.66 s to rest).
+  const Plan plan = realize(half_turns(), 1, 10);
+  const GoTiming go{0.1, 0.43, 0.5, {1.0, {{0, 1}, {1, 0}}}};
+  const RobotMotion m = RobotMotion::go_then_brake(plan, RobotState{0.8, 0.0, true}, go);
+  EXPECT_EQ(m.rate(0.05), 0);
+  EXPECT_NEAR(m.plan_time(0.1), 0.8, 1e-12);
+  EXPECT_NEAR(m.rate(0.3), 0.4, 1e-12);
+  EXPECT_NEAR(m.plan_time(0.3), 0.8 + 0.5 * 0.2 * 0.2 / 0.5, 1e-12);  // ∫ s/0.5
+  const double r_go = 0.33 / 0.5;
+  EXPECT_NEAR(m.rate(0.43), r_go, 1e-12);
+  EXPECT_NEAR(m.rate(0.43 + 0.33), r_go - 0.33, 1e-12);
+  EXPECT_NEAR(m.rest_time(), 0.43 + r_go, 1e-12);
+  // Covered: the ramp's r_go^2 T / 2, then the brake's r_go^2 / 2 (1 s from full speed).
+  EXPECT_NEAR(m.plan_time(5), 0.8 + 0.5 * r_go * r_go * 0.5 + 0.5 * r_go * r_go, 1e-12);
+  EXPECT_NEAR(m.velocity(0.3).theta, 0.4 * pi / 2, 1e-12);
+  // Its speed bound peaks where the ramp ends.
+  EXPECT_NEAR(m.max_point_speed(0.3, 0.6), r_go * pi / 2, 1e-12);
+  // Running at full speed, it is go_then_brake from t0.
+  const RobotMotion a = RobotMotion::go_then_brake(plan, RobotState{0.8, 1.0, false}, go);
+  const RobotMotion b = RobotMotion::go_then_brake(plan, 0.8, 0.43, go.braking);
+  for (const double tau : {0.0, 0.2, 0.43, 0.9, 1.5}) {
+    EXPECT_EQ(a.plan_time(tau), b.plan_time(tau)) << tau;
+    EXPECT_EQ(a.rate(tau), b.rate(tau)) << tau;
+  }
+}
+
 TEST(RobotMotion, SpeedBoundFallsWithTheBrake) {
   const Plan plan = realize(half_turns(), 1, 10);
   const RobotMotion m = RobotMotion::go_then_brake(plan, 0.8, 0.43, {1.0, {{0, 1}, {1, 0}}});

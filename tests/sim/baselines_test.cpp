@@ -50,7 +50,7 @@ TEST(Baselines, SpeedTowardsTheHumanByHand) {
 TEST(Baselines, ProximityPolicyHaltsWithinRangeOfTheInflatedLink) {
   // Inflation 0.05 + 0.2 = 0.25: a human at (0.5, 1.0) is 1.0 - 0.25 = 0.75 m from the link.
   ProximityPolicy near(kRobot, 0.8), far(kRobot, 0.7);
-  const RobotView view{0, 0, {0, 1.0}, {}};
+  const RobotView view{0, 0, 1, false, {0, 1.0}, {}};
   const std::vector<TrackedHuman> humans{
       {0, {0.5, 1.0}, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}};
   EXPECT_TRUE(near.halt(humans, view));
@@ -61,13 +61,13 @@ TEST(Baselines, SsmPolicyUsesTheMeasuredSpeedWhenAsked) {
   // Separation 0.75 m. Constant 1.6 m/s: S_p = 2.11 > 0.75, halt. Measured 0.2 m/s on a standing
   // robot: S_p = 0.2 * 1.1 + 0.35 = 0.57 < 0.75, go.
   SsmPolicy constant(kRobot, SsmParameters{}, false), measured(kRobot, SsmParameters{}, true);
-  const RobotView view{0, 0, {0, 1.0}, {}};
+  const RobotView view{0, 0, 1, false, {0, 1.0}, {}};
   const std::vector<TrackedHuman> humans{{0, {0.5, 1.0}, {0.2, 0}, Eigen::Vector2d::Zero()}};
   EXPECT_TRUE(constant.halt(humans, view));
   EXPECT_FALSE(measured.halt(humans, view));
   // The same human with the robot turning towards it at 1 rad/s: the point moves at 0.5 m/s
   // towards it, S_p = 0.57 + 0.05 + 0.25 = 0.87 > 0.75: halt.
-  const RobotView turning{0, 0, {0, 1.0}, {1.0, 0}};
+  const RobotView turning{0, 0, 1, false, {0, 1.0}, {1.0, 0}};
   EXPECT_TRUE(measured.halt(humans, turning));
 }
 
