@@ -33,8 +33,14 @@ struct HumanSample {
 };
 
 /// States from the ETH/UCY tracks: finite differences (eq. 1) at the data's 0.4 s, each track
-/// rotated randomly and moved so that it passes through a random point of the workspace.
-std::vector<HumanSample> human_samples(const hrisk::models::Scenario& sc, double plan_duration) {
+/// rotated randomly and moved so that it passes through a random point of the 4 m x 3 m
+/// around the robot's base (the shoe cell's tracker view before it grew to 10 m x 10 m: the
+/// same population as the earlier figures, and the hard one, people near the arm).
+std::vector<HumanSample> human_samples(const hrisk::models::Scenario& scenario,
+                                       double plan_duration) {
+  hrisk::models::Scenario sc = scenario;
+  sc.workspace = {sc.robot.base.x() - 2.0, sc.robot.base.x() + 2.0, sc.robot.base.y() - 1.5,
+                  sc.robot.base.y() + 1.5};
   const auto dir = std::filesystem::path(HRISK_SHARED_DIR) / "data" / "ethucy";
   std::vector<std::string> files;
   if (std::filesystem::exists(dir))

@@ -213,10 +213,10 @@ CellSet swept_occupancy(const PlanarRobot& robot, const Plan& plan, double t0, d
 namespace {
 
 // Calls sink(j, interval) for each row j of the cells whose closed square meets the convex
-// polygon `pts` (in order) grown by `radius`. The extent of a convex set within a row strip is
-// attained on its boundary, which lies in the vertices' disks and the edges offset by
-// ±radius; all of those lie in the set, so the hull of their extents is exact (as for a
-// capsule).
+// polygon `pts` (in order, either orientation) grown by `radius`. The extent of a convex set
+// within a row strip is attained on its boundary, which lies in the vertices' disks and the
+// edges offset outwards by radius; all of those lie in the set, so the hull of their extents
+// is exact (as for a capsule).
 template <class Sink>
 void for_each_polygon_row(std::span<const Eigen::Vector2d> pts, double radius, double dx,
                           Sink&& sink) {
@@ -227,11 +227,24 @@ void for_each_polygon_row(std::span<const Eigen::Vector2d> pts, double radius, d
   std::array<Eigen::Vector2d, 8> normal;
   std::array<bool, 8> has_edge{};
   const std::size_t n = pts.size();
+  // Twice the signed area: for a proper polygon only the outward offset of each edge is on
+  // the boundary (the inward one lies inside); a flat one needs both.
+  double area2 = 0;
+  for (std::size_t e = 0; e < n; ++e) {
+    const Eigen::Vector2d& p = pts[e];
+    const Eigen::Vector2d& q = pts[(e + 1) % n];
+    area2 += p.x() * q.y() - q.x() * p.y();
+  }
+  double perimeter = 0;
+  for (std::size_t e = 0; e < n; ++e) perimeter += (pts[(e + 1) % n] - pts[e]).norm();
+  const bool flat = std::abs(area2) <= 1e-12 * std::max(1.0, perimeter * perimeter);
+  const double outward = area2 >= 0 ? 1.0 : -1.0;  // counter-clockwise: right of each edge
   for (std::size_t e = 0; e < n; ++e) {
     const Eigen::Vector2d d = pts[(e + 1) % n] - pts[e];
     const double len = d.norm();
     has_edge[e] = len > 0;
-    normal[e] = len > 0 ? Eigen::Vector2d(-d.y() / len, d.x() / len) : Eigen::Vector2d::Zero();
+    normal[e] = len > 0 ? Eigen::Vector2d(outward * d.y() / len, -outward * d.x() / len)
+                        : Eigen::Vector2d(0, 0);
   }
   for (int j = j_lo; j <= j_hi; ++j) {
     const double y_lo = j * dx, y_hi = (j + 1) * dx;
@@ -242,7 +255,7 @@ void for_each_polygon_row(std::span<const Eigen::Vector2d> pts, double radius, d
       const Eigen::Vector2d& p = pts[e];
       const Eigen::Vector2d& q = pts[(e + 1) % n];
       add_segment(ext, p + r * normal[e], q + r * normal[e], y_lo, y_hi);
-      add_segment(ext, p - r * normal[e], q - r * normal[e], y_lo, y_hi);
+      if (flat) add_segment(ext, p - r * normal[e], q - r * normal[e], y_lo, y_hi);
     }
     if (ext.empty()) continue;
     sink(j, CellInterval{static_cast<int>(std::ceil(ext.lo / dx - 1)),
