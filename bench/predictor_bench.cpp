@@ -120,7 +120,8 @@ void report(benchmark::State& state, std::vector<double>& us) {
 /// `go`: the scenario's question (what a GO commits to: m = 5 steps with the brake, swept
 /// occupancy, the robot-speed rule); otherwise the paper's (the plan over ceil(0.99 / 0.33) = 3
 /// steps at the instants, the relative-speed rule), as before issue 12.
-void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go) {
+void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go,
+                double drop_fraction = 0) {
   Fixture* f = fixture(dx);
   if (f == nullptr || f->humans.empty()) {
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
@@ -134,10 +135,11 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
     o.halt_threshold = f->scenario.halt_threshold;
   }
   o.early_exit = early_exit;
+  o.drop_fraction = drop_fraction;
   hrisk::checker::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
   std::vector<double> us;
   std::vector<std::tuple<double, std::size_t, bool, std::size_t>> cost;  // latency, states, halt, steps
-  std::size_t halts = 0, touched = 0;
+  std::size_t halts = 0, touched = 0, refined = 0;
   for (auto _ : state) {
     us.clear();
     cost.clear();
@@ -151,6 +153,7 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
       benchmark::DoNotOptimize(p.bad);
       cost.emplace_back(us.back(), p.states_touched, p.halt, p.steps_run);
       halts += p.halt;
+      refined += p.refined;
       touched += p.states_touched;
     }
   }
@@ -168,6 +171,8 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
     state.counters["slowest1pc_states"] = slow_states / n;
     state.counters["slowest1pc_halt_share"] = slow_halts / n;
   }
+  state.counters["refined_share"] =
+      static_cast<double>(refined) / static_cast<double>(state.iterations() * f->humans.size());
   state.counters["halt_share"] =
       static_cast<double>(halts) / static_cast<double>(state.iterations() * f->humans.size());
   state.counters["mean_states"] =
@@ -254,6 +259,17 @@ BENCHMARK_CAPTURE(BM_Predict, dx2_plan_early_exit, "0.02", true, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx2_plan_full, "0.02", false, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+// Finite-state-projection pruning (states below drop_fraction·θ carried in the upper bound,
+// an exact re-run when that leaves the verdict open).
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_drop1pc, "0.05", true, true, 0.01)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_drop1pc, "0.02", true, true, 0.01)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_drop10pc, "0.02", true, true, 0.1)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BackwardLocalDtmc, dx10, "0.10")->Iterations(1)->Unit(benchmark::kMillisecond);

@@ -447,8 +447,9 @@ class Propagation {
 
   Propagation(const models::CellTransitions& transitions, const Tables& tables,
               const models::PlanarRobot& robot, const models::RobotMotion& motion,
-              const PredictorOptions& options)
-      : transitions_(transitions),
+              const PredictorOptions& options, double floor)
+      : floor_(floor),
+        transitions_(transitions),
         tables_(tables),
         options_(options),
         horizon_(robot, motion, options, transitions.dx(), transitions.dt(), transitions.dv()),
@@ -458,11 +459,18 @@ class Propagation {
         slow_(horizon_, m_) {}
 
   Prediction run(const std::vector<std::pair<models::CellState, double>>& start);
+  /// The verdict at the end of a run: HALT once bad + truncation reaches θ, GO when even the
+  /// dropped mass cannot bring it there; otherwise the pruning left it open.
+  void conclude(const char* decided_by);
+  bool ambiguous() const { return ambiguous_; }
 
  private:
+  const double floor_;  // states lighter than this are dropped
+  bool ambiguous_ = false;
   /// The verdict is known: bad + truncation reached θ, or cannot with `open` mass still open.
   bool settled(double open) const {
-    return out_.bad + out_.truncation >= theta_ || out_.bad + out_.truncation + open < theta_;
+    return out_.bad + out_.truncation >= theta_ ||
+           out_.bad + out_.truncation + out_.dropped + open < theta_;
   }
   bool is_safe(const Key& s, std::size_t k) const;
   template <class F>
@@ -636,6 +644,12 @@ bool Propagation::last_two_steps(const Mass& states, double& remaining,
   return false;
 }
 
+void Propagation::conclude(const char* decided_by) {
+  out_.halt = out_.bad + out_.truncation >= theta_;
+  out_.decided_by = decided_by;
+  ambiguous_ = !out_.halt && out_.dropped > 0 && out_.upper() >= theta_;
+}
+
 Prediction Propagation::run(const std::vector<std::pair<models::CellState, double>>& start) {
   const std::size_t m = m_;
   Mass mass, next;
@@ -653,6 +667,8 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
         out_.bad += w;
       else if (is_safe(s, k))
         out_.safe += w;
+      else if (w < floor_)
+        out_.dropped += w;
       else {
         undecided += w;
         mass[kept++] = {key, w};
@@ -673,8 +689,7 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
       if (options_.early_exit || mass.empty() || k == m) break;
     }
     if (mass.empty() || k == m) {
-      out_.halt = out_.bad + out_.truncation >= theta_;
-      out_.decided_by = "horizon";
+      conclude("horizon");
       break;
     }
     // Successors that are bad or safe at step k + 1 are absorbed at once (the classification
@@ -735,14 +750,13 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
       out_.halt = out_.bad + out_.truncation >= theta_;
       out_.decided_by = out_.halt ? "threshold reached" : "cannot reach threshold";
       out_.states_touched += next.size();
-      break;
+      break;  // settled(): the dropped mass is already on its side
     }
     if (fused) {
       // Every successor went through its last step: nothing is left undecided.
       out_.undecided = 0;
       out_.steps_run = advanced;
-      out_.halt = out_.bad + out_.truncation >= theta_;
-      out_.decided_by = "horizon";
+      conclude("horizon");
       break;
     }
     merge(next);
@@ -773,7 +787,15 @@ Prediction CollisionPredictor::predict(
       options_.question == models::Question::plan
           ? models::RobotMotion::plan_only(plan_, robot.plan_time)
           : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
-  return Propagation(transitions_, *tables_, robot_, motion, options_).run(start);
+  const double floor = options_.drop_fraction * options_.halt_threshold;
+  Propagation pruned(transitions_, *tables_, robot_, motion, options_, floor);
+  Prediction p = pruned.run(start);
+  if (!pruned.ambiguous()) return p;
+  Propagation exact(transitions_, *tables_, robot_, motion, options_, 0);
+  Prediction q = exact.run(start);
+  q.refined = true;
+  q.states_touched += p.states_touched;
+  return q;
 }
 
 PredictorOptions predictor_options(const models::Scenario& scenario) {

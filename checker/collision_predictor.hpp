@@ -39,9 +39,14 @@ struct PredictorOptions {
   /// (dp = V' for every successor); equal to the successor-by-successor sum up to rounding
   /// (~1e-15; tested).
   bool row_sums = true;
+  /// Finite-state-projection pruning: a state whose mass is below drop_fraction·θ is not
+  /// expanded; its mass is carried in the upper bound (Prediction::dropped). The verdict stays
+  /// the exact one: when bad + truncation stays below θ but the dropped mass could reach it,
+  /// the prediction is run again without dropping (Prediction::refined). 0: off.
+  double drop_fraction = 0;
 };
 
-/// One prediction. The impact probability lies in [bad, bad + truncation + undecided]:
+/// One prediction. The impact probability lies in [bad, bad + truncation + undecided + dropped]:
 /// `truncation` is the abstraction's mass that left its bounds (never renormalised), and
 /// `undecided` the mass still in play when it stopped early (0 when it ran to the horizon).
 struct Prediction {
@@ -49,6 +54,8 @@ struct Prediction {
   double safe = 0;
   double truncation = 0;
   double undecided = 0;
+  double dropped = 0;   ///< mass of states too light to expand (PredictorOptions::drop_fraction)
+  bool refined = false;  ///< the pruned run was ambiguous: this is the exact one
   bool halt = false;
   std::string decided_by;     ///< "threshold reached", "cannot reach threshold", "horizon"
   std::size_t steps_run = 0;  ///< steps propagated (0: decided on the current state)
@@ -56,7 +63,7 @@ struct Prediction {
   /// the last step (which are not built as states).
   std::size_t states_touched = 0;
   bool stopped_early = false;
-  double upper() const { return bad + truncation + undecided; }
+  double upper() const { return bad + truncation + undecided + dropped; }
 };
 
 /// The collision fast path (DESIGN.md §4): from the current human cell state, propagate the

@@ -332,6 +332,46 @@ TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdictOfAGo) {
   EXPECT_LT(halts, n - n / 20);
 }
 
+TEST(PredictorOnAbstraction, DroppingLightStatesNeverFlipsTheExactVerdict) {
+  // Thresholds a hair above and below each state's exact bad + truncation, where a bound that
+  // is off by a little flips the verdict; pruned runs at three floors must agree (and say
+  // when they had to re-run exactly).
+  ShoeCell cell(1, 1, false);
+  PredictorOptions options = predictor_options(cell.scenario);
+  options.early_exit = false;
+  const CollisionPredictor exact(*cell.transitions, cell.robot, cell.plan, options);
+  std::mt19937_64 rng(81);
+  std::uniform_real_distribution<double> px(1.0, 3.0), py(0.5, 2.5), v(-1.2, 1.2), t(0, 60);
+  int tested = 0, refined = 0, dropped = 0;
+  for (int trial = 0; trial < 200 && tested < 25; ++trial) {
+    const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+    double t0 = t(rng);
+    while (!cell.plan.segment_at(t0 + 0.5).moving) t0 = t(rng);
+    const auto e = exact.predict(s, t0);
+    const double answer = e.bad + e.truncation;
+    if (answer < 1e-6 || answer > 0.999) continue;
+    ++tested;
+    for (const double fraction : {0.01, 0.1, 0.5})
+      for (const bool early : {false, true})
+        for (const double theta : {answer * (1 + 1e-9), answer * (1 - 1e-9), 2 * answer}) {
+          PredictorOptions o = options;
+          o.drop_fraction = fraction;
+          o.early_exit = early;
+          o.halt_threshold = theta;
+          const auto p = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, o)
+                             .predict(s, t0);
+          EXPECT_EQ(p.halt, answer >= theta) << trial << " " << fraction << " " << theta;
+          EXPECT_LE(p.bad, e.bad + 1e-14);
+          EXPECT_GE(p.upper() + 1e-14, answer);
+          refined += p.refined;
+          dropped += p.dropped > 0;
+        }
+  }
+  EXPECT_GE(tested, 15);
+  EXPECT_GT(dropped, 20);  // the floors did drop states
+  EXPECT_GT(refined, 5);   // and some verdicts needed the exact re-run
+}
+
 /// The first segment of `plan` after plan time `after` that satisfies `pred`.
 template <class Pred>
 const models::PlanSegment* find_segment(const models::Plan& plan, double after, Pred pred) {
