@@ -206,6 +206,15 @@ CollisionPredictor::CollisionPredictor(const models::CellTransitions& transition
       options_(options),
       tables_(std::make_shared<const Tables>(transitions, static_cast<int>(options.steps))) {}
 
+CollisionPredictor::CollisionPredictor(const CollisionPredictor& other, PredictorOptions options)
+    : transitions_(other.transitions_),
+      robot_(other.robot_),
+      plan_(other.plan_),
+      options_(options),
+      tables_(options.steps == other.options_.steps
+                  ? other.tables_
+                  : std::make_shared<const Tables>(transitions_, static_cast<int>(options.steps))) {}
+
 Prediction CollisionPredictor::predict(const models::CellState& start, double t0) const {
   return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, t0);
 }

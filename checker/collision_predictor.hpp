@@ -85,6 +85,8 @@ class CollisionPredictor {
   /// them. predict() is const and may run from several threads.
   CollisionPredictor(const models::CellTransitions& transitions, const models::PlanarRobot& robot,
                      const models::Plan& plan, PredictorOptions options);
+  /// The same cell with other options, sharing `other`'s tables when the horizon is the same.
+  CollisionPredictor(const CollisionPredictor& other, PredictorOptions options);
 
   /// From one cell state, the robot running at plan time t0.
   Prediction predict(const models::CellState& start, double t0) const;

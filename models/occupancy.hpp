@@ -79,7 +79,7 @@ CellSet occupancy(const PlanarRobot& robot, const JointState& q, double dx);
 
 /// The cells covered by the inflated link at some time of [t0, t1] (plan time). Conservative:
 /// poses are sampled so that no link point moves more than `tolerance` between samples (by
-/// Plan::max_point_speed), and each is inflated by tolerance/2 more. tolerance ≤ 0: Δx/2.
+/// Plan::max_point_speed); covered as swept_cells does. tolerance ≤ 0: Δx/4.
 CellSet swept_occupancy(const PlanarRobot& robot, const Plan& plan, double t0, double t1, double dx,
                         double tolerance = 0);
 

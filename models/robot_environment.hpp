@@ -25,7 +25,7 @@ struct RobotEnvironmentOptions {
   double dt = 0.33;  // s, step length
   /// `occupied` at step k covers the sweep over [t_k, t_k + Δt], not only the pose at t_k.
   bool swept = false;
-  double sweep_tolerance = 0;  // m, 0: Δx/2 (swept_occupancy)
+  double sweep_tolerance = 0;  // m, 0: Δx/4 (swept_cells)
   double robot_speed_threshold = 0.25;  // m/s, of the `moving` atom
 };
 

@@ -55,7 +55,7 @@ struct Scenario {
   double relative_speed_threshold = 0.25;  // m/s: slower contacts are tolerated
   double halt_threshold = 0.05;            // probability of an impact that halts the robot
   bool swept_occupancy = true;             // occupied = covered at some time of [t, t + Δt]
-  double sweep_tolerance = 0;              // m, 0: Δx/2 (see swept_occupancy)
+  double sweep_tolerance = 0;              // m, 0: Δx/4 (see swept_cells)
   RobotGeometry robot;
   TaskProgram program;
 
