@@ -807,6 +807,27 @@ Prediction CollisionPredictor::predict(
   return q;
 }
 
+bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,
+                                   const models::RobotState& robot) const {
+  const models::RobotMotion motion =
+      options_.question == models::Question::plan
+          ? models::RobotMotion::plan_only(plan_, robot.plan_time)
+          : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
+  const double dt = transitions_.dt();
+  const double horizon = static_cast<double>(options_.steps + 1) * dt;  // through the last step
+  const double h = dt / 20;
+  const double threshold = options_.impact == models::ImpactRule::robot_speed
+                               ? options_.robot_speed_threshold
+                               : -1.0;  // relative speed: any contact may be an impact
+  for (double tau = 0; tau < horizon; tau += h) {
+    if (!(motion.max_point_speed(tau, tau + h) > threshold)) continue;
+    // Within [τ, τ + h] the link moves at most the bound × h; the person at most max_speed·(τ + h).
+    const double reach = max_speed * (tau + h) + motion.max_point_speed(tau, tau + h) * h;
+    if (robot_.clearance(motion.pose(tau), p) <= reach + transitions_.dx()) return true;
+  }
+  return false;
+}
+
 PredictorOptions predictor_options(const models::Scenario& scenario) {
   PredictorOptions o;
   o.steps = scenario.steps();

@@ -99,6 +99,13 @@ class CollisionPredictor {
   Prediction predict(const std::vector<std::pair<models::CellState, double>>& start,
                      const models::RobotState& robot) const;
 
+  /// For a person at p whose velocity is not known yet (a first sighting): whether, walking
+  /// straight at up to max_speed from now, they could touch the robot during the horizon
+  /// while it moves faster than the robot-speed threshold (the relative-speed rule: at all) —
+  /// the worst case over every velocity, checked every Δt/20 against the link's clearance
+  /// (inflated) and the motion's speed bound. Conservative; no probability.
+  bool may_reach(const Eigen::Vector2d& p, double max_speed, const models::RobotState& robot) const;
+
   const PredictorOptions& options() const { return options_; }
   /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).
   std::size_t table_bytes() const;

@@ -31,7 +31,19 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
     const models::RobotState state{robot.plan_time, robot.rate, robot.halting};
-    Decision d{robot.step, h.id, 0, 1, true, false, robot.plan_time, state, false};
+    Decision d{robot.step, h.id, 0, 1, true, false, false, robot.plan_time, state, false};
+    if (h.samples < 2) {
+      // No velocity yet: the worst case over every speed the abstraction knows.
+      d.no_velocity = true;
+      d.halt = predictor_.may_reach(h.p, transitions_.velocity_radius() * transitions_.dv(), state);
+      d.upper = d.halt ? 1 : 0;
+      decisions_.push_back(d);
+      latencies_us_.push_back(static_cast<float>(
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+              .count()));
+      halt = halt || d.halt;
+      continue;
+    }
     try {
       const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
                                             h.a.x(), h.a.y());

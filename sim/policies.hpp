@@ -23,6 +23,7 @@ struct TrackedHuman {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
   Eigen::Vector2d a = Eigen::Vector2d::Zero();
+  std::size_t samples = 3;  ///< samples of this track so far (1: v unknown, 2: a unknown)
 };
 
 /// The robot as a policy sees it at one step: the pose at the current plan time and the joint
@@ -54,7 +55,10 @@ class NoPolicy final : public Policy {
 
 /// The hrisk predictor (checker::CollisionPredictor) at threshold θ: halt when the impact
 /// probability within m steps of any tracked human can reach θ. A state outside the range of
-/// the abstraction's cell packing halts (fail-safe). Records the latency of every prediction.
+/// the abstraction's cell packing halts (fail-safe). A person seen for the first time has no
+/// velocity yet: halt if, walking straight at the abstraction's top speed, they could touch the
+/// moving arm within the horizon (CollisionPredictor::may_reach). Records the latency of every
+/// prediction.
 class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
@@ -73,6 +77,9 @@ class PredictorPolicy final : public Policy {
     double bad = 0, upper = 1;
     bool halt = true;
     bool fail_safe = false;  ///< the state could not be represented: halted without a number
+    /// A first sighting (no velocity yet): decided by CollisionPredictor::may_reach, the worst
+    /// case over every velocity up to the abstraction's speed bound, without a probability.
+    bool no_velocity = false;
     double plan_time = 0;    ///< of the robot when it was decided
     models::RobotState robot;  ///< the robot when it was decided
     /// Set by the study: whether that person, on their true path, would have an impact with

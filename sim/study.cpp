@@ -178,7 +178,8 @@ StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
     const models::Scenario& sc = *cell.scenario;
     const double horizon = static_cast<double>(sc.steps()) * sc.dt;
     for (auto d : p->decisions())
-      if (!d.halt && !d.fail_safe && d.step < halted.size() && !halted[d.step]) {
+      if (!d.halt && !d.fail_safe && !d.no_velocity && d.step < halted.size() &&
+          !halted[d.step]) {
         d.committed_impact =
             impact_on_motion(sc, sc.motion(plan, d.robot), operators[d.operator_id], d.step,
                              horizon, day.substeps, day.robot_speed_threshold);

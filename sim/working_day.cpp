@@ -112,7 +112,7 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
       const std::size_t j = k - op.enter_step;
       const Eigen::Vector2d& p = op.p[j];
       if (!scenario.workspace.contains(p.x(), p.y())) continue;
-      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), std::min<std::size_t>(j + 1, 3)};
       if (j >= 1) t.v = (p - op.p[j - 1]) / dt;
       if (j >= 2) t.a = (t.v - (op.p[j - 1] - op.p[j - 2]) / dt) / dt;
       humans.push_back(t);

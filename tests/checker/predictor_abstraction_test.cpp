@@ -430,5 +430,34 @@ TEST(PredictorOnAbstraction, StandingWhereTheBrakingArmWillSweepIsHalt) {
   EXPECT_FALSE(r2.halt) << "[" << r2.bad << ", " << r2.upper() << "]";
 }
 
+TEST(PredictorOnAbstraction, AFirstSightingIsJudgedAtEveryVelocity) {
+  // No velocity yet: HALT iff, walking straight at up to 2.5 m/s, the person could touch the
+  // arm while it moves within the horizon.
+  ShoeCell cell(1, 1, false);
+  const CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan,
+                                     predictor_options(cell.scenario));
+  const auto* move = find_segment(cell.plan, 0, [](const models::PlanSegment& s) {
+    return s.fast && s.from.theta > s.to.theta + 1;
+  });
+  const auto* press = find_segment(cell.plan, 0, [](const models::PlanSegment& s) {
+    return !s.moving && s.duration >= 10;
+  });
+  ASSERT_TRUE(move && press);
+  const Eigen::Vector2d base = cell.robot.geometry().base;
+  const models::RobotState before{move->start - 0.05, 1, false};
+  // 3 m from the base (1.3 m from the inflated tip): reachable in 0.5 s at 2.5 m/s.
+  EXPECT_TRUE(predictor.may_reach(base + Eigen::Vector2d(-3.0, 0), 2.5, before));
+  // 10 m away: no.
+  EXPECT_FALSE(predictor.may_reach(base + Eigen::Vector2d(-10.0, 0), 2.5, before));
+  // Standing still (speed 0) far enough from the sweep: no.
+  EXPECT_FALSE(predictor.may_reach(base + Eigen::Vector2d(0, -3.0), 0.0, before));
+  // The arm rests through the whole horizon (mid glue press): nobody can be hit by it moving.
+  const models::RobotState resting{press->start + 2, 1, false};
+  EXPECT_FALSE(predictor.may_reach(base + Eigen::Vector2d(0.5, 0), 2.5, resting));
+  // A halted robot at rest, resuming: it moves again within the horizon.
+  const models::RobotState halted{move->start + 0.5, 0, true};
+  EXPECT_TRUE(predictor.may_reach(base + Eigen::Vector2d(-2.0, 0.5), 2.5, halted));
+}
+
 }  // namespace
 }  // namespace hrisk::checker
