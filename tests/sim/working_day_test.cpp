@@ -95,8 +95,10 @@ TEST(WorkingDay, AHumanStandingInThePathIsStoppedByEveryPolicy) {
     EXPECT_EQ(o.impacts, 0u) << o.policy;
     EXPECT_EQ(o.impacts_robot_moving, 0u) << o.policy;
     EXPECT_EQ(o.tracked_steps, o.steps) << o.policy;
-    // Once stopped it stays stopped: the operator never leaves.
-    EXPECT_EQ(o.halts, 1u) << o.policy;
+    // Once stopped it stays stopped: the operator never leaves. The predictor also halts at
+    // its first sighting (no velocity yet: the worst case over every speed), then resumes
+    // when the next sample shows them standing.
+    EXPECT_EQ(o.halts, o.policy.rfind("hrisk", 0) == 0 ? 2u : 1u) << o.policy;
     EXPECT_LT(o.cycles, unprotected.cycles) << o.policy;
     expect_counts_add_up(o, cell.scenario.dt);
   }
@@ -113,7 +115,11 @@ TEST(WorkingDay, BrakingCarriesTheRobotOnAfterTheHaltCommand) {
   PredictorPolicy instant(cell.kernel, cell.robot, cell.plan, cell.predictor_options(0.05));
   const auto stopped = simulate_day(cell.scenario, cell.plan, ops, instant, day);
   EXPECT_GT(braking.plan_time, stopped.plan_time);
-  EXPECT_LE(braking.plan_time - stopped.plan_time, 0.5 * 1.0 + 1e-9);
+  // Each halt lets the braking robot run on at most half its braking time of plan (linear
+  // braking from full speed), and a resume ramps up no faster than the instant one.
+  EXPECT_EQ(braking.halts, stopped.halts);
+  EXPECT_LE(braking.plan_time - stopped.plan_time,
+            0.5 * 1.0 * static_cast<double>(braking.halts) + 1e-9);
   expect_counts_add_up(braking, cell.scenario.dt);
 }
 
