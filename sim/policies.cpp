@@ -31,7 +31,7 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
     const models::RobotState state{robot.plan_time, robot.rate, robot.halting};
-    Decision d{robot.step, h.id, 0, 1, true, false, false, robot.plan_time, state, false};
+    Decision d{robot.step, h.id, 0, 1, true, false, false, state, false};
     if (h.samples < 2) {
       // No velocity yet: the worst case over every speed the abstraction knows.
       d.no_velocity = true;

@@ -80,8 +80,7 @@ class PredictorPolicy final : public Policy {
     /// A first sighting (no velocity yet): decided by CollisionPredictor::may_reach, the worst
     /// case over every velocity up to the abstraction's speed bound, without a probability.
     bool no_velocity = false;
-    double plan_time = 0;    ///< of the robot when it was decided
-    models::RobotState robot;  ///< the robot when it was decided
+    models::RobotState robot;  ///< the robot when it was decided (plan time, rate, halting)
     /// Set by the study: whether that person, on their true path, would have an impact with
     /// the robot doing what this GO committed it to (sim::impact_on_motion).
     bool committed_impact = false;

@@ -189,6 +189,38 @@ TEST(PredictorOnAbstraction, RowSumsEqualTheSuccessorBySuccessorSum) {
   }
 }
 
+/// The early exit against the full propagation over random states and times, at three
+/// thresholds: same verdict, bounds nested, mass conserved. Counts halts and the predictions
+/// that stopped early in the last two steps.
+struct EarlyExitCounts {
+  int halts = 0, skipped = 0, n = 0;
+};
+EarlyExitCounts compare_early_exit(const ShoeCell& cell, PredictorOptions options,
+                                   std::uint64_t seed, int trials) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
+  EarlyExitCounts c;
+  for (const double theta : {0.001, 0.05, 0.5}) {
+    options.halt_threshold = theta;
+    options.early_exit = true;
+    const CollisionPredictor early(*cell.transitions, cell.robot, cell.plan, options);
+    options.early_exit = false;
+    const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
+    for (int trial = 0; trial < trials; ++trial, ++c.n) {
+      const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
+      const double t0 = t(rng);
+      const auto a = early.predict(s, t0), b = full.predict(s, t0);
+      EXPECT_EQ(a.halt, b.halt) << theta << " " << trial;
+      EXPECT_LE(a.bad, b.bad + 1e-14);
+      EXPECT_LE(b.bad + b.truncation, a.upper() + 1e-14);
+      EXPECT_NEAR(b.bad + b.safe + b.truncation, 1.0, 1e-12);
+      c.halts += a.halt;
+      c.skipped += a.stopped_early && a.steps_run == options.steps;  // stopped in the last two
+    }
+  }
+  return c;
+}
+
 TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdict) {
   // The early exit on the real kernels: the last two steps best first (heaviest successors
   // first, the light ones never looked at once the verdict is known), at several thresholds.
@@ -196,30 +228,10 @@ TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdict) {
   PredictorOptions options;
   options.steps = cell.scenario.steps();
   options.relspeed_threshold = cell.scenario.relative_speed_threshold;
-  std::mt19937_64 rng(31);
-  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
-  int halts = 0, skipped = 0, n = 0;
-  for (const double theta : {0.001, 0.05, 0.5}) {
-    options.halt_threshold = theta;
-    options.early_exit = true;
-    const CollisionPredictor early(*cell.transitions, cell.robot, cell.plan, options);
-    options.early_exit = false;
-    const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
-    for (int trial = 0; trial < 150; ++trial, ++n) {
-      const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
-      const double t0 = t(rng);
-      const auto a = early.predict(s, t0), b = full.predict(s, t0);
-      ASSERT_EQ(a.halt, b.halt) << theta << " " << trial;
-      EXPECT_LE(a.bad, b.bad + 1e-14);
-      EXPECT_LE(b.bad + b.truncation, a.upper() + 1e-14);
-      EXPECT_NEAR(b.bad + b.safe + b.truncation, 1.0, 1e-12);
-      halts += a.halt;
-      skipped += a.stopped_early && a.steps_run == options.steps;  // stopped in the last two
-    }
-  }
-  EXPECT_GT(halts, n / 20);  // both verdicts are well represented
-  EXPECT_LT(halts, n - n / 20);
-  EXPECT_GT(skipped, 10);  // and the best-first pass did stop early
+  const auto c = compare_early_exit(cell, options, 31, 150);
+  EXPECT_GT(c.halts, c.n / 20);  // both verdicts are well represented
+  EXPECT_LT(c.halts, c.n - c.n / 20);
+  EXPECT_GT(c.skipped, 10);  // and the best-first pass did stop early
 }
 
 class EarlyExitAtTheAnswer : public ::testing::TestWithParam<std::size_t> {};
@@ -307,29 +319,9 @@ TEST(PredictorOnAbstraction, EqualsTheGeneralPathForWhatAGoCommitsTo) {
 
 TEST(PredictorOnAbstraction, EarlyExitNeverChangesTheVerdictOfAGo) {
   ShoeCell cell(1, 1, false);
-  PredictorOptions options = predictor_options(cell.scenario);
-  std::mt19937_64 rng(71);
-  std::uniform_real_distribution<double> px(0.8, 3.2), py(0.4, 2.6), v(-1.2, 1.2), t(0, 60);
-  int halts = 0, n = 0;
-  for (const double theta : {0.001, 0.05, 0.5}) {
-    options.halt_threshold = theta;
-    options.early_exit = true;
-    const CollisionPredictor early(*cell.transitions, cell.robot, cell.plan, options);
-    options.early_exit = false;
-    const CollisionPredictor full(*cell.transitions, cell.robot, cell.plan, options);
-    for (int trial = 0; trial < 60; ++trial, ++n) {
-      const auto s = cell_state_of(*cell.transitions, px(rng), py(rng), v(rng), v(rng));
-      const double t0 = t(rng);
-      const auto a = early.predict(s, t0), b = full.predict(s, t0);
-      ASSERT_EQ(a.halt, b.halt) << theta << " " << trial;
-      EXPECT_LE(a.bad, b.bad + 1e-14);
-      EXPECT_LE(b.bad + b.truncation, a.upper() + 1e-14);
-      EXPECT_NEAR(b.bad + b.safe + b.truncation, 1.0, 1e-12);
-      halts += a.halt;
-    }
-  }
-  EXPECT_GT(halts, n / 20);
-  EXPECT_LT(halts, n - n / 20);
+  const auto c = compare_early_exit(cell, predictor_options(cell.scenario), 71, 60);
+  EXPECT_GT(c.halts, c.n / 20);
+  EXPECT_LT(c.halts, c.n - c.n / 20);
 }
 
 TEST(PredictorOnAbstraction, DroppingLightStatesNeverFlipsTheExactVerdict) {
