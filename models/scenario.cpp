@@ -13,6 +13,8 @@
 
 namespace hrisk::models {
 
+constexpr std::size_t kMaxHorizonSteps = 64;
+
 std::size_t Scenario::steps() const {
   if (question == Question::plan) return horizon_steps(stop_time, dt, stop_time_tolerance);
   return horizon_steps(go_time() + stop_time, dt, 0);
@@ -588,6 +590,14 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                                               ", " + number_text(s.robot.base.y()) +
                                               ") lies outside the workspace");
   if (auto task = r.child(root, "task", "")) read_task(r, *task, s, robot_ok);
+  // The horizon sizes the predictor's tables and every prediction: bound it where it enters.
+  if (!r.failed() && s.steps() > kMaxHorizonSteps)
+    r.error(root["stop_time"].Mark(),
+            "the prediction horizon would be " + number_text(static_cast<double>(s.steps())) +
+                " steps of dt = " + number_text(s.dt) + " s (" +
+                (s.question == Question::plan ? std::string("stop_time / dt")
+                                              : std::string("(dt + decision_latency + stop_time) / dt")) +
+                "); at most " + std::to_string(kMaxHorizonSteps) + " are supported");
 }
 
 }  // namespace

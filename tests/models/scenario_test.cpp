@@ -416,6 +416,16 @@ TEST(ScenarioErrors, BrakeLatencyQuestionAndImpactRule) {
             "got 'fast'; expected one of: robot_speed, relative_speed\n"
             "    impact: fast\n"
             "            ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1e9\n")),
+            "cell.yaml:7:12: error: the prediction horizon would be 4e+09 steps of dt = 0.25 s "
+            "((dt + decision_latency + stop_time) / dt); at most 64 are supported\n"
+            "  stop_time: 1e9\n"
+            "             ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1.0\ndecision_latency: 20\n")),
+            "cell.yaml:7:12: error: the prediction horizon would be 85 steps of dt = 0.25 s "
+            "((dt + decision_latency + stop_time) / dt); at most 64 are supported\n"
+            "  stop_time: 1.0\n"
+            "             ^\n");
   const std::string brake = "stop_time: 1.0\nbraking: {profile: ";
   EXPECT_EQ(errors(edited("stop_time: 1.0\n", brake + "[[0, 1], [1, 0.5]]}\n")),
             "cell.yaml:8:20: error: 'braking.profile' must start at [0, 1] (full speed when the "
