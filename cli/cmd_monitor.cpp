@@ -195,19 +195,27 @@ class Monitor {
         if (std::abs(h1 - dt) > 0.25 * dt)
           why = fmt::format("sample spacing {:.3f} s does not match dt = {} s", h1, dt);
         else {
-          const auto start = std::chrono::steady_clock::now();
-          const auto cs =
-              checker::cell_state_of(*cell_.transitions, last.x, last.y, vx, vy, ax, ay);
-          const auto p = cell_.predictor->predict(cs, plan_time);
-          const double ms =
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                  .count();
-          tj["probability"] = {p.bad, p.upper()};
-          tj["latency_ms"] = ms;
-          if (ms > deadline_ms_)
-            why = fmt::format("deadline overrun: {:.3f} ms > {} ms", ms, deadline_ms_);
-          else if (p.halt)
-            why = fmt::format("impact probability may reach {}", cell_.scenario.halt_threshold);
+          // The real-time path never ends the loop: a state the predictor cannot represent
+          // (e.g. a tracker jump implying a speed beyond the abstraction's grid) is a HALT
+          // with its reason.
+          try {
+            const auto start = std::chrono::steady_clock::now();
+            const auto cs =
+                checker::cell_state_of(*cell_.transitions, last.x, last.y, vx, vy, ax, ay);
+            const auto p = cell_.predictor->predict(cs, plan_time);
+            const double ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                    .count();
+            tj["probability"] = {p.bad, p.upper()};
+            tj["latency_ms"] = ms;
+            if (ms > deadline_ms_)
+              why = fmt::format("deadline overrun: {:.3f} ms > {} ms", ms, deadline_ms_);
+            else if (p.halt)
+              why = fmt::format("impact probability may reach {}", cell_.scenario.halt_threshold);
+          } catch (const std::exception& e) {
+            why = fmt::format("cannot predict this state ({}, {}) m at ({}, {}) m/s: {}", last.x,
+                              last.y, vx, vy, e.what());
+          }
           tj["verdict"] = why.empty() ? "GO" : "HALT";
         }
       }

@@ -188,4 +188,33 @@ TEST_F(Cell, MonitorNeverCrashesOnRandomBytes) {
   EXPECT_EQ(d.back()["decision"], "HALT");
 }
 
+// A tracker jump across the view in one period (an ID swap), 42 m/s, on the shipped 5 cm cell:
+// beyond the speeds the predictor can represent, while the arm moves. The monitor answers HALT
+// with the reason and keeps running (it used to die on an uncaught exception).
+TEST(Monitor, ATrackerJumpIsAHaltWithItsReasonNotACrash) {
+  hrisk::testing::TempDir dir;
+  const std::string src = HRISK_SOURCE_DIR;
+  const std::string hra = (dir.path() / "cell.hra").string();
+  ASSERT_EQ(sh(std::string(HRISK_BINARY) + " abstract " + src +
+               "/examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out " + hra)
+                .exit_code,
+            0);
+  const auto input = dir.write("in.csv",
+                               "3.00,1,-2.9,-3.4\n3.33,1,-2.9,-3.4\n3.66,1,-2.9,-3.4\n"
+                               "3.99,1,6.9,6.4\n4.32,1,6.9,6.4\n4.65,1,6.9,6.4\n");
+  const auto r = sh(std::string(HRISK_BINARY) + " monitor --scenario " + src +
+                    "/examples/shoe-cell.yaml --abstraction " + hra + " < " + input.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::vector<nlohmann::json> lines;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line[0] == '{') lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 6u) << r.out;
+  EXPECT_EQ(lines[3]["decision"], "HALT");
+  EXPECT_NE(lines[3]["reason"].get<std::string>().find("cannot predict this state"),
+            std::string::npos)
+      << lines[3].dump();
+}
+
 }  // namespace
+
