@@ -12,4 +12,4 @@ cmake --build build -j2
 echo
 ./build/cli/hrisk abstract examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out build/shoe-5cm.hra
 ./build/cli/hrisk predict --scenario examples/shoe-cell.yaml --abstraction build/shoe-5cm.hra \
-  --state 0.6,1.0,0.5,0.3 --time 3 --props examples/collision.pctl
+  --state 0.6,1.0,0.5,0.3 --time 3
