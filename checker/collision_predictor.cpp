@@ -206,6 +206,12 @@ CollisionPredictor::CollisionPredictor(const models::CellTransitions& transition
       options_(options),
       tables_(std::make_shared<const Tables>(transitions, static_cast<int>(options.steps))) {}
 
+models::RobotMotion CollisionPredictor::motion_from(const models::RobotState& robot) const {
+  return options_.question == models::Question::plan
+             ? models::RobotMotion::plan_only(plan_, robot.plan_time)
+             : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
+}
+
 CollisionPredictor::CollisionPredictor(const CollisionPredictor& other, PredictorOptions options)
     : transitions_(other.transitions_),
       robot_(other.robot_),
@@ -236,7 +242,7 @@ class Horizon {
         by_velocity_(o.impact == models::ImpactRule::relative_speed),
         base_(robot.geometry().base) {
     const std::size_t m = o.steps;
-    occupied_.resize(m + 1);
+    target_.resize(m + 1);
     pose_.resize(m + 1);
     rates_.resize(m + 1);
     unit_.resize(m + 1);
@@ -253,7 +259,7 @@ class Horizon {
       pose_[k] = motion.pose(tau);
       rates_[k] = motion.velocity(tau);
       auto cells = models::step_cells(robot, motion, k, env);
-      occupied_[k] = by_velocity_ ? std::move(cells.occupied) : std::move(cells.moving);
+      target_[k] = by_velocity_ ? std::move(cells.occupied) : std::move(cells.moving);
       unit_[k] = Eigen::Vector2d(std::cos(pose_[k].theta), std::sin(pose_[k].theta));
       normal_[k] = Eigen::Vector2d(-unit_[k].y(), unit_[k].x());
     }
@@ -261,7 +267,7 @@ class Horizon {
     // Such steps get a flat row -> interval array for the hot loops.
     spans_.resize(m + 1);
     for (std::size_t k = 0; k <= m; ++k) {
-      const auto& c = occupied_[k];
+      const auto& c = target_[k];
       if (c.empty()) continue;
       bool simple = true;
       std::vector<models::CellInterval> spans;
@@ -276,14 +282,14 @@ class Horizon {
 
   /// The cells where a state can be bad at step k: occupied (relative-speed rule) or moving
   /// (robot-speed rule, where every such cell is bad).
-  const models::CellSet& occupied(std::size_t k) const { return occupied_[k]; }
-  /// Row j's interval of step k, indexed j - occupied(k).row_min(), when every row of the step
+  const models::CellSet& target(std::size_t k) const { return target_[k]; }
+  /// Row j's interval of step k, indexed j - target(k).row_min(), when every row of the step
   /// has at most one (empty otherwise).
   const std::vector<models::CellInterval>& spans(std::size_t k) const { return spans_[k]; }
-  bool is_occupied(int px, int py, std::size_t k) const {
+  bool is_target(int px, int py, std::size_t k) const {
     const auto& sp = spans_[k];
-    if (sp.empty()) return occupied_[k].contains(px, py);
-    const auto r = static_cast<std::size_t>(py - occupied_[k].row_min());
+    if (sp.empty()) return target_[k].contains(px, py);
+    const auto r = static_cast<std::size_t>(py - target_[k].row_min());
     return r < sp.size() && px >= sp[r].lo && px <= sp[r].hi;
   }
   double dv() const { return dv_; }
@@ -302,14 +308,14 @@ class Horizon {
   }
   /// The bad atom: occupied at step k and relspeed above the threshold, or moving.
   bool bad(int px, int py, int vx, int vy, std::size_t k) const {
-    return is_occupied(px, py, k) &&
+    return is_target(px, py, k) &&
            (!by_velocity_ || fast_enough(vx, vy, robot_velocity(px, py, k)));
   }
   /// The last step ≤ m at which some cell can be bad: past it nothing can go wrong (the
   /// braking robot is at rest, or moves slower than the threshold), so the propagation may
   /// stop there with the same answer. 0 when no step has any.
   std::size_t last_step(std::size_t m) const {
-    while (m > 0 && occupied_[m].empty()) --m;
+    while (m > 0 && target_[m].empty()) --m;
     return m;
   }
   /// Whether badness depends on the human's velocity (the relative-speed rule).
@@ -319,7 +325,7 @@ class Horizon {
   double dx_, dv_, threshold_;
   bool by_velocity_;
   Eigen::Vector2d base_;
-  std::vector<models::CellSet> occupied_;
+  std::vector<models::CellSet> target_;
   std::vector<std::vector<models::CellInterval>> spans_;
   std::vector<models::JointState> pose_;
   std::vector<models::JointRates> rates_;
@@ -372,7 +378,7 @@ class SlowCells {
     stage_ = 1;
     const double dv = h_.dv();
     reach_ = std::max(h_.threshold() / dv, 0.0) * (1 + 1e-9) + 1e-9;
-    const auto& occ = h_.occupied(k_);
+    const auto& occ = h_.target(k_);
     if (occ.empty()) return;
     for (int j = occ.row_min(); j <= occ.row_max(); ++j)
       for (const auto& iv : occ.row(j))
@@ -519,7 +525,7 @@ bool Propagation::is_safe(const Key& s, std::size_t k) const {
                                        static_cast<std::size_t>(r - 1)]
                        : transitions_.reachable(s.vx, s.vy, s.cls, r);
   for (std::size_t j = k + 1; j <= m_; ++j)
-    if (box_meets(horizon_.occupied(j), s.px + box.x0, s.py + box.y0, s.px + box.x1,
+    if (box_meets(horizon_.target(j), s.px + box.x0, s.py + box.y0, s.px + box.x1,
                   s.py + box.y1))
       return false;
   return true;
@@ -529,7 +535,7 @@ bool Propagation::is_safe(const Key& s, std::size_t k) const {
 /// robot at step m, with the columns [i0, i1] it covers there.
 template <class F>
 void Propagation::for_rows(const Tables::Slot& sl, int px, int py, F&& f) const {
-  const models::CellSet& cells = horizon_.occupied(m_);
+  const models::CellSet& cells = horizon_.target(m_);
   if (cells.empty()) return;
   const double* pre = tables_.rows(sl);
   const auto stride = static_cast<std::size_t>(sl.w + 1);
@@ -792,10 +798,7 @@ Prediction CollisionPredictor::predict(const models::CellState& start,
 Prediction CollisionPredictor::predict(
     const std::vector<std::pair<models::CellState, double>>& start,
     const models::RobotState& robot) const {
-  const models::RobotMotion motion =
-      options_.question == models::Question::plan
-          ? models::RobotMotion::plan_only(plan_, robot.plan_time)
-          : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
+  const models::RobotMotion motion = motion_from(robot);
   const double floor = options_.drop_fraction * options_.halt_threshold;
   Propagation pruned(transitions_, *tables_, robot_, motion, options_, floor);
   Prediction p = pruned.run(start);
@@ -809,10 +812,7 @@ Prediction CollisionPredictor::predict(
 
 bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,
                                    const models::RobotState& robot) const {
-  const models::RobotMotion motion =
-      options_.question == models::Question::plan
-          ? models::RobotMotion::plan_only(plan_, robot.plan_time)
-          : models::RobotMotion::go_then_brake(plan_, robot, options_.go);
+  const models::RobotMotion motion = motion_from(robot);
   const double dt = transitions_.dt();
   const double horizon = static_cast<double>(options_.steps + 1) * dt;  // through the last step
   const double h = dt / 20;

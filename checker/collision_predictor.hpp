@@ -113,6 +113,8 @@ class CollisionPredictor {
   struct Tables;  // an implementation detail of collision_predictor.cpp (named there only)
 
  private:
+  /// The robot's motion over the horizon that the question judges, from its state now.
+  models::RobotMotion motion_from(const models::RobotState& robot) const;
   const models::CellTransitions& transitions_;
   const models::PlanarRobot& robot_;
   const models::Plan& plan_;

@@ -291,23 +291,17 @@ StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, doubl
   // (and its half gaps): the triangle's part beyond that fraction, a convex quadrilateral.
   const double radius0 = robot.inflation() + half_gap;
   const bool want_moving = std::isfinite(speed_threshold);
-  std::vector<std::vector<CellInterval>> occ_rows, mov_rows;
-  int row0 = 0;
-  bool rows_ready = false;
+  // Rows the whole step can touch: the tips' and the base's y range, grown by the largest
+  // radius a group can have (deviation ≤ tolerance/2).
+  double y_min = base.y(), y_max = base.y();
+  for (const auto& t : tips) y_min = std::min(y_min, t.y()), y_max = std::max(y_max, t.y());
+  const auto [row0, row1] =
+      capsule_row_range({0, y_min}, {0, y_max}, radius0 + tolerance + 1e-9, dx);
+  std::vector<std::vector<CellInterval>> occ_rows(static_cast<std::size_t>(row1 - row0 + 1)),
+      mov_rows(occ_rows.size());
   auto add = [&](std::vector<std::vector<CellInterval>>& rows, std::span<const Eigen::Vector2d> pts,
                  double radius) {
     for_each_polygon_row(pts, radius, dx, [&](int j, const CellInterval& iv) {
-      if (!rows_ready) {
-        // Rows the whole step can touch: the tips' and the base's y range, grown.
-        double y_min = base.y(), y_max = base.y();
-        for (const auto& t : tips) y_min = std::min(y_min, t.y()), y_max = std::max(y_max, t.y());
-        const auto [lo, hi] = capsule_row_range({0, y_min}, {0, y_max},
-                                                radius0 + tolerance + 1e-9, dx);
-        row0 = lo;
-        occ_rows.resize(static_cast<std::size_t>(hi - lo + 1));
-        mov_rows.resize(occ_rows.size());
-        rows_ready = true;
-      }
       add_to_row(rows[static_cast<std::size_t>(j - row0)], iv);
     });
   };

@@ -52,6 +52,11 @@ class PlanarRobot {
   Eigen::Vector2d point_velocity(const JointState& q, const JointRates& qdot, double lambda) const;
   /// Fraction λ of the link point nearest `p` (0 when ρ = 0).
   double nearest_fraction(const JointState& q, const Eigen::Vector2d& p) const;
+  /// Velocity (m/s) of the link point nearest `p`: what a person at p would be hit by.
+  Eigen::Vector2d nearest_point_velocity(const JointState& q, const JointRates& qdot,
+                                         const Eigen::Vector2d& p) const {
+    return point_velocity(q, qdot, nearest_fraction(q, p));
+  }
   /// Distance (m) from `p` to the link's centre line.
   double axis_distance(const JointState& q, const Eigen::Vector2d& p) const;
   /// Distance (m) from the human centre `p` to the inflated link; 0 inside.

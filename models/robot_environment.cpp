@@ -56,7 +56,7 @@ void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
       for (std::size_t s = 0; s < n; ++s) {
         const Eigen::Vector2d p(humans_.x[s], humans_.y[s]);
         const Eigen::Vector2d v_robot =
-            robot_.point_velocity(q, qdot, robot_.nearest_fraction(q, p));
+            robot_.nearest_point_velocity(q, qdot, p);
         values[s] = (Eigen::Vector2d(humans_.vx[s], humans_.vy[s]) - v_robot).norm();
       }
       return;

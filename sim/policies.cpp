@@ -31,29 +31,24 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
     const models::RobotState state{robot.plan_time, robot.rate, robot.halting};
-    Decision d{robot.step, h.id, 0, 1, true, false, false, state, false};
+    Decision d{.step = robot.step, .operator_id = h.id, .robot = state};
     if (h.samples < 2) {
       // No velocity yet: the worst case over every speed the abstraction knows.
       d.no_velocity = true;
       d.halt = predictor_.may_reach(h.p, transitions_.velocity_radius() * transitions_.dv(), state);
       d.upper = d.halt ? 1 : 0;
-      decisions_.push_back(d);
-      latencies_us_.push_back(static_cast<float>(
-          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
-              .count()));
-      halt = halt || d.halt;
-      continue;
-    }
-    try {
-      const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
-                                            h.a.x(), h.a.y());
-      const auto p = predictor_.predict(s, state);
-      d.bad = p.bad;
-      d.upper = p.upper();
-      d.halt = p.halt;
-    } catch (const std::out_of_range&) {
-      ++fail_safe_;  // a state the abstraction cannot represent: never GO
-      d.fail_safe = true;
+    } else {
+      try {
+        const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
+                                              h.a.x(), h.a.y());
+        const auto p = predictor_.predict(s, state);
+        d.bad = p.bad;
+        d.upper = p.upper();
+        d.halt = p.halt;
+      } catch (const std::out_of_range&) {
+        ++fail_safe_;  // a state the abstraction cannot represent: never GO
+        d.fail_safe = true;
+      }
     }
     decisions_.push_back(d);
     const bool this_halt = d.halt;

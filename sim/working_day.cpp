@@ -40,9 +40,8 @@ bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotio
     const Eigen::Vector2d p = (1 - f) * op.p[j] + f * op.p[j + 1];
     const models::JointState q = motion.pose(tau);
     if (robot.clearance(q, p) > 0) continue;
-    const Eigen::Vector2d v_robot =
-        robot.point_velocity(q, motion.velocity(tau), robot.nearest_fraction(q, p));
-    if (v_robot.norm() > robot_speed_threshold) return true;
+    if (robot.nearest_point_velocity(q, motion.velocity(tau), p).norm() > robot_speed_threshold)
+      return true;
   }
   return false;
 }
@@ -112,7 +111,8 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
       const std::size_t j = k - op.enter_step;
       const Eigen::Vector2d& p = op.p[j];
       if (!scenario.workspace.contains(p.x(), p.y())) continue;
-      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), std::min<std::size_t>(j + 1, 3)};
+      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
+                     std::min<std::size_t>(j + 1, 3)};
       if (j >= 1) t.v = (p - op.p[j - 1]) / dt;
       if (j >= 2) t.a = (t.v - (op.p[j - 1] - op.p[j - 2]) / dt) / dt;
       humans.push_back(t);
@@ -161,9 +161,10 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
           next_rate = 0;
         }
       } else {
+        // A ramp of slope 1/resume_time to full speed (the trapezoid is exact while it ramps;
+        // resume_time 0: full speed at once).
         next_rate = options.resume_time > 0 ? std::min(1.0, rate + h / options.resume_time) : 1.0;
-        advance = 0.5 * (rate + next_rate) * h;
-        if (options.resume_time <= 0) advance = h;
+        advance = options.resume_time > 0 ? 0.5 * (rate + next_rate) * h : h;
       }
       plan_time += advance;
       rate = next_rate;
@@ -191,7 +192,7 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
         }
         e.contact = true;
         out.contact_time += h;
-        const Eigen::Vector2d v_robot = robot.point_velocity(q, qdot, robot.nearest_fraction(q, p));
+        const Eigen::Vector2d v_robot = robot.nearest_point_velocity(q, qdot, p);
         const double relspeed = (v - v_robot).norm();
         const double robot_speed = v_robot.norm();
         out.max_impact_speed = std::max(out.max_impact_speed, relspeed);

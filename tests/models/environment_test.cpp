@@ -165,7 +165,6 @@ TEST(RobotEnvironment, AtomsFollowWhatAGoCommitsTo) {
   EXPECT_DOUBLE_EQ(env->time(4), 3.0);
   EXPECT_EQ(s.steps(), 3u);  // (0.5 + 1) / 0.5
   // Braking halves the speed by τ = 1 s: the tip moves at π/2 · 0.5 m/s.
-  const JointState q = plan.pose(2.875);
   const JointRates r = env->motion().velocity(1.0);
   EXPECT_NEAR(r.theta, 0.5 * plan.velocity(2.875).theta, 1e-12);
   // At rest: relspeed is the human's own speed, nothing moves.
@@ -179,7 +178,6 @@ TEST(RobotEnvironment, AtomsFollowWhatAGoCommitsTo) {
   const auto occupied1 = eval(*env, RobotEnvironment::occupied_atom, 1);
   for (std::size_t i = 0; i < 4; ++i) EXPECT_LE(moving1[i], occupied1[i]);
   EXPECT_EQ(moving1[3], 1);
-  (void)q;
 }
 
 // On the bundled cell, over random human states and times: `occupied` agrees with the exact
