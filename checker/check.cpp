@@ -49,7 +49,7 @@ class Checker {
           const CheckOptions& options)
       : model_(model),
         options_(options),
-        evaluator_(model, environment, [this](const p::ProbOp& op) { return path_values(op); }) {}
+        evaluator_(model, environment, [this](const p::Expr& e) { return operator_values(e); }) {}
 
   Result run(const p::Expr& property) {
     Result result;
@@ -168,6 +168,12 @@ class Checker {
       result.range = path.complement
                          ? std::pair{1.0 - fwd.reached - fwd.undecided, 1.0 - fwd.reached}
                          : std::pair{fwd.reached, fwd.reached + fwd.undecided};
+  }
+
+  /// Per-state query values of a nested P, R or S operator.
+  std::vector<double> operator_values(const p::Expr& e) {
+    if (const auto* op = std::get_if<p::ProbOp>(&e.node)) return path_values(*op);
+    throw EvaluationError{"R and S operators are not supported yet"};
   }
 
   /// Probabilities of the path formula of `op` for every state. Records how it ran: nested

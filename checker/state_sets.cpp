@@ -12,8 +12,8 @@ namespace p = hrisk::properties;
 
 StateFormulaEvaluator::StateFormulaEvaluator(const models::Dtmc& model,
                                              const models::Environment* environment,
-                                             PathValues path_values)
-    : model_(model), environment_(environment), path_values_(std::move(path_values)) {
+                                             OperatorValues operator_values)
+    : model_(model), environment_(environment), operator_values_(std::move(operator_values)) {
   if (environment_ != nullptr) atoms_ = environment_->atoms();
 }
 
@@ -136,8 +136,9 @@ std::vector<double> StateFormulaEvaluator::values(const p::Expr& expr, std::size
                                                          : std::max(acc[s], b[s]);
           }
           return acc;
-        } else if constexpr (std::is_same_v<T, p::ProbOp>) {
-          auto probs = path_values_(node);
+        } else if constexpr (std::is_same_v<T, p::ProbOp> || std::is_same_v<T, p::RewardOp> ||
+                             std::is_same_v<T, p::SteadyOp>) {
+          auto probs = operator_values_(expr);
           if (node.comparison == p::Comparison::query) return probs;
           const double bound = literal_value(std::get<p::Literal>(node.bound->node));
           for (auto& x : probs) {

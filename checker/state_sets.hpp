@@ -13,14 +13,16 @@
 namespace hrisk::checker {
 
 /// Evaluates state formulas and expressions over all states of a model, at a step of the
-/// horizon (time-varying atoms come from the environment). Nested P operators are computed by
-/// `path_values`, supplied by the checker so that this file stays about state formulas.
+/// horizon (time-varying atoms come from the environment). Nested P, R and S operators are
+/// computed by `operator_values` (their query values; the bound is compared here), supplied by
+/// the checker so that this file stays about state formulas.
 class StateFormulaEvaluator {
  public:
-  using PathValues = std::function<std::vector<double>(const properties::ProbOp&)>;
+  /// Per-state values of a ProbOp, RewardOp or SteadyOp node, as if it were a query.
+  using OperatorValues = std::function<std::vector<double>(const properties::Expr&)>;
 
   StateFormulaEvaluator(const models::Dtmc& model, const models::Environment* environment,
-                        PathValues path_values);
+                        OperatorValues operator_values);
 
   /// Per-state values of `expr` at `step` (booleans as 0/1). Throws EvaluationError.
   std::vector<double> values(const properties::Expr& expr, std::size_t step) const;
@@ -34,7 +36,7 @@ class StateFormulaEvaluator {
  private:
   const models::Dtmc& model_;
   const models::Environment* environment_;
-  PathValues path_values_;
+  OperatorValues operator_values_;
   std::vector<models::AtomInfo> atoms_;
 };
 

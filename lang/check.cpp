@@ -339,6 +339,9 @@ std::optional<Resolved> Checker::resolve(const Expr& e, const Context& ctx) {
           return call(e, n, ctx);
         } else if constexpr (std::is_same_v<N, ProbOp>) {
           return prob(e, n, ctx);
+        } else if constexpr (std::is_same_v<N, RewardOp> || std::is_same_v<N, SteadyOp>) {
+          error(e.span, "R and S operators are not supported yet");
+          return std::nullopt;
         } else {
           return filter(e, n, ctx);
         }

@@ -21,6 +21,34 @@ const StateVariable* Dtmc::find_variable(const std::string& name) const {
   return nullptr;
 }
 
+std::string Dtmc::add_rewards(RewardStructure structure) {
+  const auto label = structure.name.empty() ? std::string("an unnamed reward structure")
+                                            : "reward structure \"" + structure.name + "\"";
+  if (!structure.state.empty() && structure.state.size() != num_states())
+    return label + " has " + std::to_string(structure.state.size()) + " state rewards for " +
+           std::to_string(num_states()) + " states";
+  if (!structure.transition.empty() && structure.transition.size() != num_transitions())
+    return label + " has " + std::to_string(structure.transition.size()) +
+           " transition rewards for " + std::to_string(num_transitions()) + " transitions";
+  for (std::size_t s = 0; s < structure.state.size(); ++s)
+    if (!std::isfinite(structure.state[s]) || structure.state[s] < 0)
+      return label + ": the reward of state " + std::to_string(s) +
+             " is not a finite number >= 0";
+  const int* outer = matrix_.outerIndexPtr();
+  for (std::size_t s = 0; s < num_states(); ++s)
+    for (int k = outer[s]; k < outer[s + 1] && !structure.transition.empty(); ++k) {
+      const double r = structure.transition[static_cast<std::size_t>(k)];
+      if (!std::isfinite(r) || r < 0)
+        return label + ": the reward of transition " + std::to_string(s) + " -> " +
+               std::to_string(matrix_.innerIndexPtr()[k]) + " is not a finite number >= 0";
+    }
+  for (const auto& r : rewards_)
+    if (!structure.name.empty() && r.name == structure.name)
+      return "the model has two reward structures named \"" + structure.name + "\"";
+  rewards_.push_back(std::move(structure));
+  return {};
+}
+
 DtmcBuilder::DtmcBuilder(std::size_t num_states) : n_(num_states) {}
 
 void DtmcBuilder::reserve(std::size_t transitions) {

@@ -24,6 +24,16 @@ struct StateVariable {
   std::vector<double> values;  // one per state
 };
 
+/// A reward structure of a model (PRISM's semantics): a reward per state, earned in each step
+/// spent there, and a reward per transition, earned when it is taken. Either part may be
+/// empty (all zero). `transition` is aligned with the CSR non-zeros of Dtmc::transitions():
+/// transition[k] belongs to the k-th stored entry (row-major order).
+struct RewardStructure {
+  std::string name;  // empty for an unnamed structure (an imported file without a header)
+  std::vector<double> state;
+  std::vector<double> transition;
+};
+
 /// An immutable discrete-time Markov chain: transitions (CSR), initial states, labels as
 /// state sets, optional state variables. Built by DtmcBuilder (or the PRISM importer).
 class Dtmc {
@@ -45,6 +55,13 @@ class Dtmc {
   /// States that had no outgoing transition and were given a self-loop (PRISM's rule).
   const std::vector<std::size_t>& fixed_deadlocks() const { return deadlocks_; }
 
+  /// Reward structures in the order they were added (imported files, DRN reward models).
+  const std::vector<RewardStructure>& rewards() const { return rewards_; }
+  /// Adds a reward structure after checking its sizes (state: num_states() or empty;
+  /// transition: num_transitions() or empty) and values (finite and >= 0: PRISM's engines
+  /// reject negative rewards too). Returns an error message naming the state, empty on success.
+  std::string add_rewards(RewardStructure structure);
+
  private:
   friend class DtmcBuilder;
   TransitionMatrix matrix_;
@@ -52,6 +69,7 @@ class Dtmc {
   std::vector<std::pair<std::string, StateSet>> labels_;
   std::vector<StateVariable> variables_;
   std::vector<std::size_t> deadlocks_;
+  std::vector<RewardStructure> rewards_;
 };
 
 /// Why a DtmcBuilder refused to build, located by state (row) where it applies.

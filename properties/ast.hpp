@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -88,6 +89,60 @@ struct ProbOp {
   PathPtr path;
 };
 
+/// One state-reward item of a `rewards ... endrewards` block in a property file:
+/// `guard : value;` gives `value` to every state satisfying `guard` (items add up, as in
+/// PRISM). The guard may use time-varying atoms, so a reward can depend on the step.
+struct RewardItem {
+  Span span;
+  ExprPtr guard;
+  ExprPtr value;
+};
+
+/// Which reward structure an `R` operator reads, as written: `R{"time"}` (name), `R{2}`
+/// (1-based index, PRISM's form) or plain `R` (the first structure).
+struct RewardRef {
+  Span span;
+  std::optional<std::string> name;
+  std::optional<std::int64_t> index;
+};
+
+/// What lang::check resolved a RewardRef to: a structure of the model (index into
+/// models::Dtmc::rewards(), i.e. Signature::reward_structures) or the items of a `rewards`
+/// block of the property file (guards and values substituted like any expression).
+struct ResolvedRewards {
+  std::optional<std::size_t> model_index;
+  std::vector<RewardItem> items;
+};
+
+/// The reward "path": `C<=k` (cumulated over the first k steps), `I=k` (at step k), `F phi`
+/// (cumulated until phi is reached; infinite where that is not certain), `S` (long-run
+/// average). `bound` is k for C and I; `target` is phi for F.
+enum class RewardPathKind { cumulative, instantaneous, reachability, steady_state };
+
+struct RewardPath {
+  Span span;
+  RewardPathKind kind = RewardPathKind::cumulative;
+  ExprPtr bound;
+  ExprPtr target;
+};
+
+/// `R{"name"}=? [ C<=k ]` or `R{"name"}<=r [ F "done" ]`. `bound` is null for a query;
+/// `resolved` is null until lang::check fills it.
+struct RewardOp {
+  RewardRef structure;
+  Comparison comparison = Comparison::query;
+  ExprPtr bound;
+  RewardPath path;
+  std::shared_ptr<const ResolvedRewards> resolved;
+};
+
+/// `S=? [ phi ]` or `S>=p [ phi ]`: the long-run probability of being in phi.
+struct SteadyOp {
+  Comparison comparison = Comparison::query;
+  ExprPtr bound;
+  ExprPtr formula;
+};
+
 /// PRISM's filter operators.
 enum class FilterOp { min, max, avg, sum, count, forall, exists, first, print, state };
 
@@ -101,7 +156,9 @@ struct Filter {
 /// An expression node with its source span.
 struct Expr {
   Span span;
-  std::variant<Literal, Identifier, LabelRef, Unary, Binary, Call, ProbOp, Filter> node;
+  std::variant<Literal, Identifier, LabelRef, Unary, Binary, Call, ProbOp, Filter, RewardOp,
+               SteadyOp>
+      node;
 };
 
 /// A step bound on a temporal operator, as written: `<=k`, `<k`, `>=k`, `>k`, `[a,b]`.
@@ -150,6 +207,15 @@ struct FormulaDecl {
   ExprPtr body;
 };
 
+/// `rewards "danger" "impact" : 1; endrewards` (state rewards only: a property file has no
+/// actions; transition rewards come from the model, e.g. a PRISM `.trew` file).
+struct RewardDecl {
+  Span span;
+  Span name_span;
+  std::optional<std::string> name;
+  std::vector<RewardItem> items;
+};
+
 /// `"halt": P>=0.05 [ F<=m "impact" ]`
 struct Property {
   Span span;
@@ -162,6 +228,7 @@ struct PropertyFile {
   std::vector<ConstDecl> constants;
   std::vector<LabelDecl> labels;
   std::vector<FormulaDecl> formulas;
+  std::vector<RewardDecl> rewards;
   std::vector<Property> properties;
 };
 

@@ -251,6 +251,35 @@ struct ExprPrinter {
     if (n.comparison != Comparison::query && n.bound) s += print_at(*n.bound, add_level);
     return s + " [ " + print(*n.path) + " ]";
   }
+  std::string operator()(const RewardOp& n) const {
+    std::string s = "R";
+    if (n.structure.name) s += "{\"" + *n.structure.name + "\"}";
+    if (n.structure.index) s += "{" + std::to_string(*n.structure.index) + "}";
+    s += comparison_symbol(n.comparison);
+    if (n.comparison != Comparison::query && n.bound) s += print_at(*n.bound, add_level);
+    s += " [ ";
+    switch (n.path.kind) {
+      case RewardPathKind::cumulative:
+        s += "C<=" + print_at(*n.path.bound, add_level);
+        break;
+      case RewardPathKind::instantaneous:
+        s += "I=" + print_at(*n.path.bound, add_level);
+        break;
+      case RewardPathKind::reachability:
+        s += "F " + print(*n.path.target);
+        break;
+      case RewardPathKind::steady_state:
+        s += "S";
+        break;
+    }
+    return s + " ]";
+  }
+  std::string operator()(const SteadyOp& n) const {
+    std::string s = "S";
+    s += comparison_symbol(n.comparison);
+    if (n.comparison != Comparison::query && n.bound) s += print_at(*n.bound, add_level);
+    return s + " [ " + print(*n.formula) + " ]";
+  }
   std::string operator()(const Filter& n) const {
     std::string s = "filter(";
     s += filter_name(n.op);
@@ -315,6 +344,14 @@ std::string print(const PropertyFile& file) {
   for (const LabelDecl& l : file.labels) {
     s += "label \"" + l.name + "\" = " + print(*l.formula) + ";\n";
   }
+  for (const RewardDecl& r : file.rewards) {
+    s += "rewards";
+    if (r.name) s += " \"" + *r.name + "\"";
+    s += "\n";
+    for (const RewardItem& item : r.items)
+      s += "  " + print(*item.guard) + " : " + print(*item.value) + ";\n";
+    s += "endrewards\n";
+  }
   for (const Property& p : file.properties) {
     if (p.name) s += "\"" + *p.name + "\": ";
     s += print(*p.expr) + "\n";
@@ -353,6 +390,14 @@ bool same_tree(const Expr& a, const Expr& b) {
           if (x.comparison != y.comparison || !same_ptr(x.bound, y.bound)) return false;
           if (!x.path || !y.path) return !x.path && !y.path;
           return same_tree(*x.path, *y.path);
+        } else if constexpr (std::is_same_v<N, RewardOp>) {
+          return x.structure.name == y.structure.name && x.structure.index == y.structure.index &&
+                 x.comparison == y.comparison && same_ptr(x.bound, y.bound) &&
+                 x.path.kind == y.path.kind && same_ptr(x.path.bound, y.path.bound) &&
+                 same_ptr(x.path.target, y.path.target);
+        } else if constexpr (std::is_same_v<N, SteadyOp>) {
+          return x.comparison == y.comparison && same_ptr(x.bound, y.bound) &&
+                 same_ptr(x.formula, y.formula);
         } else {
           return x.op == y.op && same_ptr(x.property, y.property) && same_ptr(x.states, y.states);
         }

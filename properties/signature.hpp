@@ -20,6 +20,8 @@ struct Signature {
   std::vector<Symbol> variables;
   std::vector<std::string> labels;
   std::vector<Symbol> atoms;
+  /// The model's reward structures in order (names may be empty: PRISM's unnamed ones).
+  std::vector<std::string> reward_structures;
 };
 
 }  // namespace hrisk::properties
