@@ -3,8 +3,16 @@
 // The X3 rules below build the AST of properties/ast.hpp directly through semantic actions, so
 // that every node gets its source span. Structure, following the X3 calc/rexpr examples: a
 // skipper, tokens, the expression levels (PRISM's precedence, weakest first), path formulas,
-// the four kinds of item. lang::parse drives the grammar one item at a time, so that it can
-// report a syntax error and resume at the next `;`/line (error recovery stays in plain C++).
+// the kinds of item. lang::parse drives the grammar one item at a time, so that it can report a
+// syntax error and resume at the next `;`/line (error recovery stays in plain C++); a `rewards`
+// block is driven one reward item at a time the same way.
+//
+// `R` and `S` are not reserved (a model may have variables with those names, as PRISM's may
+// not): they start an operator only when followed by `{`, `=?`, or a comparison, a bound and
+// `[`. Telling the last form from a comparison `R < k` means parsing the bound before deciding;
+// `once` remembers where that failed, so that a bound is never parsed more than twice however
+// deeply such attempts nest (while tried, R and S count as a nesting level, as P does). `C` and
+// `I` are keywords only inside the brackets of R.
 //
 // Robustness: recursion in the grammar happens only through `primary` (parentheses, P, filter,
 // calls, bounds), which is guarded by a nesting counter; operator chains are parsed by loops,
@@ -17,8 +25,10 @@
 #include <charconv>
 #include <cstdint>
 #include <limits>
+#include <set>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "lang/parse.hpp"
 
@@ -47,6 +57,9 @@ struct State {
   It base = nullptr;
   int nesting = 0;
   PropertyFile* file = nullptr;
+  std::vector<Diagnostic>* diags = nullptr;    // for errors that do not stop the parse
+  RewardDecl* rewards = nullptr;               // the `rewards` block being parsed
+  std::set<std::pair<It, int>> not_operators;  // where `once<id>[p]` failed, in this item
 };
 struct state_tag;
 
@@ -166,6 +179,37 @@ struct there_parser : x3::parser<there_parser> {
 };
 constexpr there_parser there{};
 
+// `once<id>[p]`: p, unless p already failed at this position (after skipping) in this item.
+template <typename Subject, int Id>
+struct once_directive : x3::unary_parser<Subject, once_directive<Subject, Id>> {
+  using base_type = x3::unary_parser<Subject, once_directive<Subject, Id>>;
+  static bool const is_pass_through_unary = true;
+  constexpr once_directive(Subject const& subject_) : base_type(subject_) {}
+
+  template <typename Iterator, typename Context, typename RContext, typename Attribute>
+  bool parse(Iterator& first, Iterator const& last, Context const& context, RContext& rcontext,
+             Attribute& attr) const {
+    State& st = x3::get<state_tag>(context);
+    Iterator at = first;
+    x3::skip_over(at, last, context);
+    if (st.not_operators.count({at, Id})) return false;
+    if (this->subject.parse(first, last, context, rcontext, attr)) return true;
+    st.not_operators.insert({at, Id});
+    return false;
+  }
+};
+
+template <int Id>
+struct once_gen {
+  template <typename P>
+  constexpr auto operator[](P const& p) const {
+    using Subject = typename x3::extension::as_parser<P>::value_type;
+    return once_directive<Subject, Id>(x3::as_parser(p));
+  }
+};
+template <int Id>
+constexpr once_gen<Id> once{};
+
 // ---------------------------------------------------------------------------------------------
 // Attributes
 
@@ -195,6 +239,25 @@ struct Name {
   Span span;
 };
 
+/// `{"name"}` or `{2}` after R; `end` is where the `}` ends.
+struct RefNode {
+  std::optional<std::string> name;
+  std::optional<std::int64_t> index;
+  std::uint32_t end = 0;
+  bool present = false;
+};
+
+/// What follows `R`: the structure (if given) and the comparison.
+struct RewardHead {
+  RefNode ref;
+  ProbCmp cmp;
+};
+
+struct RewardPathNode {
+  RewardPath path;
+  std::uint32_t depth = 0;
+};
+
 template <typename T>
 Node make_node(State& st, Span span, T node, std::uint32_t child_depth) {
   const std::uint32_t depth = child_depth + 1;
@@ -220,8 +283,8 @@ auto kw(const char* word) { return x3::lexeme[x3::lit(word) >> !id_char]; }
 
 bool is_reserved(std::string_view w) {
   static constexpr std::string_view reserved[] = {
-      "true", "false",  "P",    "X",     "U",       "F",   "G",   "filter", "const",
-      "int",  "double", "bool", "label", "formula", "min", "max", "abs"};
+      "true",   "false", "P",     "X",       "U",   "F",   "G",   "filter",  "const",     "int",
+      "double", "bool",  "label", "formula", "min", "max", "abs", "rewards", "endrewards"};
   for (std::string_view r : reserved) {
     if (w == r) return true;
   }
@@ -418,6 +481,129 @@ const auto make_prob = [](auto& ctx) {
       st, Span{offset(st, fusion::at_c<0>(attr).begin()), fusion::at_c<3>(attr)}, op, depth);
 };
 
+// MDP operators: a clear error rather than "expected an expression".
+const auto refuse_pmin = [](auto& ctx) {
+  throw SyntaxError{x3::_attr(ctx).begin(),
+                    "Pmin/Pmax are for MDPs; a DTMC has one value: use P=?"};
+};
+const auto refuse_rmin = [](auto& ctx) {
+  throw SyntaxError{x3::_attr(ctx).begin(),
+                    "Rmin/Rmax are for MDPs; a DTMC has one value: use R=?"};
+};
+
+const auto copy_cmp = [](auto& ctx) { x3::_val(ctx) = x3::_attr(ctx); };
+
+// `R<= [`, `S> [`: the bound is missing (else the fallback, a comparison `R <= ...`, would
+// report a missing expression).
+const auto missing_reward_bound = [](auto& ctx) {
+  throw SyntaxError{x3::_attr(ctx).end(), "expected a reward bound"};
+};
+const auto missing_probability_bound = [](auto& ctx) {
+  throw SyntaxError{x3::_attr(ctx).end(), "expected a probability bound"};
+};
+
+const auto make_ref_name = [](auto& ctx) {
+  RefNode ref;
+  ref.name = x3::_attr(ctx).text;
+  x3::_val(ctx) = ref;
+};
+
+const auto make_ref_index = [](auto& ctx) {
+  const Range& r = x3::_attr(ctx);
+  std::int64_t value = 0;
+  auto [p, ec] = std::from_chars(r.begin(), r.end(), value);
+  if (ec != std::errc() || p != r.end()) {
+    throw SyntaxError{
+        r.begin(), "reward structure index '" + std::string(r.begin(), r.end()) + "' is too large"};
+  }
+  RefNode ref;
+  ref.index = value;
+  x3::_val(ctx) = ref;
+};
+
+const auto finish_ref = [](auto& ctx) {
+  auto& attr = x3::_attr(ctx);
+  RefNode ref = fusion::at_c<0>(attr);
+  ref.end = fusion::at_c<1>(attr);
+  ref.present = true;
+  x3::_val(ctx) = ref;
+};
+
+const auto head_with_ref = [](auto& ctx) {
+  auto& attr = x3::_attr(ctx);
+  x3::_val(ctx) = RewardHead{fusion::at_c<0>(attr), fusion::at_c<1>(attr)};
+};
+const auto head_plain = [](auto& ctx) { x3::_val(ctx) = RewardHead{RefNode{}, x3::_attr(ctx)}; };
+
+template <RewardPathKind Kind>
+const auto make_step_reward = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const Node& bound = fusion::at_c<1>(attr);
+  RewardPathNode n;
+  n.path.span = Span{offset(st, fusion::at_c<0>(attr).begin()), bound.e->span.end};
+  n.path.kind = Kind;
+  n.path.bound = bound.e;
+  n.depth = bound.depth;
+  x3::_val(ctx) = n;
+};
+
+const auto make_reach_reward = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const Node& target = fusion::at_c<1>(attr);
+  RewardPathNode n;
+  n.path.span = Span{offset(st, fusion::at_c<0>(attr).begin()), target.e->span.end};
+  n.path.kind = RewardPathKind::reachability;
+  n.path.target = target.e;
+  n.depth = target.depth;
+  x3::_val(ctx) = n;
+};
+
+const auto make_long_run_reward = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  RewardPathNode n;
+  n.path.span = span_of(st, x3::_attr(ctx));
+  n.path.kind = RewardPathKind::steady_state;
+  x3::_val(ctx) = n;
+};
+
+const auto refuse_bounded_f = [](auto& ctx) {
+  throw SyntaxError{x3::_attr(ctx).end(),
+                    "the F of an R operator takes no step bound (the reward cumulated over the "
+                    "first k steps is C<=k)"};
+};
+
+const auto make_reward = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const Range& r = fusion::at_c<0>(attr);
+  const RewardHead& head = fusion::at_c<1>(attr);
+  const RewardPathNode& path = fusion::at_c<2>(attr);
+  RewardOp op;
+  op.structure.span =
+      Span{offset(st, r.begin()), head.ref.present ? head.ref.end : offset(st, r.end())};
+  op.structure.name = head.ref.name;
+  op.structure.index = head.ref.index;
+  op.comparison = head.cmp.comparison;
+  op.bound = head.cmp.bound.e;
+  op.path = path.path;
+  const std::uint32_t depth = std::max(path.depth, head.cmp.bound.e ? head.cmp.bound.depth : 0u);
+  x3::_val(ctx) =
+      make_node(st, Span{offset(st, r.begin()), fusion::at_c<3>(attr)}, std::move(op), depth);
+};
+
+const auto make_steady = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const ProbCmp& cmp = fusion::at_c<1>(attr);
+  const Node& formula = fusion::at_c<2>(attr);
+  SteadyOp op{cmp.comparison, cmp.bound.e, formula.e};
+  const std::uint32_t depth = std::max(formula.depth, cmp.bound.e ? cmp.bound.depth : 0u);
+  x3::_val(ctx) = make_node(
+      st, Span{offset(st, fusion::at_c<0>(attr).begin()), fusion::at_c<3>(attr)}, op, depth);
+};
+
 template <TimeBound::Kind Kind>
 const auto make_open_bound = [](auto& ctx) {
   const Node& n = x3::_attr(ctx);
@@ -520,6 +706,38 @@ const auto add_formula = [](auto& ctx) {
                   name.text, fusion::at_c<2>(attr).e});
 };
 
+const auto start_rewards = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const Range& keyword = fusion::at_c<0>(attr);
+  st.rewards->span.begin = offset(st, keyword.begin());
+  if (const auto& name = fusion::at_c<1>(attr)) {
+    st.rewards->name = name->text;
+    st.rewards->name_span = name->span;
+  } else {
+    st.rewards->name_span = span_of(st, keyword);
+  }
+};
+
+const auto add_reward_item = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  const Node& guard = fusion::at_c<0>(attr);
+  st.rewards->items.push_back(RewardItem{Span{guard.e->span.begin, fusion::at_c<2>(attr)}, guard.e,
+                                         fusion::at_c<1>(attr).e});
+};
+
+// PRISM's `[action] guard : value;`: parsed whole (so that parsing goes on), then refused.
+const auto refuse_transition_item = [](auto& ctx) {
+  State& st = x3::get<state_tag>(ctx);
+  auto& attr = x3::_attr(ctx);
+  st.diags->push_back({Severity::error,
+                       Span{offset(st, fusion::at_c<0>(attr).begin()), fusion::at_c<1>(attr)},
+                       "a property file has no actions: transition rewards ('[action] guard : "
+                       "value;') must come from the model (import a .trew file with "
+                       "--trans-rewards)"});
+};
+
 const auto add_property = [](auto& ctx) {
   State& st = x3::get<state_tag>(ctx);
   auto& attr = x3::_attr(ctx);
@@ -563,6 +781,19 @@ const x3::rule<class filter_rule, Node> filter = "a filter";
 const x3::rule<class prob_rule, Node> prob_op = "a P operator";
 const x3::rule<class prob_cmp_rule, ProbCmp> prob_cmp = "a P comparison";
 const x3::rule<class bound_rule, BoundNode> time_bound = "a time bound";
+const x3::rule<class mdp_op_rule, Node> mdp_op = "an MDP operator";
+const x3::rule<class reward_op_rule, Node> reward_op = "an R operator";
+const x3::rule<class reward_head_rule, RewardHead> reward_head = "an R operator";
+const x3::rule<class reward_ref_rule, RefNode> reward_ref = "a reward structure";
+const x3::rule<class reward_key_rule, RefNode> reward_key = "a reward structure";
+const x3::rule<class reward_cmp_rule, ProbCmp> reward_cmp = "an R comparison";
+const x3::rule<class query_cmp_rule, ProbCmp> query_cmp = "'=?'";
+const x3::rule<class soft_cmp_rule, ProbCmp> soft_cmp = "a comparison and a bound";
+const x3::rule<class reward_path_rule, RewardPathNode> reward_path = "a reward formula";
+const x3::rule<class steady_op_rule, Node> steady_op = "an S operator";
+const x3::rule<class steady_cmp_rule, ProbCmp> steady_cmp = "an S comparison";
+const x3::rule<class rewards_head_rule> rewards_head = "a reward structure";
+const x3::rule<class reward_item_rule> reward_item = "a reward item";
 const x3::rule<class path_rule, PathNode> path = "a path formula";
 const x3::rule<class item_rule> item = "a declaration or a property";
 
@@ -607,8 +838,8 @@ const auto unary_expr_def =
     primary[copy_node];
 const auto primary_def = nest[atom];
 // No semantic action directly in atom_def (X3 would then drop the alternatives' attributes).
-const auto atom_def =
-    number | true_lit | false_lit | prob_op | filter | call | label_ref | identifier | paren;
+const auto atom_def = number | true_lit | false_lit | prob_op | once<0>[reward_op] |
+                      once<1>[steady_op] | mdp_op | filter | call | label_ref | identifier | paren;
 const auto true_lit_def = token[kw("true")][make_bool<true>];
 const auto false_lit_def = token[kw("false")][make_bool<false>];
 const auto label_ref_def = label_name[make_label_ref];
@@ -630,13 +861,56 @@ const auto filter_def =
      there)[make_filter];
 
 const auto prob_cmp_def =
-    x3::lit("=?")[make_query] |
+    x3::lit("=?")[make_query] | token[kw("min") | kw("max")][refuse_pmin] |
     ((prob_cmps - "<=>") >> expect("a probability bound", add_expr))[make_cmp];
 
 const auto prob_op_def =
     (token[kw("P")] >> expect("'=?' or a comparison (<, <=, >, >=) after 'P'", prob_cmp) >>
      expect("'[' to open the path formula", '[') >> expect("a path formula", path) >>
      expect("']' to close the path formula", ']') >> there)[make_prob];
+
+// `Pmin=?`, `Rmax=?`: refused (PRISM's MDP operators); `Pmin` alone stays a name.
+const auto mdp_op_def = (token[kw("Pmin") | kw("Pmax")] >> &x3::lit("=?"))[refuse_pmin] |
+                        (token[kw("Rmin") | kw("Rmax")] >> &x3::lit("=?"))[refuse_rmin];
+
+// R{"name"}, R{2}: PRISM's reward structure by name or 1-based index.
+const auto reward_key_def =
+    label_name[make_ref_name] | token[x3::lexeme[+digit >> !id_char]][make_ref_index];
+const auto reward_ref_def =
+    ('{' >> expect("a reward structure name in double quotes or an index (1, 2, ...) after '{'",
+                   reward_key) >>
+     expect("'}' after the reward structure", '}') >> there)[finish_ref];
+const auto query_cmp_def = x3::lit("=?")[make_query];
+const auto soft_cmp_def = ((prob_cmps - "<=>") >> add_expr)[make_cmp];
+const auto reward_cmp_def = x3::lit("=?")[make_query] | token[kw("min") | kw("max")][refuse_rmin] |
+                            ((prob_cmps - "<=>") >> expect("a reward bound", add_expr))[make_cmp];
+// After `{...}` or `=?` this is an R operator; `R <= k` is one only if `[` follows.
+const auto reward_head_def =
+    (reward_ref >> expect("'=?' or a comparison (<, <=, >, >=) after the reward structure",
+                          reward_cmp))[head_with_ref] |
+    query_cmp[head_plain] | token[kw("min") | kw("max")][refuse_rmin] |
+    (token[prob_cmps - "<=>"] >> &x3::lit('['))[missing_reward_bound] |
+    (soft_cmp >> &x3::lit('['))[head_plain];
+const auto reward_path_def =
+    (token[kw("C")] >> expect("'<=' after 'C' (the reward cumulated over k steps: C<=k)", "<=") >>
+     expect("a step bound after 'C<='", add_expr))[make_step_reward<RewardPathKind::cumulative>] |
+    (token[kw("I")] >> expect("'=' after 'I' (the reward at step k: I=k)", '=') >>
+     expect("a step bound after 'I='", add_expr))[make_step_reward<RewardPathKind::instantaneous>] |
+    (token[kw("F")] >> &x3::char_("<>["))[refuse_bounded_f] |
+    (token[kw("F")] >> expect("a state formula after 'F'", expr))[make_reach_reward] |
+    token[kw("S")][make_long_run_reward];
+const auto reward_op_def =
+    (token[kw("R")] >> reward_head >> expect("'[' to open the reward formula", '[') >>
+     expect("'C<=', 'I=', 'F' or 'S' in an R operator", reward_path) >>
+     expect("']' to close the reward formula", ']') >> there)[make_reward];
+
+const auto steady_cmp_def = query_cmp[copy_cmp] |
+                            (token[prob_cmps - "<=>"] >> &x3::lit('['))[missing_probability_bound] |
+                            (soft_cmp >> &x3::lit('['))[copy_cmp];
+const auto steady_op_def =
+    (token[kw("S")] >> steady_cmp >> expect("'[' to open the state formula of S", '[') >>
+     expect("a state formula", expr) >> expect("']' to close the S operator", ']') >>
+     there)[make_steady];
 
 const auto time_bound_def =
     ("<=" >> expect("a step bound after '<='", add_expr))[make_open_bound<TimeBound::Kind::le>] |
@@ -673,10 +947,26 @@ const auto formula_decl =
 const auto property_item = (label_name >> ':' >> expr)[add_property] | expr[add_unnamed_property];
 const auto item_def = const_decl | label_decl | formula_decl | property_item;
 
+// `rewards ["name"]`: a string is the name unless it starts the first item's guard.
+const auto rewards_head_def =
+    (token[kw("rewards")] >>
+     -(&(label_name >> !x3::char_(":=!<>&|*/+-")) >> label_name))[start_rewards];
+const auto reward_item_def =
+    (token[x3::lit('[') >> -x3::lexeme[x3::char_("a-zA-Z_") >> *id_char]] >>
+     expect("']' to close the action", ']') >> there >> expect("a guard after the action", expr) >>
+     expect("':' after the guard of the reward item", ':') >>
+     expect("a reward value after ':'", expr) >>
+     expect("';' after the reward item", ';'))[refuse_transition_item] |
+    (expr >> expect("':' after the guard of the reward item", ':') >>
+     expect("a reward value after ':'", expr) >> expect("';' after the reward item", ';') >>
+     there)[add_reward_item];
+
 BOOST_SPIRIT_DEFINE(name, label_name, number, expr, iff_expr, or_expr, and_expr, not_expr, eq_expr,
                     rel_expr, add_expr, mul_expr, unary_expr, primary, atom, true_lit, false_lit,
                     label_ref, identifier, paren, call, filter, prob_op, prob_cmp, time_bound, path,
-                    item)
+                    item, mdp_op, reward_op, reward_head, reward_ref, reward_key, reward_cmp,
+                    query_cmp, soft_cmp, reward_path, steady_op, steady_cmp, rewards_head,
+                    reward_item)
 
 // ---------------------------------------------------------------------------------------------
 // The driver: items, separators, error positions and recovery
@@ -765,6 +1055,96 @@ Span error_span(It base, It where, It end) {
   return Span{at, at};
 }
 
+bool is_id_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+}
+
+/// Whether the keyword `word` starts at `p` (a whole word).
+bool word_at(It p, It end, std::string_view word) {
+  const auto left = static_cast<std::size_t>(end - p);
+  return left >= word.size() && std::string_view(p, word.size()) == word &&
+         (left == word.size() || !is_id_char(p[word.size()]));
+}
+
+/// Where to resume inside a `rewards` block after an error at `p`: after the next `;` or line
+/// end outside comments and strings, or at an `endrewards` met before them.
+It recover_in_rewards(It p, It end) {
+  while (p < end) {
+    const char c = *p;
+    if (c == ';' || c == '\n') return p + 1;
+    if (c == '"') {
+      ++p;
+      while (p < end && *p != '"' && *p != '\n') ++p;
+      if (p < end && *p == '"') ++p;
+    } else if (c == '/' && p + 1 < end && (p[1] == '/' || p[1] == '*')) {
+      bool newline = false;
+      p = skip_space(p, end, &newline);
+      if (newline && p[-1] == '\n') return p;
+    } else if (is_id_char(c)) {
+      It q = p;
+      while (q < end && is_id_char(*q)) ++q;
+      if (std::string_view(p, static_cast<std::size_t>(q - p)) == "endrewards") return p;
+      p = q;
+    } else {
+      ++p;
+    }
+  }
+  return end;
+}
+
+std::size_t line_of(It base, It p) {
+  return 1 + static_cast<std::size_t>(std::count(base, p, '\n'));
+}
+
+/// Parses a `rewards ... endrewards` block starting at `p` (at the keyword), one reward item at
+/// a time, resuming after each bad item; returns where the next item starts.
+It parse_rewards(State& st, It p, It end, std::vector<Diagnostic>& diags) {
+  const It open = p;
+  RewardDecl decl;
+  st.rewards = &decl;
+  st.nesting = 0;
+  st.not_operators.clear();
+  try {
+    x3::phrase_parse(p, end, x3::with<state_tag>(st)[rewards_head], skipper,
+                     x3::skip_flag::dont_post_skip);
+  } catch (const SyntaxError& e) {  // an unterminated name
+    diags.push_back({Severity::error, error_span(st.base, e.where, end), e.message});
+    p = recover(e.where, end);
+  }
+  for (;;) {
+    const It before = p;
+    p = skip_space(p, end);
+    if (p == end || word_at(p, end, "const") || word_at(p, end, "label") ||
+        word_at(p, end, "formula") || word_at(p, end, "rewards")) {
+      diags.push_back({Severity::error, error_span(st.base, before, end),
+                       "expected 'endrewards' to close the reward structure opened on line " +
+                           std::to_string(line_of(st.base, open))});
+      break;
+    }
+    if (word_at(p, end, "endrewards")) {
+      p += std::string_view("endrewards").size();
+      decl.span.end = offset(st, p);
+      st.file->rewards.push_back(std::move(decl));
+      break;
+    }
+    if (diags.size() >= max_errors) break;  // the caller says so
+    const It item_begin = p;
+    try {
+      st.nesting = 0;
+      st.not_operators.clear();
+      if (!x3::phrase_parse(p, end, x3::with<state_tag>(st)[reward_item], skipper,
+                            x3::skip_flag::dont_post_skip)) {
+        throw SyntaxError{item_begin, "expected a reward item 'guard : value;' or 'endrewards'"};
+      }
+    } catch (const SyntaxError& e) {
+      diags.push_back({Severity::error, error_span(st.base, e.where, end), e.message});
+      p = recover_in_rewards(std::max(e.where, item_begin), end);
+    }
+  }
+  st.rewards = nullptr;
+  return skip_space(p, end);
+}
+
 }  // namespace
 
 ParseResult parse(std::string_view text) {
@@ -779,6 +1159,7 @@ ParseResult parse(std::string_view text) {
   State st;
   st.base = text.data();
   st.file = &file;
+  st.diags = &result.diagnostics;
   It end = text.data() + text.size();
   std::vector<Diagnostic>& diags = result.diagnostics;
 
@@ -800,13 +1181,25 @@ ParseResult parse(std::string_view text) {
       p = skip_space(p + 1, end);
       continue;
     }
+    if (word_at(p, end, "rewards")) {
+      p = parse_rewards(st, p, end, diags);
+      continue;
+    }
+    if (word_at(p, end, "endrewards")) {
+      diags.push_back({Severity::error, Span{offset(st, p), offset(st, p) + 10},
+                       "'endrewards' without a matching 'rewards'"});
+      p = skip_space(p + 10, end);
+      continue;
+    }
     const It item_begin = p;
     try {
       st.nesting = 0;
+      st.not_operators.clear();
       if (!x3::phrase_parse(p, end, x3::with<state_tag>(st)[item], skipper,
                             x3::skip_flag::dont_post_skip)) {
         throw SyntaxError{item_begin,
-                          "expected a property or a declaration ('const', 'label', 'formula')"};
+                          "expected a property or a declaration ('const', 'label', "
+                          "'formula', 'rewards')"};
       }
       bool newline = false;
       const It next = skip_space(p, end, &newline);

@@ -13,7 +13,8 @@ std::string print(const Expr& expr);
 /// Prints a path formula (`F<=3 "bad"`, `"a" U[2,5] "b"`).
 std::string print(const PathFormula& path);
 
-/// Prints a whole file: constants, formulas, labels, then properties, one per line.
+/// Prints a whole file: constants, formulas, labels, reward structures, then properties, one
+/// per line.
 std::string print(const PropertyFile& file);
 
 /// Structural equality, ignoring spans (used by round-trip tests).

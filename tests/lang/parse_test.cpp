@@ -137,6 +137,104 @@ TEST(Parse, Declarations) {
   EXPECT_EQ(text_of(f.labels[1].formula->span), "occupied & relspeed > v_rel_max");
 }
 
+TEST(Parse, RewardAndSteadyOperators) {
+  EXPECT_EQ(tree("R=? [ C<=3 ]"), "(R=? (C<=3))");
+  EXPECT_EQ(tree("R{\"time\"}<=2.5 [ I=k+1 ]"), "(R{\"time\"}<=2.5 (I=(+ k 1)))");
+  EXPECT_EQ(tree("R{2}>r [ F \"goal\" | x > 1 ]"), "(R{2}>r (F (| \"goal\" (> x 1))))");
+  EXPECT_EQ(tree("R>=0 [ S ]"), "(R>=0 S)");
+  EXPECT_EQ(tree("R < 1.5 [ S ]"), "(R<1.5 S)");
+  EXPECT_EQ(tree("S=? [ \"goal\" & x < 2 ]"), "(S=? (& \"goal\" (< x 2)))");
+  EXPECT_EQ(tree("S>=1-p [ \"goal\" ]"), "(S>=(- 1 p) \"goal\")");
+  EXPECT_EQ(tree("P>=1 [ F R<=3 [ C<=2 ] ]"), "(P>=1 (F (R<=3 (C<=2))))");
+  EXPECT_EQ(tree("R=? [ F P>0.5 [ X \"a\" ] ]"), "(R=? (F (P>0.5 (X \"a\"))))");
+  EXPECT_EQ(tree("filter(max, R=? [ F \"goal\" ], \"init\")"),
+            "(filter(max (R=? (F \"goal\")) \"init\")");
+  // R and S are primaries, like P
+  EXPECT_EQ(tree("R=? [ S ] + 1 < 2 * S=? [ \"a\" ]"), "(< (+ (R=? S) 1) (* 2 (S=? \"a\")))");
+  EXPECT_EQ(tree("!R<=3 [ C<=2 ] & S>0.5 [ \"a\" ]"), "(& (! (R<=3 (C<=2))) (S>0.5 \"a\"))");
+  EXPECT_EQ(tree("-R=? [ I=2 ]"), "(neg (R=? (I=2)))");
+  // the bound of R~r is additive, as P's
+  EXPECT_EQ(tree("R<=r+1 [ C<=k-1 ]"), "(R<=(+ r 1) (C<=(- k 1)))");
+
+  const std::string text = "R{\"time\"}<=2.5 [ C<=k ] | S>0.5 [ \"a\" ]";
+  ParseResult r = parse(text);
+  ASSERT_TRUE(r.file);
+  auto text_of = [&](properties::Span s) { return text.substr(s.begin, s.end - s.begin); };
+  const auto& top = std::get<properties::Binary>(r.file->properties[0].expr->node);
+  const auto& rew = std::get<properties::RewardOp>(top.lhs->node);
+  EXPECT_EQ(text_of(top.lhs->span), "R{\"time\"}<=2.5 [ C<=k ]");
+  EXPECT_EQ(text_of(rew.structure.span), "R{\"time\"}");
+  EXPECT_EQ(rew.structure.name, "time");
+  EXPECT_FALSE(rew.structure.index);
+  EXPECT_EQ(text_of(rew.bound->span), "2.5");
+  EXPECT_EQ(text_of(rew.path.span), "C<=k");
+  EXPECT_EQ(text_of(rew.path.bound->span), "k");
+  EXPECT_EQ(rew.resolved, nullptr);
+  EXPECT_EQ(text_of(top.rhs->span), "S>0.5 [ \"a\" ]");
+  const auto plain = parse("R=? [ F \"a\" ]; R{12}=? [ S ]");
+  ASSERT_TRUE(plain.file);
+  const auto& p0 = std::get<properties::RewardOp>(plain.file->properties[0].expr->node);
+  EXPECT_EQ(p0.structure.span.end - p0.structure.span.begin, 1u);  // the `R`
+  EXPECT_FALSE(p0.structure.name || p0.structure.index);
+  EXPECT_EQ(p0.path.kind, properties::RewardPathKind::reachability);
+  const auto& p1 = std::get<properties::RewardOp>(plain.file->properties[1].expr->node);
+  EXPECT_EQ(p1.structure.index, 12);
+  EXPECT_EQ(p1.path.kind, properties::RewardPathKind::steady_state);
+}
+
+TEST(Parse, RSCIStayNamesOutsideTheirOperators) {
+  // not reserved: a model may have variables called R, S, C, I (PRISM's may not)
+  EXPECT_EQ(tree("R < 3"), "(< R 3)");
+  EXPECT_EQ(tree("S >= 2 & C = I"), "(& (>= S 2) (= C I))");
+  EXPECT_EQ(tree("2 * R < 3"), "(< (* 2 R) 3)");
+  EXPECT_EQ(tree("-R <= 1"), "(<= (neg R) 1)");
+  EXPECT_EQ(tree("R = 1"), "(= R 1)");
+  EXPECT_EQ(tree("R < (R < (S < 1))"), "(< R (< R (< S 1)))");
+  EXPECT_EQ(tree("P=? [ R = 1 U S > 2 ]"), "(P=? (U (= R 1) (> S 2)))");
+  EXPECT_EQ(tree("P>=R [ F S ]"), "(P>=R (F S))");
+  EXPECT_EQ(tree("R=? [ C<=C ]"), "(R=? (C<=C))");
+  EXPECT_EQ(tree("R=? [ I=I+C ]"), "(R=? (I=(+ I C)))");
+  EXPECT_EQ(tree("R=? [ F S > 0 ]"), "(R=? (F (> S 0)))");
+  EXPECT_EQ(tree("Pmin + Rmax > Smin"), "(> (+ Pmin Rmax) Smin)");
+  EXPECT_EQ(tree("filter(sum, R, S > 1)"), "(filter(sum R (> S 1))");
+}
+
+TEST(Parse, RewardsBlocks) {
+  const std::string text =
+      "rewards \"time\"\n"
+      "  true : 1;\n"
+      "  \"goal\" & x > 1 : x + 0.5;\n"
+      "endrewards\n"
+      "rewards\n"
+      "  \"goal\" : 2;  // unnamed: a string followed by ':' starts an item\n"
+      "endrewards\n"
+      "rewards \"a\" \"goal\" : 1; endrewards rewards \"e\" endrewards\n"
+      "P=? [ F \"goal\" ]\n";
+  ParseResult r = parse(text);
+  ASSERT_TRUE(r.file) << format(r.diagnostics, {"t", text});
+  auto text_of = [&](properties::Span s) { return text.substr(s.begin, s.end - s.begin); };
+  const auto& rw = r.file->rewards;
+  ASSERT_EQ(rw.size(), 4u);
+  EXPECT_EQ(rw[0].name, "time");
+  EXPECT_EQ(text_of(rw[0].name_span), "\"time\"");
+  EXPECT_EQ(text_of(rw[0].span),
+            "rewards \"time\"\n  true : 1;\n  \"goal\" & x > 1 : x + 0.5;\nendrewards");
+  ASSERT_EQ(rw[0].items.size(), 2u);
+  EXPECT_EQ(text_of(rw[0].items[1].span), "\"goal\" & x > 1 : x + 0.5;");
+  EXPECT_EQ(sexpr(*rw[0].items[1].guard), "(& \"goal\" (> x 1))");
+  EXPECT_EQ(sexpr(*rw[0].items[1].value), "(+ x 0.5)");
+  EXPECT_FALSE(rw[1].name);
+  EXPECT_EQ(text_of(rw[1].name_span), "rewards");
+  ASSERT_EQ(rw[1].items.size(), 1u);
+  EXPECT_EQ(sexpr(*rw[1].items[0].guard), "\"goal\"");
+  EXPECT_EQ(rw[2].name, "a");
+  ASSERT_EQ(rw[2].items.size(), 1u);
+  EXPECT_EQ(sexpr(*rw[2].items[0].guard), "\"goal\"");
+  EXPECT_EQ(rw[3].name, "e");
+  EXPECT_TRUE(rw[3].items.empty());
+  EXPECT_EQ(r.file->properties.size(), 1u);
+}
+
 // A representative set; the reference properties are added below.
 const char* const round_trip_inputs[] = {
     "P=? [ F<=10 \"a\" ]",
@@ -159,6 +257,16 @@ const char* const round_trip_inputs[] = {
     "P=? [ F P>0.5 [ F (x > 1 => y < 2) ] ]",
     "\"name\": P=? [ F true ]",
     "P>=1-theta [ F \"b\" ]",
+    "R=? [ C<=k ]",
+    "R{\"time\"}<=2.5 [ I=k - 1 ]",
+    "R{2}>r [ F \"goal\" | x > 1 ]",
+    "R>=0 [ S ]",
+    "S=? [ \"goal\" & x < 2 ]",
+    "S>=1-p [ !\"goal\" ]",
+    "P>=1 [ F R<=3 [ C<=2 ] ]",
+    "filter(max, R{\"time\"}=? [ F \"goal\" ], \"init\") + S=? [ true ] * 2",
+    "R < 3 & S = C + I",
+    "R=? [ C<=(-k) ]",
 };
 
 void expect_round_trip(const std::string& text) {
@@ -186,6 +294,19 @@ TEST(RoundTrip, RepresentativeInputs) {
   expect_round_trip(
       "const int m = 3; const double v = 0.25; formula f = x + m; label \"l\" = f > v;\n"
       "\"p\": P=? [ F<=m \"l\" ]");
+}
+
+TEST(RoundTrip, RewardBlocks) {
+  expect_round_trip(
+      "rewards \"time\" true : 1; \"goal\" & x > 1 : x + 0.5; endrewards\n"
+      "rewards \"goal\" : 2; occupied : -relspeed; endrewards\n"
+      "rewards \"a\" \"goal\" : 1; endrewards\n"
+      "rewards endrewards\n"
+      "R{\"time\"}=? [ C<=3 ]");
+  // unnamed, with a first guard that is a label: printed on its own line, read back as a guard
+  ParseResult r = parse("rewards\n  \"goal\" : 2;\nendrewards\n");
+  ASSERT_TRUE(r.file);
+  EXPECT_EQ(print(*r.file), "rewards\n  \"goal\" : 2;\nendrewards\n");
 }
 
 TEST(RoundTrip, ReferenceProperties) {
@@ -239,6 +360,59 @@ TEST(SyntaxErrors, SayWhatWasExpected) {
             "t:1:1: error: integer literal '99999999999999999999' is too large\n"
             "  99999999999999999999\n"
             "  ^\n");
+}
+
+TEST(SyntaxErrors, RewardAndSteadyOperators) {
+  EXPECT_EQ(errors("R=? [ X \"a\" ]"),
+            "t:1:7: error: expected 'C<=', 'I=', 'F' or 'S' in an R operator\n"
+            "  R=? [ X \"a\" ]\n"
+            "        ^\n");
+  EXPECT_EQ(errors("R{\"time\"} [ S ]"),
+            "t:1:11: error: expected '=?' or a comparison (<, <=, >, >=) after the reward "
+            "structure\n"
+            "  R{\"time\"} [ S ]\n"
+            "            ^\n");
+  EXPECT_EQ(errors("Rmax=? [ F \"a\" ]"),
+            "t:1:1: error: Rmin/Rmax are for MDPs; a DTMC has one value: use R=?\n"
+            "  Rmax=? [ F \"a\" ]\n"
+            "  ^\n");
+  EXPECT_EQ(errors("P max=? [ F \"a\" ]"),
+            "t:1:3: error: Pmin/Pmax are for MDPs; a DTMC has one value: use P=?\n"
+            "  P max=? [ F \"a\" ]\n"
+            "    ^\n");
+  EXPECT_EQ(errors("S=? \"a\""),
+            "t:1:5: error: expected '[' to open the state formula of S\n"
+            "  S=? \"a\"\n"
+            "      ^\n");
+  EXPECT_EQ(errors("rewards \"r\" [go] true : 1; endrewards"),
+            "t:1:13: error: a property file has no actions: transition rewards ('[action] guard "
+            ": value;') must come from the model (import a .trew file with --trans-rewards)\n"
+            "  rewards \"r\" [go] true : 1; endrewards\n"
+            "              ^~~~\n");
+}
+
+TEST(SyntaxErrors, RewardsBlocksRecoverAtEachItem) {
+  const std::string text =
+      "rewards \"a\"\n"
+      "  true 1;\n"
+      "  x > : 2;\n"
+      "  [go] true : 1;\n"
+      "  \"goal\" : 3 endrewards\n"
+      "endrewards\n"
+      "rewards \"b\"\n"
+      "  true : 1;\n"
+      "const int k = 2;\n"
+      "P=? [ F \"goal\" ]\n";
+  ParseResult r = parse(text);
+  EXPECT_FALSE(r.file);
+  std::vector<std::pair<std::size_t, std::size_t>> where;
+  for (const auto& d : r.diagnostics) {
+    const auto lc = properties::line_column(text, d.span.begin);
+    where.emplace_back(lc.line, lc.column);
+  }
+  const std::vector<std::pair<std::size_t, std::size_t>> expected{{2, 8},  {3, 7}, {4, 3},
+                                                                  {5, 14}, {6, 1}, {8, 12}};
+  EXPECT_EQ(where, expected) << format(r.diagnostics, {"t", text});
 }
 
 TEST(SyntaxErrors, RecoverAtEachItem) {
@@ -296,6 +470,29 @@ TEST(Robustness, DeepNestingIsAnErrorNotACrash) {
   EXPECT_TRUE(parse(std::string(50, '(') + "x" + std::string(50, ')')).file);
 }
 
+TEST(Robustness, NestedRewardAttemptsStayLinear) {
+  // `R < (S < (... ))`: each R and S is tried as an operator (its bound parsed) and then read
+  // as a name; without `once` the attempts would double at every level. While tried, R and S
+  // count as a nesting level each, as P does.
+  std::string deep;
+  for (int i = 0; i < 95; ++i) deep += "R<(S<(";
+  deep += "1";
+  for (int i = 0; i < 95; ++i) deep += "))";
+  ParseResult r = parse(deep);
+  ASSERT_FALSE(r.file);
+  EXPECT_NE(r.diagnostics[0].message.find("nested too deeply"), std::string::npos);
+  std::string ok;
+  for (int i = 0; i < 24; ++i) ok += "R<(S<(";
+  ok += "1";
+  for (int i = 0; i < 24; ++i) ok += "))";
+  EXPECT_TRUE(parse(ok).file);
+  std::string ops;
+  for (int i = 0; i < 24; ++i) ops += "R<=(S>(";
+  ops += "1";
+  for (int i = 0; i < 24; ++i) ops += ") [ \"a\" ]) [ S ]";
+  EXPECT_TRUE(parse(ops).file);
+}
+
 TEST(Robustness, RandomBytes) {
   std::mt19937 rng(12345);
   for (int round = 0; round < 200; ++round) {
@@ -319,6 +516,23 @@ TEST(Robustness, RandomBytes) {
     for (int i = 0; i < n; ++i) text += std::string(tokens[rng() % std::size(tokens)]) + " ";
     ParseResult r = parse(text);
     EXPECT_EQ(r.file.has_value(), r.diagnostics.empty()) << text;
+  }
+}
+
+TEST(Robustness, RandomRewardTokens) {
+  std::mt19937 rng(4242);
+  const char* tokens[] = {"R",    "S",          "C",       "I",  "{",    "}",   "\"t\"", "2",
+                          "=?",   "<=",         ">",       "[",  "]",    "F",   "x",     "=",
+                          ":",    ";",          "rewards", "\n", "true", "&",   "(",     ")",
+                          "Rmin", "endrewards", "\"",      "-",  "P",    "0.5", "/*",    "*/"};
+  for (int round = 0; round < 3000; ++round) {
+    std::string text;
+    const int n = 1 + static_cast<int>(rng() % 40);
+    for (int i = 0; i < n; ++i) text += std::string(tokens[rng() % std::size(tokens)]) + " ";
+    ParseResult r = parse(text);
+    EXPECT_EQ(r.file.has_value(), r.diagnostics.empty()) << text;
+    EXPECT_LE(r.diagnostics.size(), 51u);
+    (void)format(r.diagnostics, {"random", text});
   }
 }
 

@@ -11,6 +11,7 @@ inline properties::Signature test_signature() {
   s.variables = {{"x", Type::integer}, {"y", Type::integer}, {"speed", Type::real}};
   s.labels = {"bad", "goal", "init", "deadlock"};
   s.atoms = {{"occupied", Type::boolean}, {"relspeed", Type::real}, {"dist", Type::real}};
+  s.reward_structures = {"time", ""};  // a named structure and an unnamed one (R{2})
   return s;
 }
 

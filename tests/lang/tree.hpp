@@ -65,6 +65,30 @@ inline std::string sexpr(const properties::Expr& e) {
     if (p->bound) s += sexpr(*p->bound);
     return "(" + s + " " + sexpr(*p->path) + ")";
   }
+  if (const auto* r = std::get_if<RewardOp>(&e.node)) {
+    const char* cmp[] = {"=?", "<", "<=", ">", ">="};
+    std::string s = "R";
+    if (r->structure.name) s += "{\"" + *r->structure.name + "\"}";
+    if (r->structure.index) s += "{" + std::to_string(*r->structure.index) + "}";
+    s += cmp[static_cast<int>(r->comparison)];
+    if (r->bound) s += sexpr(*r->bound);
+    switch (r->path.kind) {
+      case RewardPathKind::cumulative:
+        return "(" + s + " (C<=" + sexpr(*r->path.bound) + "))";
+      case RewardPathKind::instantaneous:
+        return "(" + s + " (I=" + sexpr(*r->path.bound) + "))";
+      case RewardPathKind::reachability:
+        return "(" + s + " (F " + sexpr(*r->path.target) + "))";
+      case RewardPathKind::steady_state:
+        return "(" + s + " S)";
+    }
+  }
+  if (const auto* st = std::get_if<SteadyOp>(&e.node)) {
+    const char* cmp[] = {"=?", "<", "<=", ">", ">="};
+    std::string s = std::string("S") + cmp[static_cast<int>(st->comparison)];
+    if (st->bound) s += sexpr(*st->bound);
+    return "(" + s + " " + sexpr(*st->formula) + ")";
+  }
   if (const auto* f = std::get_if<Filter>(&e.node)) {
     std::string s = print(e);
     s = s.substr(0, s.find(','));

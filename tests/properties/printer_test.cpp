@@ -63,6 +63,76 @@ TEST(Print, OperatorsAndFile) {
             "\"halt\": filter(forall, P>=0.5 [ \"a\" U<=k + 1 (-x) ])\n");
 }
 
+ExprPtr reward(RewardRef ref, Comparison c, ExprPtr bound, RewardPathKind kind, ExprPtr k,
+               ExprPtr target = nullptr) {
+  RewardOp op;
+  op.structure = std::move(ref);
+  op.comparison = c;
+  op.bound = std::move(bound);
+  op.path.kind = kind;
+  op.path.bound = std::move(k);
+  op.path.target = std::move(target);
+  return make_expr(Span{}, std::move(op));
+}
+
+TEST(Print, RewardAndSteadyOperators) {
+  EXPECT_EQ(print(*reward({}, Comparison::query, nullptr, RewardPathKind::cumulative,
+                          bin(BinaryOp::sub, id("k"), num(1)))),
+            "R=? [ C<=k - 1 ]");
+  EXPECT_EQ(print(*reward({Span{}, std::string("time"), std::nullopt}, Comparison::le, real(2.5),
+                          RewardPathKind::instantaneous, num(3))),
+            "R{\"time\"}<=2.5 [ I=3 ]");
+  EXPECT_EQ(
+      print(*reward({Span{}, std::nullopt, 2}, Comparison::gt, bin(BinaryOp::add, id("r"), num(1)),
+                    RewardPathKind::reachability, nullptr,
+                    bin(BinaryOp::logical_or, make_expr(Span{}, LabelRef{"a"}), id("b")))),
+      "R{2}>r + 1 [ F \"a\" | b ]");
+  // a bound below the additive level gets parentheses, as P's does
+  EXPECT_EQ(print(*reward({}, Comparison::ge, bin(BinaryOp::lt, id("a"), id("b")),
+                          RewardPathKind::steady_state, nullptr)),
+            "R>=(a < b) [ S ]");
+  EXPECT_EQ(print(*make_expr(Span{}, SteadyOp{Comparison::query, nullptr, id("x")})), "S=? [ x ]");
+  EXPECT_EQ(print(*make_expr(
+                Span{}, SteadyOp{Comparison::lt, real(0.5), un(UnaryOp::logical_not, id("x"))})),
+            "S<0.5 [ !x ]");
+  // R and S bind like primaries
+  ExprPtr s = make_expr(Span{}, SteadyOp{Comparison::query, nullptr, id("x")});
+  EXPECT_EQ(print(*bin(BinaryOp::mul, un(UnaryOp::negate, s), num(2))), "-S=? [ x ] * 2");
+
+  PropertyFile file;
+  file.labels.push_back(LabelDecl{Span{}, Span{}, "l", id("occupied")});
+  file.rewards.push_back(RewardDecl{Span{},
+                                    Span{},
+                                    std::string("time"),
+                                    {RewardItem{Span{}, make_expr(Span{}, Literal{true}), num(1)},
+                                     RewardItem{Span{}, make_expr(Span{}, LabelRef{"l"}),
+                                                bin(BinaryOp::mul, id("x"), real(0.5))}}});
+  file.rewards.push_back(
+      RewardDecl{Span{},
+                 Span{},
+                 std::nullopt,
+                 {RewardItem{Span{}, make_expr(Span{}, LabelRef{"g"}), num(2)}}});
+  file.properties.push_back(Property{Span{}, std::nullopt, s});
+  EXPECT_EQ(print(file),
+            "label \"l\" = occupied;\n"
+            "rewards \"time\"\n  true : 1;\n  \"l\" : x * 0.5;\nendrewards\n"
+            "rewards\n  \"g\" : 2;\nendrewards\n"
+            "S=? [ x ]\n");
+}
+
+TEST(SameTree, RewardOperators) {
+  auto r = [](std::int64_t k, std::optional<std::int64_t> index) {
+    return reward({Span{}, std::nullopt, index}, Comparison::query, nullptr,
+                  RewardPathKind::cumulative, num(k));
+  };
+  EXPECT_TRUE(same_tree(*r(2, 1), *r(2, 1)));
+  EXPECT_FALSE(same_tree(*r(2, 1), *r(3, 1)));
+  EXPECT_FALSE(same_tree(*r(2, 1), *r(2, 2)));
+  EXPECT_FALSE(same_tree(*r(2, 1), *r(2, std::nullopt)));
+  EXPECT_FALSE(same_tree(*r(2, std::nullopt), *reward({}, Comparison::query, nullptr,
+                                                      RewardPathKind::instantaneous, num(2))));
+}
+
 TEST(SameTree, IgnoresSpansOnly) {
   ExprPtr a = bin(BinaryOp::add, id("x"), num(1));
   ExprPtr b = make_expr(Span{3, 9}, Binary{BinaryOp::add, make_expr(Span{3, 4}, Identifier{"x"}),
