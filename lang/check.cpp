@@ -138,7 +138,8 @@ struct Resolved {
 
 struct Context {
   const char* constant_only = nullptr;  // set: only constants allowed; names what for messages
-  bool in_prob = false;                 // inside the path of a P operator
+  bool in_prob = false;         // inside the path of a P operator (or a reward item: per step)
+  bool in_reward_item = false;  // in the guard or value of a file's reward item
 };
 
 struct ConstInfo {
@@ -149,6 +150,23 @@ struct ConstInfo {
 struct NamedExpr {
   Span decl;
   std::optional<Resolved> resolved;  // unset when its definition had an error
+};
+
+/// A `rewards` block of the file, resolved once.
+struct RewardBlock {
+  Span decl;  // its name, or its `rewards` keyword when unnamed
+  std::optional<std::string> name;
+  std::shared_ptr<const ResolvedRewards> resolved;  // null when it had an error
+  std::string atom;                                 // a time-varying atom it uses, if any
+  Span atom_item;                                   // the item that uses it
+};
+
+/// The structure an R operator reads, as lang::check resolved it.
+struct RewardChoice {
+  std::shared_ptr<const ResolvedRewards> resolved;
+  std::string description;  // `reward structure "time"`, `reward structure 2`
+  std::string atom;
+  Span atom_item;
 };
 
 class Checker {
@@ -165,6 +183,7 @@ class Checker {
   void constants(const std::vector<ConstDecl>& decls, const std::vector<ConstOverride>& overrides);
   void formulas(const std::vector<FormulaDecl>& decls);
   void labels(const std::vector<LabelDecl>& decls);
+  void rewards(const std::vector<RewardDecl>& decls);
   std::optional<Resolved> property(const Property& p);
 
  private:
@@ -186,12 +205,18 @@ class Checker {
   std::optional<Resolved> call(const Expr& e, const Call& n, const Context& ctx);
   std::optional<Resolved> prob(const Expr& e, const ProbOp& n, const Context& ctx);
   std::optional<Resolved> filter(const Expr& e, const Filter& n, const Context& ctx);
+  std::optional<Resolved> reward(const Expr& e, const RewardOp& n, const Context& ctx);
+  std::optional<Resolved> steady(const Expr& e, const SteadyOp& n, const Context& ctx);
+  std::optional<RewardChoice> reward_structure(const RewardRef& ref);
+  std::optional<ExprPtr> probability_bound(const ExprPtr& bound, const Context& ctx);
+  std::optional<ExprPtr> reward_bound(const ExprPtr& bound, const Context& ctx);
   std::optional<ExprPtr> step_bound(const ExprPtr& bound, const Context& ctx);
   std::optional<PathPtr> path(const PathFormula& p, const Context& ctx, std::string& atom);
   std::optional<Resolved> state_formula(const Expr& e, const Context& ctx, const char* where);
 
   std::vector<std::string> known_names() const;
   std::vector<std::string> known_labels() const;
+  std::string reward_description(std::size_t index) const;
 
   const Signature& sig_;
   std::vector<Diagnostic>& diags_;
@@ -202,6 +227,7 @@ class Checker {
   std::map<std::string, ConstInfo> constants_;
   std::map<std::string, NamedExpr> formulas_;
   std::map<std::string, NamedExpr> labels_;
+  std::vector<RewardBlock> reward_blocks_;  // file order, after the model's structures
 };
 
 bool Checker::taken(const std::string& name, Span span, const char* what) {
@@ -304,6 +330,61 @@ void Checker::labels(const std::vector<LabelDecl>& decls) {
   }
 }
 
+void Checker::rewards(const std::vector<RewardDecl>& decls) {
+  const std::vector<std::string>& model = sig_.reward_structures;
+  for (const RewardDecl& d : decls) {
+    RewardBlock block{d.name_span, d.name, nullptr, {}, {}};
+    bool ok = true;
+    if (d.name) {
+      const auto in_model = std::find(model.begin(), model.end(), *d.name);
+      const auto in_file =
+          std::find_if(reward_blocks_.begin(), reward_blocks_.end(),
+                       [&](const RewardBlock& b) { return b.name && *b.name == *d.name; });
+      if (in_model != model.end()) {
+        error(d.name_span, "reward structure \"" + *d.name +
+                               "\" is declared in this file and is also a reward structure of "
+                               "the model (its structure " +
+                               std::to_string(in_model - model.begin() + 1) + "); rename one");
+        ok = false;
+      } else if (in_file != reward_blocks_.end()) {
+        error(d.name_span, "duplicate reward structure \"" + *d.name + "\"");
+        note(in_file->decl, "previous declaration of \"" + *d.name + "\" is here");
+        ok = false;
+      }
+    }
+    auto resolved = std::make_shared<ResolvedRewards>();
+    Context ctx;
+    ctx.in_prob = true;  // a reward is earned at every step: a nested P must be static
+    ctx.in_reward_item = true;
+    for (const RewardItem& item : d.items) {
+      auto guard = state_formula(*item.guard, ctx, "the guard of a reward item");
+      auto value = resolve(*item.value, ctx);
+      if (value && !numeric(value->type)) {
+        error(item.value->span, "a reward must be a number, but this is a Boolean expression");
+        value.reset();
+      } else if (value && value->value) {
+        const double v = as_double(*value->value);
+        if (!std::isfinite(v) || v < 0) {
+          error(item.value->span,
+                "a reward must be a finite number >= 0, but this is " + value_text(*value->value));
+          value.reset();
+        }
+      }
+      if (!guard || !value) {
+        ok = false;
+        continue;
+      }
+      if (block.atom.empty() && !(guard->atom.empty() && value->atom.empty())) {
+        block.atom = guard->atom.empty() ? value->atom : guard->atom;
+        block.atom_item = item.span;
+      }
+      resolved->items.push_back(RewardItem{item.span, guard->e, value->e});
+    }
+    if (ok) block.resolved = std::move(resolved);
+    reward_blocks_.push_back(std::move(block));
+  }
+}
+
 std::optional<Resolved> Checker::property(const Property& p) { return resolve(*p.expr, {}); }
 
 std::vector<std::string> Checker::known_names() const {
@@ -319,6 +400,14 @@ std::vector<std::string> Checker::known_labels() const {
   std::vector<std::string> names(model_labels_.begin(), model_labels_.end());
   for (const auto& [n, l] : labels_) names.push_back(n);
   return names;
+}
+
+std::string Checker::reward_description(std::size_t index) const {
+  const std::size_t in_model = sig_.reward_structures.size();
+  const std::string& name = index < in_model ? sig_.reward_structures[index]
+                                             : reward_blocks_[index - in_model].name.value_or("");
+  if (!name.empty()) return "reward structure \"" + name + "\"";
+  return "reward structure " + std::to_string(index + 1);
 }
 
 std::optional<Resolved> Checker::resolve(const Expr& e, const Context& ctx) {
@@ -339,9 +428,10 @@ std::optional<Resolved> Checker::resolve(const Expr& e, const Context& ctx) {
           return call(e, n, ctx);
         } else if constexpr (std::is_same_v<N, ProbOp>) {
           return prob(e, n, ctx);
-        } else if constexpr (std::is_same_v<N, RewardOp> || std::is_same_v<N, SteadyOp>) {
-          error(e.span, "R and S operators are not supported yet");
-          return std::nullopt;
+        } else if constexpr (std::is_same_v<N, RewardOp>) {
+          return reward(e, n, ctx);
+        } else if constexpr (std::is_same_v<N, SteadyOp>) {
+          return steady(e, n, ctx);
         } else {
           return filter(e, n, ctx);
         }
@@ -381,8 +471,8 @@ std::optional<Resolved> Checker::identifier(const Expr& e, const Identifier& n,
     return Resolved{make_expr(e.span, Identifier{n.name, NameKind::atom}), it->second, {}, n.name};
   }
   std::string message = "unknown variable or constant '" + n.name + "'";
-  if (atoms_.empty() && (n.name == "occupied" || n.name == "moving" || n.name == "relspeed" ||
-                         n.name == "dist"))
+  if (atoms_.empty() &&
+      (n.name == "occupied" || n.name == "moving" || n.name == "relspeed" || n.name == "dist"))
     message +=
         "; it is a time-varying atom of the robot environment, which this model has "
         "none of (check such properties with hrisk predict --props)";
@@ -712,37 +802,232 @@ std::optional<Resolved> Checker::prob(const Expr& e, const ProbOp& n, const Cont
                       " must be a constant expression, but this is a P operator");
     return std::nullopt;
   }
-  bool ok = true;
-  ExprPtr bound;
-  if (n.bound) {
-    Context c = ctx;
-    c.constant_only = "a probability bound";
-    auto r = resolve(*n.bound, c);
-    if (!r || !r->value) {
-      ok = false;
-    } else if (!numeric(r->type)) {
-      error(n.bound->span, "a probability bound must be a number, but this is a Boolean");
-      ok = false;
-    } else if (const double p = as_double(*r->value); !(p >= 0.0 && p <= 1.0)) {
-      error(n.bound->span, "probability bound " + value_text(*r->value) + " is outside [0,1]");
-      ok = false;
-    } else {
-      bound = make_expr(n.bound->span, Literal{p});
-    }
-  }
+  auto bound = probability_bound(n.bound, ctx);
+  bool ok = bound.has_value();
   Context inner = ctx;
   inner.in_prob = true;
   std::string atom;
   auto p = path(*n.path, inner, atom);
   if (!p || !ok) return std::nullopt;
   if (ctx.in_prob && !atom.empty()) {
-    error(e.span, "a nested P operator cannot range over the time-varying atom '" + atom +
-                      "': its value would depend on the step at which the outer formula "
-                      "reaches it");
+    error(e.span, ctx.in_reward_item
+                      ? "a P operator in a reward item cannot range over the time-varying atom '" +
+                            atom +
+                            "': its value would depend on the step at which the reward "
+                            "is earned"
+                      : "a nested P operator cannot range over the time-varying atom '" + atom +
+                            "': its value would depend on the step at which the outer formula "
+                            "reaches it");
     return std::nullopt;
   }
   const Type type = n.comparison == Comparison::query ? Type::real : Type::boolean;
-  return Resolved{make_expr(e.span, ProbOp{n.comparison, bound, *p}), type, {}, atom};
+  return Resolved{make_expr(e.span, ProbOp{n.comparison, *bound, *p}), type, {}, atom};
+}
+
+std::optional<ExprPtr> Checker::probability_bound(const ExprPtr& bound, const Context& ctx) {
+  if (!bound) return ExprPtr{};
+  Context c = ctx;
+  c.constant_only = "a probability bound";
+  auto r = resolve(*bound, c);
+  if (!r || !r->value) return std::nullopt;
+  if (!numeric(r->type)) {
+    error(bound->span, "a probability bound must be a number, but this is a Boolean");
+    return std::nullopt;
+  }
+  const double p = as_double(*r->value);
+  if (!(p >= 0.0 && p <= 1.0)) {
+    error(bound->span, "probability bound " + value_text(*r->value) + " is outside [0,1]");
+    return std::nullopt;
+  }
+  return make_expr(bound->span, Literal{p});
+}
+
+std::optional<ExprPtr> Checker::reward_bound(const ExprPtr& bound, const Context& ctx) {
+  if (!bound) return ExprPtr{};
+  Context c = ctx;
+  c.constant_only = "a reward bound";
+  auto r = resolve(*bound, c);
+  if (!r || !r->value) return std::nullopt;
+  if (!numeric(r->type)) {
+    error(bound->span, "a reward bound must be a number, but this is a Boolean");
+    return std::nullopt;
+  }
+  const double v = as_double(*r->value);
+  if (!(std::isfinite(v) && v >= 0.0)) {
+    error(bound->span,
+          "a reward bound must be a finite number >= 0, but this is " + value_text(*r->value));
+    return std::nullopt;
+  }
+  return make_expr(bound->span, Literal{v});
+}
+
+std::optional<RewardChoice> Checker::reward_structure(const RewardRef& ref) {
+  const std::vector<std::string>& model = sig_.reward_structures;
+  const std::size_t total = model.size() + reward_blocks_.size();
+  if (total == 0) {
+    error(ref.span,
+          "R needs a reward structure: import one (--state-rewards/--trans-rewards) or declare "
+          "one in this file with 'rewards ... endrewards'");
+    return std::nullopt;
+  }
+  std::size_t index = 0;  // 0-based over the model's structures, then the file's
+  if (ref.name) {
+    const auto in_model = std::find(model.begin(), model.end(), *ref.name);
+    const auto in_file =
+        std::find_if(reward_blocks_.begin(), reward_blocks_.end(),
+                     [&](const RewardBlock& b) { return b.name && *b.name == *ref.name; });
+    if (in_model != model.end() && in_file != reward_blocks_.end()) {
+      return std::nullopt;  // reported at the file's declaration
+    }
+    if (in_model != model.end()) {
+      index = static_cast<std::size_t>(in_model - model.begin());
+    } else if (in_file != reward_blocks_.end()) {
+      index = model.size() + static_cast<std::size_t>(in_file - reward_blocks_.begin());
+    } else {
+      std::vector<std::string> known;
+      for (const std::string& m : model) {
+        if (!m.empty()) known.push_back(m);
+      }
+      for (const RewardBlock& b : reward_blocks_) {
+        if (b.name) known.push_back(*b.name);
+      }
+      std::string message = "unknown reward structure \"" + *ref.name + "\"";
+      if (auto s = nearest(*ref.name, known)) {
+        message += "; did you mean \"" + *s + "\"?";
+      } else if (known.empty()) {
+        message += " (no reward structure has a name: refer to one by its index, R{1})";
+      }
+      error(ref.span, message);
+      return std::nullopt;
+    }
+  } else if (ref.index) {
+    const std::int64_t i = *ref.index;
+    if (i < 1 || static_cast<std::uint64_t>(i) > total) {
+      std::string message = "reward structure index " + std::to_string(i);
+      if (i < 1) {
+        message += " is out of range: indices start at 1";
+      } else {
+        message += " is out of range: there ";
+        message += total == 1 ? "is 1 reward structure"
+                              : "are " + std::to_string(total) + " reward structures";
+        message += " (" + std::to_string(model.size()) + " of the model, " +
+                   std::to_string(reward_blocks_.size()) + " declared in this file)";
+      }
+      error(ref.span, message);
+      return std::nullopt;
+    }
+    index = static_cast<std::size_t>(i - 1);
+  }
+  RewardChoice choice;
+  choice.description = reward_description(index);
+  if (index < model.size()) {
+    auto resolved = std::make_shared<ResolvedRewards>();
+    resolved->model_index = index;
+    choice.resolved = std::move(resolved);
+    return choice;
+  }
+  const RewardBlock& block = reward_blocks_[index - model.size()];
+  if (!block.resolved) return std::nullopt;  // reported at its declaration
+  choice.resolved = block.resolved;
+  choice.atom = block.atom;
+  choice.atom_item = block.atom_item;
+  return choice;
+}
+
+// An unbounded reward (F, S) and the long-run probability are fixed points over the whole
+// future: with rewards or targets that change every step they have no single value, and the
+// checker computes them on static sets only.
+constexpr const char* unbounded_static =
+    "an unbounded reward or steady-state operator needs static labels and rewards: ";
+
+std::optional<Resolved> Checker::reward(const Expr& e, const RewardOp& n, const Context& ctx) {
+  if (ctx.constant_only) {
+    error(e.span, std::string(ctx.constant_only) +
+                      " must be a constant expression, but this is an R operator");
+    return std::nullopt;
+  }
+  if (ctx.in_reward_item) {
+    error(e.span, "a reward item cannot use an R or S operator");
+    return std::nullopt;
+  }
+  auto structure = reward_structure(n.structure);
+  auto bound = reward_bound(n.bound, ctx);
+  bool ok = structure && bound;
+  RewardOp out;
+  out.structure = n.structure;
+  out.comparison = n.comparison;
+  out.path.span = n.path.span;
+  out.path.kind = n.path.kind;
+  const bool unbounded =
+      n.path.kind == RewardPathKind::reachability || n.path.kind == RewardPathKind::steady_state;
+  switch (n.path.kind) {
+    case RewardPathKind::cumulative:
+    case RewardPathKind::instantaneous:
+      if (auto k = step_bound(n.path.bound, ctx)) {
+        out.path.bound = *k;
+      } else {
+        ok = false;
+      }
+      break;
+    case RewardPathKind::reachability:
+      if (auto target = state_formula(*n.path.target, ctx, "the target of F in an R operator")) {
+        if (!target->atom.empty()) {
+          error(n.path.target->span, std::string(unbounded_static) + "the target uses the " +
+                                         "time-varying atom '" + target->atom + "'");
+          ok = false;
+        }
+        out.path.target = target->e;
+      } else {
+        ok = false;
+      }
+      break;
+    case RewardPathKind::steady_state:
+      break;
+  }
+  if (!ok) return std::nullopt;
+  if (!structure->atom.empty()) {
+    if (unbounded) {
+      error(e.span, std::string(unbounded_static) + structure->description +
+                        " uses the time-varying atom '" + structure->atom + "'");
+      note(structure->atom_item, "'" + structure->atom + "' is used here");
+      return std::nullopt;
+    }
+    if (ctx.in_prob) {
+      error(e.span, "a nested R operator cannot range over the time-varying atom '" +
+                        structure->atom +
+                        "': its value would depend on the step at which the outer formula "
+                        "reaches it");
+      note(structure->atom_item,
+           "'" + structure->atom + "' is used here, in " + structure->description);
+      return std::nullopt;
+    }
+  }
+  out.bound = *bound;
+  out.resolved = structure->resolved;
+  const Type type = n.comparison == Comparison::query ? Type::real : Type::boolean;
+  return Resolved{make_expr(e.span, std::move(out)), type, {}, structure->atom};
+}
+
+std::optional<Resolved> Checker::steady(const Expr& e, const SteadyOp& n, const Context& ctx) {
+  if (ctx.constant_only) {
+    error(e.span, std::string(ctx.constant_only) +
+                      " must be a constant expression, but this is an S operator");
+    return std::nullopt;
+  }
+  if (ctx.in_reward_item) {
+    error(e.span, "a reward item cannot use an R or S operator");
+    return std::nullopt;
+  }
+  auto bound = probability_bound(n.bound, ctx);
+  auto formula = state_formula(*n.formula, ctx, "the operand of S");
+  if (!bound || !formula) return std::nullopt;
+  if (!formula->atom.empty()) {
+    error(n.formula->span, std::string(unbounded_static) + "this formula uses the " +
+                               "time-varying atom '" + formula->atom + "'");
+    return std::nullopt;
+  }
+  const Type type = n.comparison == Comparison::query ? Type::real : Type::boolean;
+  return Resolved{make_expr(e.span, SteadyOp{n.comparison, *bound, formula->e}), type, {}, {}};
 }
 
 std::optional<Resolved> Checker::filter(const Expr& e, const Filter& n, const Context& ctx) {
@@ -854,6 +1139,7 @@ CheckResult check(const PropertyFile& file, const Signature& signature,
   checker.constants(file.constants, overrides);
   checker.formulas(file.formulas);
   checker.labels(file.labels);
+  checker.rewards(file.rewards);
 
   std::map<std::string, Span> names;
   std::vector<CheckedProperty> checked;

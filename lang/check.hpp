@@ -16,16 +16,28 @@ namespace hrisk::lang {
 /// Invariants of `expr` (the checker relies on them):
 ///  - constants, `formula`s and labels defined in the file are substituted: the tree holds
 ///    only Literal, Identifier (kind variable or atom), LabelRef (labels of the model's
-///    Signature, including "init" and "deadlock"), Unary, Binary, Call, ProbOp, Filter;
-///  - time bounds are integer Literals >= 0 and ProbOp bounds are real Literals in [0,1];
-///  - it is well typed; a nested P or a filter never ranges over a time-varying atom
-///    (rejected with a diagnostic).
+///    Signature, including "init" and "deadlock"), Unary, Binary, Call, ProbOp, RewardOp,
+///    SteadyOp, Filter;
+///  - time bounds, and the k of a RewardOp's `C<=k` and `I=k`, are integer Literals >= 0;
+///    ProbOp and SteadyOp bounds are real Literals in [0,1]; RewardOp bounds are finite real
+///    Literals >= 0;
+///  - every RewardOp's `resolved` is non-null: either `model_index` (an index into
+///    Signature::reward_structures, i.e. models::Dtmc::rewards()) with no items, or the items
+///    of a `rewards` block of the file, whose guards (Boolean) and values (numeric, >= 0 when
+///    constant) are substituted like any expression and hold no R or S operator; a RewardOp
+///    with kind `reachability` has a Boolean `target`, the others a null one;
+///  - it is well typed (R=? and S=? are real, R~r and S~p Boolean); a nested P or R, a
+///    filter, and the items of a reward structure never range over a time-varying atom through
+///    a nested operator; R[F], R[S] and S never use one at all, neither in their target or
+///    formula nor in their reward items (all rejected with a diagnostic). Time-varying
+///    rewards therefore reach only C<=k and I=k, where the reward of step t is evaluated with
+///    the atoms of step t.
 struct CheckedProperty {
   std::optional<std::string> name;
   properties::Span span;
-  std::string text;          // the property as written in the file
-  properties::ExprPtr expr;  // resolved, see above
-  bool time_varying = false; // uses an atom of Signature::atoms
+  std::string text;           // the property as written in the file
+  properties::ExprPtr expr;   // resolved, see above
+  bool time_varying = false;  // uses an atom of Signature::atoms (also through reward items)
 };
 
 /// A constant's value, given on the command line (`--const m=3,theta=0.05`).

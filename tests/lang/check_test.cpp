@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
+#include <tuple>
 
 #include "lang/parse.hpp"
 #include "properties/printer.hpp"
@@ -142,6 +144,137 @@ TEST(Check, TypesOfOperators) {
   EXPECT_NE(resolved("P=? [ F<=x \"bad\" ]").find("'x' is a state variable"), std::string::npos);
   EXPECT_NE(resolved("P=? [ F[4,2] \"bad\" ]").find("empty step interval"), std::string::npos);
   EXPECT_EQ(resolved("P=? [ F<0 \"bad\" ]"), "(P=? (F<0 \"bad\"))");
+}
+
+/// The RewardOp at the top of the only property.
+const properties::RewardOp& reward_of(const CheckResult& r) {
+  return std::get<properties::RewardOp>(r.properties.at(0).expr->node);
+}
+
+TEST(Check, RewardStructuresResolveByNameIndexAndDefault) {
+  // the model's structures: "time", then an unnamed one; then the file's blocks in order
+  const std::string blocks =
+      "const int c = 2;\n"
+      "rewards \"steps\" x > c : c * 2; \"goal\" : speed; endrewards\n"
+      "rewards true : 0.5; endrewards\n";
+  for (const auto& [op, model_index, items] :
+       std::vector<std::tuple<std::string, std::optional<std::size_t>, std::size_t>>{
+           {"R=? [ C<=c ]", 0, 0},
+           {"R{\"time\"}=? [ C<=c ]", 0, 0},
+           {"R{1}=? [ C<=c ]", 0, 0},
+           {"R{2}=? [ C<=c ]", 1, 0},
+           {"R{3}=? [ C<=c ]", std::nullopt, 2},
+           {"R{\"steps\"}=? [ C<=c ]", std::nullopt, 2},
+           {"R{4}=? [ C<=c ]", std::nullopt, 1}}) {
+    CheckResult r = checked(blocks + op);
+    ASSERT_EQ(r.properties.size(), 1u) << op << format(r.diagnostics, {"t", blocks + op});
+    const auto& rew = reward_of(r);
+    ASSERT_NE(rew.resolved, nullptr) << op;
+    EXPECT_EQ(rew.resolved->model_index, model_index) << op;
+    EXPECT_EQ(rew.resolved->items.size(), items) << op;
+  }
+  // the file's items are substituted
+  CheckResult r = checked(blocks + "R{\"steps\"}<=c [ I=c+1 ]");
+  ASSERT_EQ(r.properties.size(), 1u);
+  const auto& rew = reward_of(r);
+  EXPECT_EQ(sexpr(*rew.resolved->items[0].guard), "(> x 2)");
+  EXPECT_EQ(sexpr(*rew.resolved->items[0].value), "4");
+  EXPECT_EQ(sexpr(*rew.resolved->items[1].guard), "\"goal\"");
+  EXPECT_EQ(std::get<properties::Identifier>(rew.resolved->items[1].value->node).kind,
+            properties::NameKind::variable);
+  // bounds are literals: R's real, C's and I's integer
+  EXPECT_EQ(std::get<double>(std::get<properties::Literal>(rew.bound->node).value), 2.0);
+  EXPECT_EQ(std::get<std::int64_t>(std::get<properties::Literal>(rew.path.bound->node).value), 3);
+  EXPECT_FALSE(r.properties[0].time_varying);
+
+  // plain R with no model structure: the file's first block
+  ParseResult p = parse(blocks + "R=? [ S ]");
+  ASSERT_TRUE(p.file);
+  properties::Signature no_rewards = testing::test_signature();
+  no_rewards.reward_structures.clear();
+  CheckResult f = check(*p.file, no_rewards, {}, blocks + "R=? [ S ]");
+  ASSERT_EQ(f.properties.size(), 1u) << format(f.diagnostics, {"t", blocks});
+  EXPECT_FALSE(reward_of(f).resolved->model_index);
+  EXPECT_EQ(reward_of(f).resolved->items.size(), 2u);
+}
+
+TEST(Check, RNeedsARewardStructure) {
+  const std::string text = "R=? [ C<=2 ]\nR{\"time\"}<=1 [ F \"goal\" ] | S>0.5 [ \"goal\" ]\n";
+  ParseResult p = parse(text);
+  ASSERT_TRUE(p.file);
+  properties::Signature sig = testing::test_signature();
+  sig.reward_structures.clear();
+  CheckResult r = check(*p.file, sig, {}, text);
+  EXPECT_EQ(format(r.diagnostics, {"t", text}),
+            "t:1:1: error: R needs a reward structure: import one (--state-rewards/"
+            "--trans-rewards) or declare one in this file with 'rewards ... endrewards'\n"
+            "  R=? [ C<=2 ]\n"
+            "  ^\n"
+            "t:2:1: error: R needs a reward structure: import one (--state-rewards/"
+            "--trans-rewards) or declare one in this file with 'rewards ... endrewards'\n"
+            "  R{\"time\"}<=1 [ F \"goal\" ] | S>0.5 [ \"goal\" ]\n"
+            "  ^~~~~~~~~\n");
+  // unnamed structures only: a name cannot match, the message says how to refer to one
+  sig.reward_structures = {""};
+  CheckResult u = check(*p.file, sig, {}, text);
+  EXPECT_EQ(format(u.diagnostics, {"t", text}),
+            "t:2:1: error: unknown reward structure \"time\" (no reward structure has a name: "
+            "refer to one by its index, R{1})\n"
+            "  R{\"time\"}<=1 [ F \"goal\" ] | S>0.5 [ \"goal\" ]\n"
+            "  ^~~~~~~~~\n");
+}
+
+TEST(Check, RewardAndSteadyOperatorsTypesAndNesting) {
+  EXPECT_EQ(resolved("R=? [ S ] + 1 > S=? [ \"goal\" ] * 2"),
+            "(> (+ (R=? S) 1) (* (S=? \"goal\") 2))");
+  EXPECT_EQ(resolved("filter(forall, R<=3 [ F \"goal\" ] => S>=0.5 [ !\"bad\" ])"),
+            "(filter(forall (=> (R<=3.0 (F \"goal\")) (S>=0.5 (! \"bad\"))))");
+  EXPECT_EQ(resolved("filter(avg, R{2}=? [ I=3 ], x > 1)"), "(filter(avg (R{2}=? (I=3)) (> x 1))");
+  EXPECT_EQ(resolved("P>=1 [ F R<=3 [ C<=2 ] ]"), "(P>=1.0 (F (R<=3.0 (C<=2))))");
+  EXPECT_EQ(resolved("R=? [ F P>0.5 [ X \"goal\" ] & S>0 [ \"bad\" ] ]"),
+            "(R=? (F (& (P>0.5 (X \"goal\")) (S>0.0 \"bad\"))))");
+  EXPECT_NE(resolved("filter(max, S>=0.5 [ \"goal\" ])").find("needs a numeric property"),
+            std::string::npos);
+  EXPECT_NE(resolved("R<=3 [ S ] + 1").find("must be numbers, but this is a Boolean"),
+            std::string::npos);
+  EXPECT_NE(resolved("P=? [ F R=? [ S ] ]").find("must be a Boolean state formula"),
+            std::string::npos);
+
+  // every R reached by the tree carries its structure, nested ones too
+  CheckResult r = checked("P>=0.5 [ F R{2}<=3 [ C<=2 ] ] & R=? [ F R>1 [ S ] ] > 0");
+  ASSERT_EQ(r.properties.size(), 1u);
+  std::function<void(const properties::Expr&)> walk = [&](const properties::Expr& e) {
+    std::visit(
+        [&](const auto& n) {
+          using N = std::decay_t<decltype(n)>;
+          if constexpr (std::is_same_v<N, properties::RewardOp>) {
+            EXPECT_NE(n.resolved, nullptr) << properties::print(e);
+            if (n.path.target) walk(*n.path.target);
+          } else if constexpr (std::is_same_v<N, properties::Binary>) {
+            walk(*n.lhs);
+            walk(*n.rhs);
+          } else if constexpr (std::is_same_v<N, properties::ProbOp>) {
+            walk(*n.path->rhs);
+          }
+        },
+        e.node);
+  };
+  walk(*r.properties[0].expr);
+}
+
+TEST(Check, TimeVaryingRewardsForBoundedOperatorsOnly) {
+  CheckResult r = checked(
+      "label \"near\" = dist < 0.5;\n"
+      "rewards \"danger\" \"near\" : relspeed; endrewards\n"
+      "rewards \"static\" \"goal\" : 1; endrewards\n"
+      "R{\"danger\"}=? [ C<=3 ]\nR{\"danger\"}<=1 [ I=2 ]\nR{\"static\"}=? [ F \"goal\" ]\n"
+      "S=? [ \"goal\" ]\nR{\"static\"}=? [ C<=2 ] + R=? [ S ]");
+  ASSERT_EQ(r.properties.size(), 5u) << format(r.diagnostics, {"t", "t"});
+  EXPECT_TRUE(r.properties[0].time_varying);
+  EXPECT_TRUE(r.properties[1].time_varying);
+  EXPECT_FALSE(r.properties[2].time_varying);
+  EXPECT_FALSE(r.properties[3].time_varying);
+  EXPECT_FALSE(r.properties[4].time_varying);
 }
 
 TEST(Check, NoPropertiesWhenThereIsAnError) {
