@@ -3,6 +3,8 @@ add_library(hrisk_checker
   next.cpp
   bounded_until.cpp
   until.cpp
+  linear_solve.cpp
+  direct_lu.cpp
   state_sets.cpp
   filter.cpp
   signature.cpp

@@ -126,6 +126,7 @@ class Checker {
     auto probs = path_values(op);
     result.method = top_method_;
     result.iterations = top_iterations_;
+    result.error_bound = top_error_bound_;
     if (op.comparison == p::Comparison::query) {
       result.values = std::move(probs);
       summarise_initial(result);
@@ -216,6 +217,12 @@ class Checker {
       x = std::move(solved.values);
       method = solved.method;
       iterations = solved.iterations;
+      if (solved.method != "graph") {
+        double bound = 0;
+        for (auto s : model_.initial_states())
+          bound = std::max({bound, solved.upper[s] - x[s], x[s] - solved.lower[s]});
+        top_error_bound_ = path.lower > 0 ? solved.error_bound : bound;
+      }
       // U[a, inf): a further `lower` steps in which phi must hold.
       std::vector<double> y(n, 0.0);
       for (std::int64_t step = 0; step < path.lower; ++step) {
@@ -235,6 +242,8 @@ class Checker {
       for (auto& v : x) v = 1.0 - v;
     top_method_ = method;
     top_iterations_ = iterations;
+    if (path.upper || path.kind == p::CanonicalPath::Kind::next || method == "graph")
+      top_error_bound_.reset();
     return x;
   }
 
@@ -243,6 +252,7 @@ class Checker {
   StateFormulaEvaluator evaluator_;
   std::string top_method_;
   std::size_t top_iterations_ = 0;
+  std::optional<double> top_error_bound_;
 };
 
 }  // namespace

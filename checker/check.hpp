@@ -34,9 +34,14 @@ struct Result {
   std::optional<double> probability;
   /// For filter(print, ...): the states and their values.
   std::vector<std::pair<std::size_t, double>> printed;
-  /// Which algorithm ran: "next", "bounded-backward", "bounded-forward", "umfpack",
-  /// "gauss-seidel", "graph", "state-formula".
+  /// Which algorithm ran: "next", "bounded-backward", "bounded-forward", "graph",
+  /// "state-formula", or the unbounded solver's methods ("closed-form", "umfpack",
+  /// "gauss-seidel", "jacobi", several joined by '+').
   std::string method;
+  /// A guaranteed bound on |value - exact| from an unbounded solver's certificate (at the
+  /// initial states; nested operators' bounds are not propagated). Absent for the bounded
+  /// and graph methods, exact up to floating-point rounding.
+  std::optional<double> error_bound;
   std::size_t iterations = 0;  // matrix-vector products or solver sweeps
   bool stopped_early = false;  // forward path: decided before the bound
   std::size_t steps = 0;       // forward path: steps propagated

@@ -1,5 +1,7 @@
 #include "checker/detail/graph.hpp"
 
+#include <algorithm>
+
 namespace hrisk::checker::detail {
 
 Predecessors::Predecessors(const models::TransitionMatrix& matrix) {
@@ -64,6 +66,69 @@ models::StateSet prob0(const Predecessors& pred, const models::StateSet& phi,
 models::StateSet prob1(const Predecessors& pred, const models::StateSet& phi,
                        const models::StateSet& psi, const models::StateSet& no) {
   return models::set_not(can_reach(pred, no, unsettled(phi, psi)));
+}
+
+Components strongly_connected(const models::TransitionMatrix& matrix,
+                              const std::vector<int>& states, const std::vector<int>& local) {
+  const int m = static_cast<int>(states.size());
+  const int* outer = matrix.outerIndexPtr();
+  const int* inner = matrix.innerIndexPtr();
+  Components c;
+  c.of.assign(static_cast<std::size_t>(m), -1);
+  c.start.push_back(0);
+  c.members.reserve(static_cast<std::size_t>(m));
+  std::vector<int> number(static_cast<std::size_t>(m), -1), low(static_cast<std::size_t>(m), 0);
+  std::vector<int> stack;  // Tarjan's stack of visited, unassigned nodes
+  struct Frame {
+    int node;
+    int edge;  // next position in the node's row
+  };
+  std::vector<Frame> calls;
+  int counter = 0;
+  for (int root = 0; root < m; ++root) {
+    if (number[static_cast<std::size_t>(root)] >= 0) continue;
+    calls.push_back({root, outer[states[static_cast<std::size_t>(root)]]});
+    number[static_cast<std::size_t>(root)] = low[static_cast<std::size_t>(root)] = counter++;
+    stack.push_back(root);
+    while (!calls.empty()) {
+      Frame& f = calls.back();
+      const auto v = static_cast<std::size_t>(f.node);
+      const int end = outer[states[v] + 1];
+      bool descended = false;
+      while (f.edge < end) {
+        const int w = local[static_cast<std::size_t>(inner[f.edge++])];
+        if (w < 0) continue;
+        const auto wi = static_cast<std::size_t>(w);
+        if (number[wi] < 0) {
+          number[wi] = low[wi] = counter++;
+          stack.push_back(w);
+          calls.push_back({w, outer[states[wi]]});
+          descended = true;
+          break;
+        }
+        if (c.of[wi] < 0) low[v] = std::min(low[v], number[wi]);
+      }
+      if (descended) continue;
+      if (low[v] == number[v]) {
+        const int id = static_cast<int>(c.count());
+        int w;
+        do {
+          w = stack.back();
+          stack.pop_back();
+          c.of[static_cast<std::size_t>(w)] = id;
+          c.members.push_back(w);
+        } while (w != f.node);
+        c.start.push_back(static_cast<int>(c.members.size()));
+      }
+      const int finished = f.node;
+      calls.pop_back();
+      if (!calls.empty()) {
+        const auto parent = static_cast<std::size_t>(calls.back().node);
+        low[parent] = std::min(low[parent], low[static_cast<std::size_t>(finished)]);
+      }
+    }
+  }
+  return c;
 }
 
 }  // namespace hrisk::checker::detail

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "checker/linear_solve.hpp"
 #include "models/dtmc.hpp"
 
 namespace hrisk::checker {
@@ -17,27 +18,21 @@ models::StateSet prob0(const models::TransitionMatrix& matrix, const models::Sta
 models::StateSet prob1(const models::TransitionMatrix& matrix, const models::StateSet& phi,
                        const models::StateSet& psi, const models::StateSet& no);
 
-/// How to solve the linear system of unbounded until.
-struct SolverOptions {
-  enum class Method { umfpack, gauss_seidel };
-  Method method = Method::umfpack;
-  /// Gauss-Seidel stops when max_s |x_new(s) - x_old(s)| / x_new(s) < epsilon (relative,
-  /// PRISM's criterion; absolute where x_new(s) = 0).
-  double epsilon = 1e-12;
-  std::size_t max_iterations = 1'000'000;
-};
-
 /// What until() computed, and how.
 struct UntilResult {
   std::vector<double> values;
+  /// Certified bounds per state (equal to values on the yes and no states); see solve().
+  std::vector<double> lower, upper;
+  double error_bound = 0;                  // largest max(upper - value, value - lower)
   std::size_t yes = 0, no = 0, maybe = 0;  // sizes of the graph-precomputed partitions
-  std::string method;                      // "umfpack", "gauss-seidel", "graph" (no maybe)
-  std::size_t iterations = 0;              // Gauss-Seidel sweeps
-  bool converged = true;
+  std::string method;                      // solve()'s methods, or "graph" (no maybe states)
+  std::size_t components = 0;              // strongly connected components of the maybe states
+  std::size_t iterations = 0;              // sweeps of the iterative solvers
   std::string error;                       // a solver failure, as text; values empty then
 };
 
-/// P(phi U psi) for every state: prob0/prob1, then (I - P_maybe) x = b for the rest.
+/// P(phi U psi) for every state: prob0/prob1, then x = P_maybe x + P_maybe,yes 1 on the rest,
+/// by solve() (topological, certified).
 UntilResult until(const models::TransitionMatrix& matrix, const models::StateSet& phi,
                   const models::StateSet& psi, const SolverOptions& options = {});
 

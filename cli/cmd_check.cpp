@@ -27,8 +27,8 @@ struct CheckCommand {
   std::string prop;
   std::string constants;
   std::string export_results;
-  std::string method = "umfpack";
-  double epsilon = 1e-12;
+  std::string method = "auto";
+  double epsilon = checker::SolverOptions{}.epsilon;
   bool no_forward = false;
   bool json = false;
 };
@@ -84,6 +84,9 @@ std::string result_text(const Checked& c) {
   } else if (r.iterations > 0) {
     detail += fmt::format(", {} iteration{}", r.iterations, r.iterations == 1 ? "" : "s");
   }
+  if (r.error_bound)
+    detail += *r.error_bound > 0 ? fmt::format(", certified error <= {:.2g}", *r.error_bound)
+                                 : std::string(", certified exact up to rounding");
   return fmt::format("{} ({}, {:.3f} ms)", main, detail, c.milliseconds);
 }
 
@@ -106,6 +109,7 @@ nlohmann::ordered_json to_json(const Checked& c) {
   if (r.probability) j["probability"] = *r.probability;
   j["method"] = r.method;
   j["iterations"] = r.iterations;
+  if (r.error_bound) j["error_bound"] = *r.error_bound;
   if (r.method == "bounded-forward") {
     j["steps"] = r.steps;
     j["stopped_early"] = r.stopped_early;
@@ -139,7 +143,10 @@ int run_check(const CheckCommand& o) {
   }
   auto model = load_model(o.model);
   if (!model) return 1;
-  auto checked = lang::check(*parsed.file, checker::signature_of(*model), overrides, *text);
+  properties::Signature signature = checker::signature_of(*model);
+  signature.reward_structures.clear();  // the model's, in order: what R{"name"} and R{i} read
+  for (const auto& rewards : model->rewards()) signature.reward_structures.push_back(rewards.name);
+  auto checked = lang::check(*parsed.file, signature, overrides, *text);
   if (!checked.diagnostics.empty()) std::cerr << properties::format(checked.diagnostics, source);
   if (properties::has_errors(checked.diagnostics)) return 1;
 
@@ -161,8 +168,11 @@ int run_check(const CheckCommand& o) {
 
   checker::CheckOptions options;
   options.allow_forward = !o.no_forward;
-  options.solver.method = o.method == "gauss-seidel" ? checker::SolverOptions::Method::gauss_seidel
-                                                     : checker::SolverOptions::Method::umfpack;
+  using Method = checker::SolverOptions::Method;
+  options.solver.method = o.method == "umfpack"        ? Method::umfpack
+                          : o.method == "gauss-seidel" ? Method::gauss_seidel
+                          : o.method == "jacobi"       ? Method::jacobi
+                                                       : Method::automatic;
   options.solver.epsilon = o.epsilon;
   std::vector<Checked> results;
   bool failed = false;
@@ -239,10 +249,14 @@ void register_check(CLI::App& app, int& exit_code) {
                   "values of constants left undefined, e.g. m=3,theta=0.05");
   cmd->add_option("--export-results", o->export_results,
                   "also write the results to FILE (.json or .csv)");
-  cmd->add_option("--method", o->method, "linear solver for unbounded properties")
-      ->check(CLI::IsMember({"umfpack", "gauss-seidel"}));
+  cmd->add_option("--method", o->method,
+                  "linear solver for unbounded properties: auto (per strongly connected "
+                  "component: closed form, UMFPACK where its estimated cost is small, "
+                  "Gauss-Seidel otherwise), or one forced for every component")
+      ->check(CLI::IsMember({"auto", "umfpack", "gauss-seidel", "jacobi"}));
   cmd->add_option("--epsilon", o->epsilon,
-                  "Gauss-Seidel relative convergence threshold (default 1e-12)")
+                  "guaranteed absolute error of unbounded results: iterative solvers run until "
+                  "their certified interval is this tight (default 1e-10)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-forward", o->no_forward, "never use the forward early-exit path");
   cmd->add_flag("--json", o->json, "print one JSON document");

@@ -38,4 +38,17 @@ models::StateSet prob1(const Predecessors& pred, const models::StateSet& phi,
 models::StateSet can_reach(const Predecessors& pred, const models::StateSet& targets,
                            const models::StateSet& through);
 
+/// Strongly connected components of the subgraph of `matrix` induced by the states with
+/// `local[s] >= 0` (local indices 0 .. m-1), found by Tarjan's algorithm without recursion.
+/// Components come in reverse topological order: every edge leaving a component goes to one
+/// listed before it, so solving them in order sees its successors solved.
+struct Components {
+  std::vector<int> members;  // local indices, grouped by component
+  std::vector<int> start;    // component c is members[start[c] .. start[c+1])
+  std::vector<int> of;       // component of each local index
+  std::size_t count() const { return start.size() - 1; }
+};
+Components strongly_connected(const models::TransitionMatrix& matrix,
+                              const std::vector<int>& states, const std::vector<int>& local);
+
 }  // namespace hrisk::checker::detail

@@ -15,22 +15,37 @@ TEST(Until, KnuthYaoDieIsOneSixthForEveryFace) {
     auto r = until(die.transitions(), all(13), *die.find_label(face));
     ASSERT_TRUE(r.error.empty());
     EXPECT_NEAR(r.values[0], 1.0 / 6, 1e-15) << face;
-    EXPECT_EQ(r.method, "umfpack");
+    // The maybe states are 0 and one loop ({1,3} or {2,6}): the loop goes to UMFPACK, the
+    // start state is a single state.
+    EXPECT_EQ(r.method, "closed-form+umfpack");
+    EXPECT_LE(r.lower[0], 1.0 / 6);
+    EXPECT_GE(r.upper[0], 1.0 / 6);
   }
 }
 
-TEST(Until, GamblersRuinMatchesTheFormula) {
-  for (auto method : {SolverOptions::Method::umfpack, SolverOptions::Method::gauss_seidel}) {
+TEST(Until, GamblersRuinMatchesTheFormulaWithinTheCertifiedInterval) {
+  for (auto method : {SolverOptions::Method::automatic, SolverOptions::Method::umfpack,
+                      SolverOptions::Method::gauss_seidel, SolverOptions::Method::jacobi}) {
     auto chain = testing::gamblers_ruin(30, 0.47, 15);
     SolverOptions options;
     options.method = method;
+    options.epsilon = 1e-9;
     auto r = until(chain.transitions(), all(31), *chain.find_label("rich"), options);
     ASSERT_TRUE(r.error.empty()) << r.error;
     EXPECT_EQ(r.yes, 1u);
     EXPECT_EQ(r.no, 1u);
     EXPECT_EQ(r.maybe, 29u);
-    for (int i = 0; i <= 30; ++i)
-      EXPECT_NEAR(r.values[i], testing::gamblers_ruin_win(30, 0.47, i), 1e-10) << i;
+    EXPECT_EQ(r.components, 1u);  // 1..29 is one component
+    EXPECT_LE(r.error_bound, 1e-9);
+    for (int i = 0; i <= 30; ++i) {
+      const double exact = testing::gamblers_ruin_win(30, 0.47, i);
+      // The interval holds the exact value (with a few ulps for the formula's own rounding)
+      // and is at most 2 epsilon wide.
+      EXPECT_LE(r.lower[i], exact + 1e-15) << i;
+      EXPECT_GE(r.upper[i], exact - 1e-15) << i;
+      EXPECT_LE(r.upper[i] - r.lower[i], 2e-9) << i;
+      EXPECT_NEAR(r.values[i], exact, 1e-9) << i;
+    }
   }
 }
 
@@ -58,15 +73,28 @@ TEST(Until, PhiRestrictsThePaths) {
   EXPECT_EQ(r.values[1], 0.0);  // must pass 3
 }
 
-TEST(Until, GaussSeidelReportsNonConvergence) {
+TEST(Until, GaussSeidelReportsWhatItDidNotReach) {
   auto chain = testing::gamblers_ruin(200, 0.5 + 1e-6, 100);
   SolverOptions options;
   options.method = SolverOptions::Method::gauss_seidel;
   options.max_iterations = 3;
+  options.epsilon = 1e-12;
   auto r = until(chain.transitions(), all(201), *chain.find_label("rich"), options);
-  EXPECT_FALSE(r.converged);
   EXPECT_TRUE(r.values.empty());
-  EXPECT_EQ(r.error, "Gauss-Seidel did not converge to 1e-12 (relative) within 3 iterations");
+  EXPECT_EQ(r.error, "Gauss-Seidel did not reach the error bound 1e-12 within 3 iterations");
+}
+
+TEST(Until, TheAutomaticMethodIteratesWhereTheFactorisationWouldCostTooMuch) {
+  auto chain = testing::gamblers_ruin(60, 0.45, 30);
+  SolverOptions options;
+  options.direct_flops = 0;  // no factorisation is cheap enough
+  auto r = until(chain.transitions(), all(61), *chain.find_label("rich"), options);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.method, "gauss-seidel");
+  EXPECT_NEAR(r.values[30], testing::gamblers_ruin_win(60, 0.45, 30), 1e-10);
+  options.direct_flops = 1e9;
+  EXPECT_EQ(until(chain.transitions(), all(61), *chain.find_label("rich"), options).method,
+            "umfpack");
 }
 
 }  // namespace

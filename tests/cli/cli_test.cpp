@@ -93,7 +93,7 @@ TEST(Cli, ExportRoundTrips) {
 TEST(Cli, CheckPrintsEveryPropertyAndItsResult) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "die.pctl");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("Model checking: P=? [ F \"six\" ]\nResult: 0.16666666666666666 (umfpack"),
+  EXPECT_NE(r.out.find("Model checking: P=? [ F \"six\" ]\nResult: 0.16666666666666666 (closed-form+umfpack, certified exact up to rounding"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find(
@@ -131,7 +131,7 @@ TEST(Cli, CheckExportsResultsAsCsvAndJson) {
   std::getline(in, header);
   std::getline(in, first);
   EXPECT_EQ(header, "index,name,property,value,method,iterations,time_ms");
-  EXPECT_EQ(first.rfind("1,,\"P=? [ F \"\"six\"\" ]\",0.16666666666666666,umfpack,", 0), 0u)
+  EXPECT_EQ(first.rfind("1,,\"P=? [ F \"\"six\"\" ]\",0.16666666666666666,closed-form+umfpack,", 0), 0u)
       << first;
 }
 

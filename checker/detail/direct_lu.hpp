@@ -1,0 +1,41 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hrisk::checker::detail {
+
+/// A sparse LU factorisation of a square matrix given by rows (UMFPACK underneath, asked for
+/// the transpose of its column form so no copy is made). Column indices within a row must be
+/// ascending. Move-only.
+class DirectLu {
+ public:
+  DirectLu() = default;
+  DirectLu(const DirectLu&) = delete;
+  DirectLu& operator=(const DirectLu&) = delete;
+  DirectLu(DirectLu&& other) noexcept;
+  DirectLu& operator=(DirectLu&& other) noexcept;
+  ~DirectLu();
+
+  /// Analyses and, when UMFPACK's estimate of the factorisation's floating-point operations is
+  /// at most `flops_limit`, factorises. The arrays must outlive the object. Returns false with
+  /// `why` set when the estimate is too high or the matrix is singular.
+  bool factorise(int n, const std::vector<int>& row_start, const std::vector<int>& columns,
+                 const std::vector<double>& values, double flops_limit, std::string& why);
+
+  /// Solves M x = b with the factorisation; empty on failure.
+  std::vector<double> solve(const std::vector<double>& b) const;
+
+  double flops_estimate() const { return flops_; }
+
+ private:
+  int n_ = 0;
+  const std::vector<int>* row_start_ = nullptr;
+  const std::vector<int>* columns_ = nullptr;
+  const std::vector<double>* values_ = nullptr;
+  void* numeric_ = nullptr;
+  double flops_ = 0;
+};
+
+}  // namespace hrisk::checker::detail

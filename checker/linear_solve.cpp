@@ -1,0 +1,331 @@
+// Topological, certified solution of x = A x + b (see linear_solve.hpp). Each strongly
+// connected component is one block: its rows restricted to itself, its inflow from the blocks
+// already solved folded into two right-hand sides (from their lower and upper bounds), so the
+// bounds of a block include the uncertainty of everything downstream.
+#include "checker/linear_solve.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+
+#include "checker/detail/direct_lu.hpp"
+#include "checker/detail/graph.hpp"
+
+namespace hrisk::checker {
+
+namespace {
+
+/// One component: A restricted to it (off-diagonal by rows, diagonal apart) and its
+/// right-hand sides.
+struct Block {
+  std::vector<int> unknowns;  // sorted by model state, so columns stay ascending
+  std::vector<int> row_start{0}, columns;
+  std::vector<double> values, diagonal, b_lower, b_upper;
+  std::size_t size() const { return unknowns.size(); }
+};
+
+/// The block's iterates: `lo` solves x = A x + b_lower, `hi` solves x = A x + b_upper (the
+/// inflow from downstream at its lower and upper bounds), `w` solves w = A w + 1.
+struct Iterates {
+  std::vector<double> lo, hi, w;
+  explicit Iterates(std::size_t n) : lo(n, 0.0), hi(n, 0.0), w(n, 0.0) {}
+};
+
+/// The certificate's factors: lo - down w <= x <= hi + up w for the exact solution x.
+struct Certificate {
+  bool valid = false;
+  double up = 0, down = 0;
+  double lower(const Iterates& it, std::size_t i) const { return it.lo[i] - down * it.w[i]; }
+  double upper(const Iterates& it, std::size_t i) const { return it.hi[i] + up * it.w[i]; }
+};
+
+/// If d = w - A w > 0 everywhere, hi + up w with up = max (b_upper + A hi - hi) / d is a
+/// super-solution (so above the exact one: (I - A)^-1 >= 0), and lo - down w likewise a
+/// sub-solution. Invalid when some d <= 0 (w not yet a proof that the block is left).
+Certificate certify(const Block& block, const Iterates& it) {
+  Certificate c;
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const double a = block.diagonal[i];
+    double alo = a * it.lo[i], ahi = a * it.hi[i], aw = a * it.w[i];
+    for (int k = block.row_start[i]; k < block.row_start[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(block.columns[static_cast<std::size_t>(k)]);
+      const double v = block.values[static_cast<std::size_t>(k)];
+      alo += v * it.lo[j];
+      ahi += v * it.hi[j];
+      aw += v * it.w[j];
+    }
+    const double d = it.w[i] - aw;
+    if (!(d > 0)) return c;
+    c.up = std::max(c.up, (block.b_upper[i] + ahi - it.hi[i]) / d);
+    c.down = std::max(c.down, (it.lo[i] - block.b_lower[i] - alo) / d);
+  }
+  c.valid = std::isfinite(c.up) && std::isfinite(c.down);
+  return c;
+}
+
+/// The block's own error: how far the certified bounds lie outside the iterates. (The spread
+/// hi - lo between the iterates is the inflow's uncertainty, passed on, not added to.)
+double own_error(const Certificate& c, const Iterates& it) {
+  double m = 0;
+  for (double w : it.w) m = std::max(m, std::max(c.up, c.down) * w);
+  return m;
+}
+
+/// What double rounding alone leaves: a few ulps of the values times the largest expected
+/// time to leave.
+double rounding_floor(const Iterates& it) {
+  double big_x = 1, big_w = 1;
+  for (double v : it.hi) big_x = std::max(big_x, std::abs(v));
+  for (double v : it.w) big_w = std::max(big_w, v);
+  return 4 * std::numeric_limits<double>::epsilon() * big_x * big_w;
+}
+
+/// Gauss-Seidel (in place) or Jacobi sweeps on the iterates until the block's own error is at
+/// most `target`, or until it stops shrinking near the floor that rounding sets. Returns
+/// the sweeps done, or nothing when `budget` ran out.
+std::optional<std::size_t> iterate(const Block& block, bool jacobi, double target,
+                                   std::size_t budget, Iterates& it, Certificate& cert) {
+  const std::size_t n = block.size();
+  Iterates old(0);
+  std::size_t next_check = 16;
+  double best = std::numeric_limits<double>::infinity();
+  int stalls = 0;
+  for (std::size_t sweep = 1; sweep <= budget; ++sweep) {
+    if (jacobi) old = it;
+    const Iterates& from = jacobi ? old : it;
+    double change = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double slo = block.b_lower[i], shi = block.b_upper[i], sw = 1.0;
+      for (int k = block.row_start[i]; k < block.row_start[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(block.columns[static_cast<std::size_t>(k)]);
+        const double v = block.values[static_cast<std::size_t>(k)];
+        slo += v * from.lo[j];
+        shi += v * from.hi[j];
+        sw += v * from.w[j];
+      }
+      const double scale = 1.0 / (1.0 - block.diagonal[i]);
+      const double hi = shi * scale;
+      change = std::max(change, std::abs(hi - it.hi[i]));
+      it.lo[i] = slo * scale;
+      it.hi[i] = hi;
+      it.w[i] = sw * scale;
+    }
+    // The certificate costs about a sweep: check at doubling intervals, and every few sweeps
+    // (an eighth of those done) once the iterates move by less than the target.
+    const bool settled = change <= target;
+    if (sweep >= next_check || (settled && sweep >= next_check / 2)) {
+      cert = certify(block, it);
+      const double width = cert.valid ? own_error(cert, it) : best;
+      if (cert.valid && width <= target) return sweep;
+      if (settled && cert.valid && width <= 100 * rounding_floor(it)) {
+        stalls = width >= 0.99 * best ? stalls + 1 : 0;
+        if (stalls >= 2) return sweep;  // rounding's floor: accept, the bound says so
+      }
+      best = std::min(best, width);
+      next_check = settled ? sweep + std::max<std::size_t>(8, sweep / 8)
+                           : std::max<std::size_t>(sweep * 2, 16);
+    }
+  }
+  return std::nullopt;
+}
+
+bool direct(const Block& block, double flops_limit, Iterates& it, std::string& why) {
+  const std::size_t n = block.size();
+  std::vector<int> row_start{0}, columns;
+  std::vector<double> values, ones(n, 1.0);
+  columns.reserve(block.columns.size() + n);
+  values.reserve(block.columns.size() + n);
+  for (std::size_t i = 0; i < n; ++i) {
+    bool placed = false;
+    for (int k = block.row_start[i]; k <= block.row_start[i + 1]; ++k) {
+      const bool end = k == block.row_start[i + 1];
+      const int j = end ? -1 : block.columns[static_cast<std::size_t>(k)];
+      if (!placed && (end || j > static_cast<int>(i))) {
+        columns.push_back(static_cast<int>(i));
+        values.push_back(1.0 - block.diagonal[i]);
+        placed = true;
+      }
+      if (end) break;
+      columns.push_back(j);
+      values.push_back(-block.values[static_cast<std::size_t>(k)]);
+    }
+    row_start.push_back(static_cast<int>(columns.size()));
+  }
+  detail::DirectLu lu;
+  if (!lu.factorise(static_cast<int>(n), row_start, columns, values, flops_limit, why))
+    return false;
+  auto lo = lu.solve(block.b_lower);
+  auto hi = lu.solve(block.b_upper);
+  auto w = lu.solve(ones);
+  if (lo.empty() || hi.empty() || w.empty()) {
+    why = "UMFPACK failed to solve the linear system";
+    return false;
+  }
+  it.lo = std::move(lo);
+  it.hi = std::move(hi);
+  it.w = std::move(w);
+  return true;
+}
+
+/// The longest chain of components with more than one state (whose errors can add up).
+std::size_t chain_depth(const models::TransitionMatrix& P, const LinearSystem& system,
+                        const detail::Components& c) {
+  std::vector<std::size_t> depth(c.count(), 0);
+  std::size_t deepest = 1;
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  for (std::size_t k = 0; k < c.count(); ++k) {
+    std::size_t below = 0;
+    for (int i = c.start[k]; i < c.start[k + 1]; ++i) {
+      const int s = system.states[static_cast<std::size_t>(c.members[static_cast<std::size_t>(i)])];
+      for (int e = outer[s]; e < outer[s + 1]; ++e) {
+        const int t = system.local[static_cast<std::size_t>(inner[e])];
+        if (t >= 0 && c.of[static_cast<std::size_t>(t)] != static_cast<int>(k))
+          below = std::max(below, depth[static_cast<std::size_t>(c.of[static_cast<std::size_t>(t)])]);
+      }
+    }
+    depth[k] = below + (c.start[k + 1] - c.start[k] > 1 ? 1 : 0);
+    deepest = std::max(deepest, depth[k]);
+  }
+  return deepest;
+}
+
+}  // namespace
+
+LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
+  using Method = SolverOptions::Method;
+  const auto& P = *system.matrix;
+  const std::size_t m = system.states.size();
+  LinearSolution out;
+  out.x.assign(m, 0.0);
+  out.lower.assign(m, 0.0);
+  out.upper.assign(m, 0.0);
+  const bool nonnegative =
+      std::all_of(system.b.begin(), system.b.end(), [](double v) { return v >= 0; });
+  const auto components = detail::strongly_connected(P, system.states, system.local);
+  out.components = components.count();
+  std::vector<int> position(m, -1);  // an unknown's index within its block
+  bool used[4] = {false, false, false, false};  // closed form, umfpack, gauss-seidel, jacobi
+  std::size_t budget = options.max_iterations;
+  const std::size_t depth = chain_depth(P, system, components);
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  const double* value = P.valuePtr();
+
+  for (std::size_t c = 0; c < components.count(); ++c) {
+    Block block;
+    block.unknowns.assign(components.members.begin() + components.start[c],
+                          components.members.begin() + components.start[c + 1]);
+    std::sort(block.unknowns.begin(), block.unknowns.end(), [&](int a, int b) {
+      return system.states[static_cast<std::size_t>(a)] < system.states[static_cast<std::size_t>(b)];
+    });
+    const std::size_t n = block.size();
+    out.largest_component = std::max(out.largest_component, n);
+    for (std::size_t i = 0; i < n; ++i) position[static_cast<std::size_t>(block.unknowns[i])] = static_cast<int>(i);
+    block.diagonal.assign(n, 0.0);
+    block.b_lower.resize(n);
+    block.b_upper.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto u = static_cast<std::size_t>(block.unknowns[i]);
+      double lo = system.b[u], hi = system.b[u];
+      const int s = system.states[u];
+      for (int k = outer[s]; k < outer[s + 1]; ++k) {
+        const int t = system.local[static_cast<std::size_t>(inner[k])];
+        if (t < 0) continue;
+        const auto ti = static_cast<std::size_t>(t);
+        if (components.of[ti] == static_cast<int>(c)) {
+          if (ti == u) {
+            block.diagonal[i] += value[k];
+          } else {
+            block.columns.push_back(position[ti]);
+            block.values.push_back(value[k]);
+          }
+        } else {
+          lo += value[k] * out.lower[ti];
+          hi += value[k] * out.upper[ti];
+        }
+      }
+      block.b_lower[i] = lo;
+      block.b_upper[i] = hi;
+      block.row_start.push_back(static_cast<int>(block.columns.size()));
+    }
+
+    Iterates it(n);
+    Certificate cert;
+    std::string why;
+    bool solved = false;
+    if (n == 1 && block.columns.empty()) {
+      const double scale = 1.0 / (1.0 - block.diagonal[0]);
+      it.lo[0] = block.b_lower[0] * scale;
+      it.hi[0] = block.b_upper[0] * scale;
+      it.w[0] = scale;
+      used[0] = true;
+      solved = true;
+    } else if (options.method == Method::umfpack ||
+               (options.method == Method::automatic && n <= 200'000)) {
+      const double limit = options.method == Method::umfpack
+                               ? std::numeric_limits<double>::infinity()
+                               : options.direct_flops;
+      solved = direct(block, limit, it, why);
+      if (solved) used[1] = true;
+      if (!solved && options.method == Method::umfpack) {
+        out.error = "UMFPACK could not solve the linear system of " + std::to_string(n) +
+                    " unknowns: " + why;
+        break;
+      }
+    }
+    // The block's own share of the error budget: the errors of the blocks along a chain add
+    // up (each passes on what flows in at most undiminished: its rows are substochastic).
+    const double target = options.epsilon / static_cast<double>(depth);
+    if (solved) cert = certify(block, it);
+    // Iterate where nothing solved the block yet, or to tighten a direct solution whose
+    // certificate is too loose (rounding on an ill-conditioned block).
+    if (!solved || !cert.valid || own_error(cert, it) > target) {
+      const bool jacobi = options.method == Method::jacobi;
+      auto sweeps = iterate(block, jacobi, target, budget, it, cert);
+      if (!sweeps) {
+        char eps[32];
+        std::snprintf(eps, sizeof eps, "%g", options.epsilon);
+        out.error = std::string(jacobi ? "Jacobi" : "Gauss-Seidel") +
+                    " did not reach the error bound " + eps + " within " +
+                    std::to_string(options.max_iterations) + " iterations";
+        if (cert.valid) {
+          char reached[32];
+          std::snprintf(reached, sizeof reached, "%.3g", own_error(cert, it));
+          out.error += std::string(" (it reached ") + reached + ")";
+        }
+        out.iterations += budget;
+        break;
+      }
+      budget -= *sweeps;
+      out.iterations += *sweeps;
+      used[jacobi ? 3 : 2] = true;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto u = static_cast<std::size_t>(block.unknowns[i]);
+      double lo = cert.lower(it, i), hi = cert.upper(it, i);
+      if (nonnegative) lo = std::max(lo, 0.0);
+      out.lower[u] = lo;
+      out.upper[u] = hi;
+      out.x[u] = 0.5 * (lo + hi);
+      out.error_bound = std::max(out.error_bound, 0.5 * (hi - lo));
+    }
+  }
+  if (!out.error.empty()) {
+    out.x.clear();
+    out.lower.clear();
+    out.upper.clear();
+    return out;
+  }
+  static constexpr const char* names[] = {"closed-form", "umfpack", "gauss-seidel", "jacobi"};
+  for (int k = 0; k < 4; ++k) {
+    if (!used[k]) continue;
+    if (!out.method.empty()) out.method += '+';
+    out.method += names[k];
+  }
+  return out;
+}
+
+}  // namespace hrisk::checker
