@@ -12,3 +12,7 @@ add_executable(hrisk_bench_abstraction abstraction_bench.cpp)
 target_link_libraries(hrisk_bench_abstraction PRIVATE hrisk_abstraction hrisk_models benchmark::benchmark hrisk_warnings)
 target_include_directories(hrisk_bench_abstraction PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hrisk_bench_abstraction PRIVATE HRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(hrisk_generate_dtmc generate_main.cpp generate_random_dtmc.cpp)
+target_include_directories(hrisk_generate_dtmc PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hrisk_generate_dtmc PRIVATE hrisk_warnings)

@@ -26,7 +26,7 @@ struct SplitMix64 {
 
 void generate_random_dtmc(const std::filesystem::path& dir, const std::string& stem,
                           std::uint32_t states, std::uint32_t per_state, double bad_fraction,
-                          std::uint64_t seed) {
+                          std::uint64_t seed, double goal_fraction) {
   std::filesystem::create_directories(dir);
   SplitMix64 rng{seed};
   std::ofstream tra(dir / (stem + ".tra"), std::ios::binary);
@@ -60,9 +60,17 @@ void generate_random_dtmc(const std::filesystem::path& dir, const std::string& s
     tra << line;
   }
   std::ofstream lab(dir / (stem + ".lab"), std::ios::binary);
-  lab << "0=\"init\" 1=\"deadlock\" 2=\"bad\"\n0: 0\n";
-  for (std::uint32_t s = 1; s < states; ++s)
-    if (rng.uniform() < bad_fraction) lab << s << ": 2\n";
+  lab << "0=\"init\" 1=\"deadlock\" 2=\"bad\"" << (goal_fraction > 0 ? " 3=\"goal\"" : "")
+      << "\n0: 0\n";
+  SplitMix64 goal_rng{seed ^ 0x60a1ULL};  // its own stream: "bad" stays as without goals
+  for (std::uint32_t s = 1; s < states; ++s) {
+    const bool bad = rng.uniform() < bad_fraction;
+    const bool goal = goal_fraction > 0 && goal_rng.uniform() < goal_fraction;
+    if (bad)
+      lab << s << ": 2\n";
+    else if (goal)
+      lab << s << ": 3\n";
+  }
 }
 
 }  // namespace hrisk::bench

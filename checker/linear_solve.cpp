@@ -17,6 +17,10 @@ namespace hrisk::checker {
 
 namespace {
 
+constexpr std::size_t kSmallBlock = 2000;            // factorised without trying to iterate
+constexpr std::size_t kTrialSweeps = 200;            // the iterative try of a larger block
+constexpr std::size_t kLargestFactorised = 500'000;  // never analysed for a direct solve
+
 /// One component: A restricted to it (off-diagonal by rows, diagonal apart) and its
 /// right-hand sides.
 struct Block {
@@ -263,17 +267,37 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
       it.w[0] = scale;
       used[0] = true;
       solved = true;
-    } else if (options.method == Method::umfpack ||
-               (options.method == Method::automatic && n <= 200'000)) {
-      const double limit = options.method == Method::umfpack
-                               ? std::numeric_limits<double>::infinity()
-                               : options.direct_flops;
-      solved = direct(block, limit, it, why);
-      if (solved) used[1] = true;
-      if (!solved && options.method == Method::umfpack) {
-        out.error = "UMFPACK could not solve the linear system of " + std::to_string(n) +
-                    " unknowns: " + why;
-        break;
+    } else if (options.method == Method::umfpack || options.method == Method::automatic) {
+      // A large block is first given a short iterative try, as cheap as UMFPACK's analysis
+      // of it: well-mixing blocks (random graphs, whose LU fills in) are done by then; slowly
+      // mixing ones (long chains, where the LU is cheap) go on to the factorisation.
+      if (options.method == Method::automatic && n > kSmallBlock) {
+        const double target = options.epsilon / static_cast<double>(depth);
+        const std::size_t trial = std::min<std::size_t>(budget, kTrialSweeps);
+        if (auto sweeps = iterate(block, false, target, trial, it, cert)) {
+          budget -= *sweeps;
+          out.iterations += *sweeps;
+          used[2] = solved = true;
+        } else {
+          budget -= trial;
+          out.iterations += trial;
+        }
+      }
+      if (!solved && (options.method == Method::umfpack || n <= kLargestFactorised)) {
+        const double limit = options.method == Method::umfpack
+                                 ? std::numeric_limits<double>::infinity()
+                                 : options.direct_flops;
+        Iterates direct_it(n);
+        solved = direct(block, limit, direct_it, why);
+        if (solved) {
+          it = std::move(direct_it);
+          used[1] = true;
+        }
+        if (!solved && options.method == Method::umfpack) {
+          out.error = "UMFPACK could not solve the linear system of " + std::to_string(n) +
+                      " unknowns: " + why;
+          break;
+        }
       }
     }
     // The block's own share of the error budget: the errors of the blocks along a chain add
