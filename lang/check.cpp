@@ -150,7 +150,54 @@ struct ConstInfo {
 struct NamedExpr {
   Span decl;
   std::optional<Resolved> resolved;  // unset when its definition had an error
+  std::string operator_atom;         // a time-varying atom that a P or R inside ranges over
 };
+
+/// A time-varying atom that a P or R operator inside the resolved `e` ranges over (`inside`:
+/// `e` is itself inside one), or empty. Labels and formulas are resolved on their own, so a
+/// nested operator reached through one is checked with this where it is used.
+std::string operator_atom(const Expr& e, bool inside = false) {
+  return std::visit(
+      [&](const auto& n) -> std::string {
+        using N = std::decay_t<decltype(n)>;
+        if constexpr (std::is_same_v<N, Identifier>) {
+          return inside && n.kind == NameKind::atom ? n.name : "";
+        } else if constexpr (std::is_same_v<N, Unary>) {
+          return operator_atom(*n.operand, inside);
+        } else if constexpr (std::is_same_v<N, Binary>) {
+          std::string a = operator_atom(*n.lhs, inside);
+          return a.empty() ? operator_atom(*n.rhs, inside) : a;
+        } else if constexpr (std::is_same_v<N, Call>) {
+          for (const ExprPtr& arg : n.args) {
+            if (std::string a = operator_atom(*arg, inside); !a.empty()) return a;
+          }
+          return "";
+        } else if constexpr (std::is_same_v<N, ProbOp>) {
+          std::string a = n.path->lhs ? operator_atom(*n.path->lhs, true) : "";
+          return a.empty() ? operator_atom(*n.path->rhs, true) : a;
+        } else if constexpr (std::is_same_v<N, RewardOp>) {
+          if (n.path.target) {
+            if (std::string a = operator_atom(*n.path.target, true); !a.empty()) return a;
+          }
+          if (n.resolved) {
+            for (const RewardItem& item : n.resolved->items) {
+              std::string a = operator_atom(*item.guard, true);
+              if (a.empty()) a = operator_atom(*item.value, true);
+              if (!a.empty()) return a;
+            }
+          }
+          return "";
+        } else if constexpr (std::is_same_v<N, SteadyOp>) {
+          return operator_atom(*n.formula, true);
+        } else if constexpr (std::is_same_v<N, Filter>) {
+          std::string a = operator_atom(*n.property, inside);
+          return a.empty() && n.states ? operator_atom(*n.states, inside) : a;
+        } else {
+          return "";  // Literal, LabelRef
+        }
+      },
+      e.node);
+}
 
 /// A `rewards` block of the file, resolved once.
 struct RewardBlock {
@@ -183,6 +230,9 @@ class Checker {
   void constants(const std::vector<ConstDecl>& decls, const std::vector<ConstOverride>& overrides);
   void formulas(const std::vector<FormulaDecl>& decls);
   void labels(const std::vector<LabelDecl>& decls);
+  /// Notes the names of the file's reward structures, so that R can tell them from unknown
+  /// ones before their items are checked.
+  void declare_rewards(const std::vector<RewardDecl>& decls);
   void rewards(const std::vector<RewardDecl>& decls);
   std::optional<Resolved> property(const Property& p);
 
@@ -196,6 +246,9 @@ class Checker {
 
   /// Reports a name that is already taken; true if it is.
   bool taken(const std::string& name, Span span, const char* what);
+  /// Whether the label or formula `named`, used at `use`, may appear in `ctx`: inside a P (or
+  /// a reward item), a P or R operator in it must not range over a time-varying atom.
+  bool nested_ok(Span use, const std::string& what, const NamedExpr& named, const Context& ctx);
 
   std::optional<Resolved> resolve(const Expr& e, const Context& ctx);
   std::optional<Resolved> identifier(const Expr& e, const Identifier& n, const Context& ctx);
@@ -227,7 +280,8 @@ class Checker {
   std::map<std::string, ConstInfo> constants_;
   std::map<std::string, NamedExpr> formulas_;
   std::map<std::string, NamedExpr> labels_;
-  std::vector<RewardBlock> reward_blocks_;  // file order, after the model's structures
+  std::vector<std::optional<std::string>> declared_rewards_;  // the file's blocks, in order
+  std::vector<RewardBlock> reward_blocks_;  // those checked so far (rewards() runs after labels)
 };
 
 bool Checker::taken(const std::string& name, Span span, const char* what) {
@@ -249,6 +303,20 @@ bool Checker::taken(const std::string& name, Span span, const char* what) {
     note(it->second.decl, "previous declaration of '" + name + "' is here");
     return true;
   }
+  return false;
+}
+
+bool Checker::nested_ok(Span use, const std::string& what, const NamedExpr& named,
+                        const Context& ctx) {
+  if (!ctx.in_prob || named.operator_atom.empty()) return true;
+  const std::string& atom = named.operator_atom;
+  error(use, ctx.in_reward_item
+                 ? "a P or R operator in a reward item cannot range over the time-varying atom '" +
+                       atom + "': its value would depend on the step at which the reward is earned"
+                 : "a nested P or R operator cannot range over the time-varying atom '" + atom +
+                       "': its value would depend on the step at which the outer formula "
+                       "reaches it");
+  note(named.decl, what + " is defined here, with that operator");
   return false;
 }
 
@@ -304,7 +372,8 @@ void Checker::constants(const std::vector<ConstDecl>& decls,
 void Checker::formulas(const std::vector<FormulaDecl>& decls) {
   for (const FormulaDecl& f : decls) {
     if (taken(f.name, f.name_span, "formula")) continue;
-    NamedExpr info{f.name_span, resolve(*f.body, Context{})};
+    NamedExpr info{f.name_span, resolve(*f.body, Context{}), {}};
+    if (info.resolved) info.operator_atom = operator_atom(*info.resolved->e);
     formulas_.emplace(f.name, std::move(info));
   }
 }
@@ -326,8 +395,14 @@ void Checker::labels(const std::vector<LabelDecl>& decls) {
                                  a_type(r->type) + " expression");
       r.reset();
     }
-    labels_.emplace(l.name, NamedExpr{l.name_span, std::move(r)});
+    NamedExpr info{l.name_span, std::move(r), {}};
+    if (info.resolved) info.operator_atom = operator_atom(*info.resolved->e);
+    labels_.emplace(l.name, std::move(info));
   }
+}
+
+void Checker::declare_rewards(const std::vector<RewardDecl>& decls) {
+  for (const RewardDecl& d : decls) declared_rewards_.push_back(d.name);
 }
 
 void Checker::rewards(const std::vector<RewardDecl>& decls) {
@@ -335,8 +410,15 @@ void Checker::rewards(const std::vector<RewardDecl>& decls) {
   for (const RewardDecl& d : decls) {
     RewardBlock block{d.name_span, d.name, nullptr, {}, {}};
     bool ok = true;
-    if (d.name) {
-      const auto in_model = std::find(model.begin(), model.end(), *d.name);
+    if (d.name && d.name->empty()) {
+      error(d.name_span,
+            "a reward structure name cannot be empty (leave it out for an unnamed "
+            "structure)");
+      ok = false;
+    } else if (d.name) {
+      // an empty name never matches the model's unnamed structures
+      const auto in_model =
+          d.name->empty() ? model.end() : std::find(model.begin(), model.end(), *d.name);
       const auto in_file =
           std::find_if(reward_blocks_.begin(), reward_blocks_.end(),
                        [&](const RewardBlock& b) { return b.name && *b.name == *d.name; });
@@ -405,7 +487,7 @@ std::vector<std::string> Checker::known_labels() const {
 std::string Checker::reward_description(std::size_t index) const {
   const std::size_t in_model = sig_.reward_structures.size();
   const std::string& name = index < in_model ? sig_.reward_structures[index]
-                                             : reward_blocks_[index - in_model].name.value_or("");
+                                             : declared_rewards_[index - in_model].value_or("");
   if (!name.empty()) return "reward structure \"" + name + "\"";
   return "reward structure " + std::to_string(index + 1);
 }
@@ -462,6 +544,7 @@ std::optional<Resolved> Checker::identifier(const Expr& e, const Identifier& n,
     return std::nullopt;
   }
   if (auto it = formulas_.find(n.name); it != formulas_.end()) {
+    if (!nested_ok(e.span, "formula '" + n.name + "'", it->second, ctx)) return std::nullopt;
     return it->second.resolved;  // nullopt if its definition had an error
   }
   if (auto it = variables_.find(n.name); it != variables_.end()) {
@@ -488,7 +571,10 @@ std::optional<Resolved> Checker::label(const Expr& e, const LabelRef& n, const C
                       n.name + "\" is a label");
     return std::nullopt;
   }
-  if (auto it = labels_.find(n.name); it != labels_.end()) return it->second.resolved;
+  if (auto it = labels_.find(n.name); it != labels_.end()) {
+    if (!nested_ok(e.span, "label \"" + n.name + "\"", it->second, ctx)) return std::nullopt;
+    return it->second.resolved;
+  }
   if (model_labels_.count(n.name)) {
     return Resolved{make_expr(e.span, LabelRef{n.name}), Type::boolean, {}, {}};
   }
@@ -863,7 +949,8 @@ std::optional<ExprPtr> Checker::reward_bound(const ExprPtr& bound, const Context
 
 std::optional<RewardChoice> Checker::reward_structure(const RewardRef& ref) {
   const std::vector<std::string>& model = sig_.reward_structures;
-  const std::size_t total = model.size() + reward_blocks_.size();
+  const std::vector<std::optional<std::string>>& file = declared_rewards_;
+  const std::size_t total = model.size() + file.size();
   if (total == 0) {
     error(ref.span,
           "R needs a reward structure: import one (--state-rewards/--trans-rewards) or declare "
@@ -872,24 +959,23 @@ std::optional<RewardChoice> Checker::reward_structure(const RewardRef& ref) {
   }
   std::size_t index = 0;  // 0-based over the model's structures, then the file's
   if (ref.name) {
-    const auto in_model = std::find(model.begin(), model.end(), *ref.name);
-    const auto in_file =
-        std::find_if(reward_blocks_.begin(), reward_blocks_.end(),
-                     [&](const RewardBlock& b) { return b.name && *b.name == *ref.name; });
-    if (in_model != model.end() && in_file != reward_blocks_.end()) {
+    const auto in_model =
+        ref.name->empty() ? model.end() : std::find(model.begin(), model.end(), *ref.name);
+    const auto in_file = std::find(file.begin(), file.end(), ref.name);
+    if (in_model != model.end() && in_file != file.end()) {
       return std::nullopt;  // reported at the file's declaration
     }
     if (in_model != model.end()) {
       index = static_cast<std::size_t>(in_model - model.begin());
-    } else if (in_file != reward_blocks_.end()) {
-      index = model.size() + static_cast<std::size_t>(in_file - reward_blocks_.begin());
+    } else if (in_file != file.end()) {
+      index = model.size() + static_cast<std::size_t>(in_file - file.begin());
     } else {
       std::vector<std::string> known;
       for (const std::string& m : model) {
         if (!m.empty()) known.push_back(m);
       }
-      for (const RewardBlock& b : reward_blocks_) {
-        if (b.name) known.push_back(*b.name);
+      for (const auto& f : file) {
+        if (f) known.push_back(*f);
       }
       std::string message = "unknown reward structure \"" + *ref.name + "\"";
       if (auto s = nearest(*ref.name, known)) {
@@ -911,7 +997,7 @@ std::optional<RewardChoice> Checker::reward_structure(const RewardRef& ref) {
         message += total == 1 ? "is 1 reward structure"
                               : "are " + std::to_string(total) + " reward structures";
         message += " (" + std::to_string(model.size()) + " of the model, " +
-                   std::to_string(reward_blocks_.size()) + " declared in this file)";
+                   std::to_string(file.size()) + " declared in this file)";
       }
       error(ref.span, message);
       return std::nullopt;
@@ -925,6 +1011,13 @@ std::optional<RewardChoice> Checker::reward_structure(const RewardRef& ref) {
     resolved->model_index = index;
     choice.resolved = std::move(resolved);
     return choice;
+  }
+  if (index - model.size() >= reward_blocks_.size()) {
+    // Reward items may use formulas and labels, so they are checked after them.
+    error(ref.span, "a formula or label cannot read " + choice.description +
+                        ", declared in this file: use it in a property (or a structure of "
+                        "the model)");
+    return std::nullopt;
   }
   const RewardBlock& block = reward_blocks_[index - model.size()];
   if (!block.resolved) return std::nullopt;  // reported at its declaration
@@ -1137,6 +1230,7 @@ CheckResult check(const PropertyFile& file, const Signature& signature,
   CheckResult result;
   Checker checker(signature, result.diagnostics);
   checker.constants(file.constants, overrides);
+  checker.declare_rewards(file.rewards);
   checker.formulas(file.formulas);
   checker.labels(file.labels);
   checker.rewards(file.rewards);

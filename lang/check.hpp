@@ -26,10 +26,10 @@ namespace hrisk::lang {
 ///    of a `rewards` block of the file, whose guards (Boolean) and values (numeric, >= 0 when
 ///    constant) are substituted like any expression and hold no R or S operator; a RewardOp
 ///    with kind `reachability` has a Boolean `target`, the others a null one;
-///  - it is well typed (R=? and S=? are real, R~r and S~p Boolean); a nested P or R, a
-///    filter, and the items of a reward structure never range over a time-varying atom through
-///    a nested operator; R[F], R[S] and S never use one at all, neither in their target or
-///    formula nor in their reward items (all rejected with a diagnostic). Time-varying
+///  - it is well typed (R=? and S=? are real, R~r and S~p Boolean); a P or R nested in a P
+///    (also through a label or formula) or in a reward item never ranges over a time-varying
+///    atom, nor does a filter; R[F], R[S] and S never use one at all, neither in their target
+///    or formula nor in their reward items (all rejected with a diagnostic). Time-varying
 ///    rewards therefore reach only C<=k and I=k, where the reward of step t is evaluated with
 ///    the atoms of step t.
 struct CheckedProperty {
