@@ -1,6 +1,7 @@
 add_library(hrisk_models
   state_set.cpp
   dtmc.cpp
+  mapped_file.cpp
   text_input.cpp
   prism_explicit.cpp
   storm_drn.cpp
@@ -16,3 +17,5 @@ target_include_directories(hrisk_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_link_libraries(hrisk_models PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)
 # Scenario files (models/scenario.cpp); static builds export it: hriskConfig needs find_dependency(yaml-cpp).
 target_link_libraries(hrisk_models PRIVATE yaml-cpp)
+# The .tra reader parses large files with two threads.
+target_link_libraries(hrisk_models PRIVATE Threads::Threads)

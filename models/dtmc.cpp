@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 
 namespace hrisk::models {
@@ -32,8 +33,7 @@ std::string Dtmc::add_rewards(RewardStructure structure) {
            " transition rewards for " + std::to_string(num_transitions()) + " transitions";
   for (std::size_t s = 0; s < structure.state.size(); ++s)
     if (!std::isfinite(structure.state[s]) || structure.state[s] < 0)
-      return label + ": the reward of state " + std::to_string(s) +
-             " is not a finite number >= 0";
+      return label + ": the reward of state " + std::to_string(s) + " is not a finite number >= 0";
   const int* outer = matrix_.outerIndexPtr();
   for (std::size_t s = 0; s < num_states(); ++s)
     for (int k = outer[s]; k < outer[s + 1] && !structure.transition.empty(); ++k) {
@@ -199,14 +199,21 @@ std::optional<Dtmc> DtmcBuilder::build(const BuildOptions& options,
   entries.clear();
 
   Dtmc dtmc;
-  dtmc.matrix_ = std::move(matrix);
+  dtmc.matrix_.swap(matrix);
   dtmc.deadlocks_ = std::move(deadlocks);
+  if (auto problem = attach_labels(dtmc)) {
+    report(std::move(problem->message), problem->state);
+    return std::nullopt;
+  }
+  return dtmc;
+}
+
+std::optional<BuildProblem> DtmcBuilder::attach_labels(Dtmc& dtmc) {
   for (auto& [name, set] : labels_) {
     if (set.size() != n_) {
-      report("label \"" + name + "\" has " + std::to_string(set.size()) + " flags, expected " +
-                 std::to_string(n_),
-             std::nullopt);
-      return std::nullopt;
+      return BuildProblem{"label \"" + name + "\" has " + std::to_string(set.size()) +
+                              " flags, expected " + std::to_string(n_),
+                          std::nullopt};
     }
   }
   // "init" first, "deadlock" second, then the rest in declaration order (PRISM's layout).
@@ -218,8 +225,7 @@ std::optional<Dtmc> DtmcBuilder::build(const BuildOptions& options,
   if (initial_) {
     for (std::size_t s : *initial_) {
       if (s >= n_) {
-        report("initial state " + std::to_string(s) + " out of range", std::nullopt);
-        return std::nullopt;
+        return BuildProblem{"initial state " + std::to_string(s) + " out of range", std::nullopt};
       }
       init[s] = true;
     }
@@ -233,8 +239,8 @@ std::optional<Dtmc> DtmcBuilder::build(const BuildOptions& options,
   for (std::size_t s = 0; s < n_; ++s)
     if (init[s]) dtmc.initial_.push_back(s);
   if (dtmc.initial_.empty()) {
-    report("the model has no initial states (no state carries the \"init\" label)", std::nullopt);
-    return std::nullopt;
+    return BuildProblem{"the model has no initial states (no state carries the \"init\" label)",
+                        std::nullopt};
   }
   dtmc.labels_.emplace_back("init", std::move(init));
   dtmc.labels_.emplace_back("deadlock", std::move(deadlock));
@@ -242,14 +248,52 @@ std::optional<Dtmc> DtmcBuilder::build(const BuildOptions& options,
     if (name != "init" && name != "deadlock") dtmc.labels_.emplace_back(name, std::move(set));
   for (auto& v : variables_) {
     if (v.values.size() != n_) {
-      report("variable " + v.name + " has " + std::to_string(v.values.size()) +
-                 " values, expected " + std::to_string(n_),
-             std::nullopt);
-      return std::nullopt;
+      return BuildProblem{"variable " + v.name + " has " + std::to_string(v.values.size()) +
+                              " values, expected " + std::to_string(n_),
+                          std::nullopt};
     }
   }
   dtmc.variables_ = std::move(variables_);
+  return std::nullopt;
+}
+
+std::optional<Dtmc> DtmcBuilder::build_from_csr(TransitionMatrix&& matrix,
+                                                std::vector<std::size_t> fixed_deadlocks,
+                                                std::vector<BuildProblem>& problems) && {
+  if (static_cast<std::size_t>(matrix.rows()) != n_ ||
+      static_cast<std::size_t>(matrix.cols()) != n_ || !matrix.isCompressed() || !prob_.empty())
+    throw std::invalid_argument(
+        "DtmcBuilder::build_from_csr: expected a compressed square matrix of num_states() rows "
+        "and a builder without transitions");
+  Dtmc dtmc;
+  dtmc.matrix_.swap(matrix);
+  dtmc.deadlocks_ = std::move(fixed_deadlocks);
+  if (auto problem = attach_labels(dtmc)) {
+    problems.push_back(std::move(*problem));
+    return std::nullopt;
+  }
   return dtmc;
+}
+
+Dtmc::Dtmc(Dtmc&& other) noexcept
+    : initial_(std::move(other.initial_)),
+      labels_(std::move(other.labels_)),
+      variables_(std::move(other.variables_)),
+      deadlocks_(std::move(other.deadlocks_)),
+      rewards_(std::move(other.rewards_)) {
+  matrix_.swap(other.matrix_);
+}
+
+Dtmc& Dtmc::operator=(Dtmc&& other) noexcept {
+  if (this == &other) return *this;
+  TransitionMatrix().swap(matrix_);
+  matrix_.swap(other.matrix_);
+  initial_ = std::move(other.initial_);
+  labels_ = std::move(other.labels_);
+  variables_ = std::move(other.variables_);
+  deadlocks_ = std::move(other.deadlocks_);
+  rewards_ = std::move(other.rewards_);
+  return *this;
 }
 
 }  // namespace hrisk::models

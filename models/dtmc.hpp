@@ -38,6 +38,14 @@ struct RewardStructure {
 /// state sets, optional state variables. Built by DtmcBuilder (or the PRISM importer).
 class Dtmc {
  public:
+  Dtmc() = default;
+  Dtmc(const Dtmc&) = default;
+  Dtmc& operator=(const Dtmc&) = default;
+  /// Moves without copying the matrix: Eigen 3.4's SparseMatrix has no move constructor, so
+  /// the implicit one copied it (120 MB for 10^7 transitions, at every return and emplace).
+  Dtmc(Dtmc&& other) noexcept;
+  Dtmc& operator=(Dtmc&& other) noexcept;
+
   std::size_t num_states() const { return static_cast<std::size_t>(matrix_.rows()); }
   std::size_t num_transitions() const { return static_cast<std::size_t>(matrix_.nonZeros()); }
   const TransitionMatrix& transitions() const { return matrix_; }
@@ -107,6 +115,17 @@ class DtmcBuilder {
   std::optional<Dtmc> build(const BuildOptions& options, std::vector<BuildProblem>& problems,
                             std::size_t max_problems = 5) &&;
 
+  /// Freezes a finished CSR matrix into a Dtmc without copying it (the PRISM importer parses
+  /// straight into the CSR arrays), with this builder's labels, initial states and variables
+  /// as build() treats them; the builder's own transitions must be empty. `matrix` must be
+  /// what build() makes: num_states() square, compressed, targets ascending and distinct in
+  /// each row, rows checked; `fixed_deadlocks` the ascending states whose row is the self-loop
+  /// build() would have added. `matrix` is left empty. Throws std::invalid_argument on a
+  /// matrix of the wrong shape (a caller's bug, not bad input).
+  std::optional<Dtmc> build_from_csr(TransitionMatrix&& matrix,
+                                     std::vector<std::size_t> fixed_deadlocks,
+                                     std::vector<BuildProblem>& problems) &&;
+
  private:
   std::size_t n_;
   std::vector<std::uint32_t> from_, to_;
@@ -114,6 +133,10 @@ class DtmcBuilder {
   std::optional<std::vector<std::size_t>> initial_;
   std::vector<std::pair<std::string, StateSet>> labels_;
   std::vector<StateVariable> variables_;
+
+  /// Adds the labels ("init", "deadlock" first), initial states and variables to `dtmc`, whose
+  /// matrix and deadlocks are set; the problem if they do not fit.
+  std::optional<BuildProblem> attach_labels(Dtmc& dtmc);
 };
 
 }  // namespace hrisk::models

@@ -1,11 +1,14 @@
 // PRISM explicit files (.tra, .lab, .sta), read and written as PRISM 4.10 does; see
 // ../shared/PRISM-FORMATS.md. The reader is hand-written over a memory-mapped file with
-// std::from_chars: a 10-million-transition .tra is parsed in well under a second per 100 MB.
+// std::from_chars and parses the .tra straight into the CSR arrays (no triplet list), with
+// two threads for files above 16 MB; see read_tra and docs/model-formats.md for the figures.
 #include "models/prism_explicit.hpp"
 
+#include "models/detail/prism_explicit.hpp"
 #include "models/detail/text_input.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -15,8 +18,10 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string_view>
 #include <system_error>
+#include <thread>
 
 namespace hrisk::models {
 
@@ -48,11 +53,6 @@ using detail::MappedFile;
 using detail::parse_number;
 using detail::quote;
 using detail::Reporter;
-
-struct TraContents {
-  std::size_t num_states = 0;
-  std::vector<std::uint32_t> first_line_of_row;  // for locating row-sum errors
-};
 
 /// `SOURCE TARGET PROBABILITY [ACTION]` by std::from_chars straight over the line (the hot
 /// loop of the loader). False on anything unusual; parse_transition_slow then explains.
@@ -113,78 +113,664 @@ bool parse_transition_slow(std::string_view line, std::size_t ln, std::size_t& s
   return true;
 }
 
-std::optional<TraContents> read_tra(std::string_view text, DtmcBuilder*& builder_out,
-                                    std::optional<DtmcBuilder>& builder, Reporter& r) {
+/// The finished `.tra`: the CSR matrix, the states given a self-loop, and the row problems
+/// (duplicates, row sums), which are reported after the `.lab` and `.sta` files are read,
+/// as DtmcBuilder::build reported them.
+struct TraContents {
+  std::size_t num_states = 0;
+  TransitionMatrix matrix;
+  std::vector<std::size_t> deadlocks;
+  std::vector<FileIssue> row_issues;
+};
+
+struct TraHeader {
+  std::size_t n = 0, m = 0;
+  std::size_t line = 0;   // the header's line number
+  std::string_view body;  // the text after the header line
+};
+
+bool read_tra_header(std::string_view text, TraHeader& h, Reporter& r) {
   Lines lines(text);
   std::string_view line;
   if (!lines.next(line)) {
     r.error(0, "the file is empty; expected a header line 'STATES TRANSITIONS'");
-    return std::nullopt;
+    return false;
   }
-  const std::size_t header_line = lines.number();
-  std::size_t n = 0, m = 0;
-  {
-    const auto header = line;
-    auto a = field(line), b = field(line), extra = field(line);
-    if (!parse_number(a, n) || !parse_number(b, m) || !extra.empty()) {
-      r.error(header_line,
-              "expected a header 'STATES TRANSITIONS' (two non-negative integers), found " +
-                  quote(header));
-      return std::nullopt;
+  h.line = lines.number();
+  h.body = lines.rest();
+  const auto header = line;
+  auto a = field(line), b = field(line), extra = field(line);
+  if (!parse_number(a, h.n) || !parse_number(b, h.m) || !extra.empty()) {
+    r.error(h.line, "expected a header 'STATES TRANSITIONS' (two non-negative integers), found " +
+                        quote(header));
+    return false;
+  }
+  if (h.n == 0) {
+    r.error(h.line, "the header declares 0 states; a DTMC needs at least one");
+    return false;
+  }
+  if (h.n > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
+      h.m > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    r.error(h.line, "the header declares more than 2^31-1 states or transitions");
+    return false;
+  }
+  return true;
+}
+
+/// The first of several chunks that failed (`none` if none yet). A chunk gives up once an
+/// earlier one has failed, since its result no longer matters; a later chunk never stops an
+/// earlier one.
+class FirstFailure {
+ public:
+  explicit FirstFailure(std::size_t none) : first_(none) {}
+  void fail(std::size_t chunk) {
+    std::size_t seen = first_.load();
+    while (chunk < seen && !first_.compare_exchange_weak(seen, chunk)) {
     }
   }
-  if (n == 0) {
-    r.error(header_line, "the header declares 0 states; a DTMC needs at least one");
-    return std::nullopt;
-  }
-  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
-      m > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    r.error(header_line, "the header declares more than 2^31-1 states or transitions");
-    return std::nullopt;
-  }
-  builder.emplace(n);
-  // Reserve from the header only as far as the file could hold it (>= 6 bytes a line).
-  builder->reserve(std::min(m, text.size() / 6 + 1));
-  TraContents contents{n, std::vector<std::uint32_t>(n, 0)};
-  std::size_t count = 0;
-  while (lines.next(line)) {
-    const std::size_t ln = lines.number();
-    if (count == m) {
-      r.error(ln, "more transitions than the header (line " + std::to_string(header_line) +
-                      ") declares: expected " + std::to_string(m));
-      return std::nullopt;
-    }
+  bool before(std::size_t chunk) const { return first_.load(std::memory_order_relaxed) < chunk; }
+
+ private:
+  std::atomic<std::size_t> first_;
+};
+
+/// The end of the line at `c`, if it ends there: blanks, then '\n', "\r\n" or the end of the
+/// text (also "\r" at the end). Returns the start of the next line, or null.
+inline const char* line_end(const char* c, const char* e) {
+  while (c < e && is_blank(*c)) ++c;
+  if (c == e) return e;
+  if (*c == '\n') return c + 1;
+  if (*c == '\r' && (c + 1 == e || c[1] == '\n')) return c + 1 == e ? e : c + 2;
+  return nullptr;
+}
+
+/// The common line `SOURCE TARGET PROBABILITY [ACTION]`, parsed in place at `c` (no search
+/// for the end of line first): returns the start of the next line, or null for anything
+/// else, which then takes the general route (blank and comment lines, errors, odd forms).
+inline const char* scan_transition(const char* c, const char* e, std::size_t& s, std::size_t& t,
+                                   double& p) {
+  if (c == e || static_cast<unsigned char>(*c - '0') > 9) return nullptr;
+  auto r1 = std::from_chars(c, e, s);
+  if (r1.ec != std::errc() || r1.ptr == e || !is_blank(*r1.ptr)) return nullptr;
+  c = r1.ptr;
+  while (c < e && is_blank(*c)) ++c;
+  auto r2 = std::from_chars(c, e, t);
+  if (r2.ec != std::errc() || r2.ptr == e || !is_blank(*r2.ptr)) return nullptr;
+  c = r2.ptr;
+  while (c < e && is_blank(*c)) ++c;
+  auto r3 = std::from_chars(c, e, p);
+  if (r3.ec != std::errc() || !(p >= 0.0 && p <= 1.0)) return nullptr;
+  c = r3.ptr;
+  if (c < e && !is_blank(*c) && *c != '\n' && *c != '\r') return nullptr;
+  if (const char* next = line_end(c, e)) return next;
+  while (c < e && is_blank(*c)) ++c;  // the action name
+  while (c < e && !is_blank(*c) && *c != '\n' && *c != '\r') ++c;
+  return line_end(c, e);
+}
+
+struct TraShape {
+  std::size_t n = 0, m = 0, header_line = 0;
+};
+
+/// One slice of the `.tra` body (whole lines), read by one thread.
+struct Chunk {
+  std::string_view text;
+  std::size_t line_base = 0;           // the chunk's line k is the file's line line_base + k
+  std::size_t transitions_before = 0;  // transition lines in the chunks before this one
+  std::size_t lines = 0;               // lines in the chunk, blank and comment lines included
+  std::size_t transitions = 0;         // transition lines
+  bool gave_up = false;           // stopped without an error: rows out of order, or told to stop
+  std::vector<FileIssue> issues;  // the chunk's first error
+  // The sorted route: the chunk's first and last source.
+  bool any = false;
+  std::size_t first_source = 0, last_source = 0;
+  // The general route: transitions per source state, then the next free slot of each row.
+  bool irregular = false;
+  std::vector<std::uint32_t> rows;
+};
+
+/// Reads every line of a chunk in file order, handing each transition to `store(s, t, p)`
+/// (which returns false to give up), and stops at the first error, which it reports exactly
+/// as a line-by-line reading of the whole file would. `stop()` is polled now and then.
+template <typename Store, typename Stop>
+void parse_chunk(Chunk& c, const TraShape& shape, const std::string& file, Store&& store,
+                 Stop&& stop) {
+  Reporter r{file, c.issues};
+  const char* p = c.text.data();
+  const char* const e = p + c.text.size();
+  std::size_t ln = c.line_base;
+  std::size_t count = c.transitions_before;
+  const std::size_t n = shape.n;
+  while (p < e) {
+    ++ln;
     std::size_t s = 0, t = 0;
-    double p = 0;
-    std::string_view fp;
-    if (!parse_transition_fast(line, s, t, p, fp)) {
-      // The slow path only runs to say precisely what is wrong with the line.
-      if (!parse_transition_slow(line, ln, s, t, p, fp, r)) return std::nullopt;
+    double prob = 0;
+    const char* next = scan_transition(p, e, s, t, prob);
+    if (next == nullptr || s >= n || t >= n || count == shape.m) {
+      // The general route: the whole line, as Lines and the first reader saw it.
+      const char* eol =
+          static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(e - p)));
+      std::string_view line(p, static_cast<std::size_t>((eol == nullptr ? e : eol) - p));
+      next = eol == nullptr ? e : eol + 1;
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      const auto first = line.find_first_not_of(" \t");
+      if (first == std::string_view::npos || line[first] == '#') {
+        p = next;
+        continue;
+      }
+      if (count == shape.m) {
+        r.error(ln, "more transitions than the header (line " + std::to_string(shape.header_line) +
+                        ") declares: expected " + std::to_string(shape.m));
+        break;
+      }
+      std::string_view fp;
+      if (!parse_transition_fast(line, s, t, prob, fp)) {
+        // The slow path only runs to say precisely what is wrong with the line.
+        if (!parse_transition_slow(line, ln, s, t, prob, fp, r)) break;
+      }
+      if (s >= n || t >= n) {
+        r.error(ln, "state index " + std::to_string(s >= n ? s : t) +
+                        " out of range: the header declares " + std::to_string(n) + " states (0.." +
+                        std::to_string(n - 1) + ")");
+        break;
+      }
+      if (!(prob >= 0.0 && prob <= 1.0)) {
+        r.error(ln, "probability " + std::string(fp) + " is outside [0, 1]");
+        break;
+      }
     }
-    if (s >= n || t >= n) {
-      r.error(ln, "state index " + std::to_string(s >= n ? s : t) +
-                      " out of range: the header declares " + std::to_string(n) + " states (0.." +
-                      std::to_string(n - 1) + ")");
-      return std::nullopt;
+    if (!store(s, t, prob)) {
+      c.gave_up = true;
+      break;
     }
-    if (!(p >= 0.0 && p <= 1.0)) {
-      r.error(ln, "probability " + std::string(fp) + " is outside [0, 1]");
-      return std::nullopt;
-    }
-    if (contents.first_line_of_row[s] == 0)
-      contents.first_line_of_row[s] = static_cast<std::uint32_t>(ln);
-    builder->add_transition(s, t, p);
     ++count;
+    p = next;
+    if ((count & 0xffff) == 0 && stop()) {
+      c.gave_up = true;
+      break;
+    }
   }
-  if (count != m) {
-    r.error(lines.number(), "the file ends after " + std::to_string(count) +
-                                " transitions, but the header (line " +
-                                std::to_string(header_line) + ") declares " + std::to_string(m) +
-                                " (truncated file?)");
-    return std::nullopt;
+  c.lines = ln - c.line_base;
+  c.transitions = count - c.transitions_before;
+}
+
+/// Runs `work(k)` for every chunk k, chunk 0 on this thread and the others on their own.
+template <typename Work>
+void for_each_chunk(std::size_t chunks, Work work) {
+  std::vector<std::thread> threads;
+  for (std::size_t k = 1; k < chunks; ++k) threads.emplace_back(work, k);
+  work(std::size_t{0});
+  for (auto& t : threads) t.join();
+}
+
+/// Lines of `text` (which ends with '\n') if every one starts with a digit (so each is a
+/// transition line, or an error); nothing otherwise. The sorted route's second thread needs
+/// the first chunk's count before it starts, and this is what costs little: one vectorised
+/// scan, no parsing.
+std::optional<std::size_t> count_digit_lines(std::string_view text) {
+  if (text.empty()) return 0;
+  const auto* b = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t size = text.size();
+  if (static_cast<unsigned char>(b[0] - '0') > 9 || b[size - 1] != '\n') return std::nullopt;
+  std::size_t newlines = 0, before_digit = 0;
+  constexpr std::size_t kBlock = 1 << 15;  // uint16 counters cannot overflow within a block
+  for (std::size_t at = 0; at + 1 < size; at += kBlock) {
+    const std::size_t end = std::min(size - 1, at + kBlock);
+    std::uint16_t nl = 0, nd = 0;
+    for (std::size_t i = at; i < end; ++i) {
+      const bool is_nl = b[i] == '\n';
+      nl = static_cast<std::uint16_t>(nl + is_nl);
+      nd = static_cast<std::uint16_t>(nd +
+                                      (is_nl & (static_cast<unsigned char>(b[i + 1] - '0') <= 9)));
+    }
+    newlines += nl;
+    before_digit += nd;
   }
-  builder_out = &*builder;
-  return contents;
+  if (newlines != before_digit) return std::nullopt;
+  return newlines + 1;
+}
+
+std::string fmt_double(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+/// Rows [first, last) checked as DtmcBuilder::build checks them: targets sorted (std::sort
+/// of the row in file order, as build() sorts), duplicates summed (and refused unless the
+/// options allow them), sums within the tolerance. A row that shrinks keeps its slots; the
+/// caller compacts.
+struct RowCheck {
+  std::vector<std::pair<std::size_t, std::string>> problems;  // (state, message), at most 5
+  std::vector<std::pair<std::size_t, int>> shrunk;            // (state, new length)
+};
+
+void check_rows(std::size_t first, std::size_t last, const int* outer, int* inner, double* value,
+                const BuildOptions& options, RowCheck& out) {
+  auto report = [&](std::size_t state, std::string message) {
+    if (out.problems.size() < 5) out.problems.emplace_back(state, std::move(message));
+  };
+  std::vector<std::pair<int, double>> scratch;
+  const auto by_target = [](const auto& a, const auto& b) { return a.first < b.first; };
+  for (std::size_t i = first; i < last; ++i) {
+    const int b = outer[i], e = outer[i + 1];
+    if (!std::is_sorted(inner + b, inner + e)) {
+      scratch.clear();
+      for (int k = b; k < e; ++k) scratch.emplace_back(inner[k], value[k]);
+      std::sort(scratch.begin(), scratch.end(), by_target);
+      for (int k = b; k < e; ++k) {
+        inner[k] = scratch[static_cast<std::size_t>(k - b)].first;
+        value[k] = scratch[static_cast<std::size_t>(k - b)].second;
+      }
+    }
+    double sum = 0.0;
+    int out_k = b;
+    for (int k = b; k < e; ++k) {
+      const int j = inner[k];
+      const double p = value[k];
+      if (out_k > b && inner[out_k - 1] == j) {
+        if (!options.sum_duplicates)
+          report(i, "duplicate transition " + std::to_string(i) + " -> " + std::to_string(j) +
+                        " (allow summing duplicates to add them up, as PRISM does)");
+        value[out_k - 1] += p;
+      } else {
+        inner[out_k] = j;
+        value[out_k] = p;
+        ++out_k;
+      }
+      sum += p;
+    }
+    if (std::abs(sum - 1.0) > options.row_sum_tolerance)
+      report(i, "the probabilities out of state " + std::to_string(i) + " sum to " +
+                    fmt_double(sum) + ", expected 1 (tolerance " +
+                    fmt_double(options.row_sum_tolerance) + ")");
+    if (options.sum_duplicates) {
+      for (int k = b; k < out_k; ++k)
+        if (value[k] > 1.0 + options.row_sum_tolerance)
+          report(i, "summed transition " + std::to_string(i) + " -> " + std::to_string(inner[k]) +
+                        " has probability " + fmt_double(value[k]) + ", expected at most 1");
+    }
+    if (out_k < e) out.shrunk.emplace_back(i, out_k - b);
+  }
+}
+
+/// The line of the first transition out of each of `states` (0 if none), by one more pass.
+std::vector<std::size_t> first_lines(const TraHeader& h, const std::vector<std::size_t>& states) {
+  std::vector<std::size_t> lines_of(states.size(), 0);
+  Lines lines(h.body);
+  std::string_view line;
+  std::size_t missing = states.size();
+  while (missing > 0 && lines.next(line)) {
+    std::string_view rest = line;
+    std::size_t s = 0;
+    if (!parse_number(field(rest), s)) continue;
+    for (std::size_t k = 0; k < states.size(); ++k)
+      if (states[k] == s && lines_of[k] == 0) {
+        lines_of[k] = h.line + lines.number();
+        --missing;
+      }
+  }
+  return lines_of;
+}
+
+/// Cuts the body in `count` chunks of whole lines (fewer if it has too few lines).
+std::vector<Chunk> cut_chunks(std::string_view body, std::size_t count) {
+  std::vector<Chunk> chunks;
+  std::size_t from = 0;
+  for (std::size_t k = 1; k < count; ++k) {
+    const auto cut = body.find('\n', std::max(from, body.size() * k / count));
+    if (cut == std::string_view::npos || cut + 1 >= body.size()) break;
+    chunks.emplace_back().text = body.substr(from, cut + 1 - from);
+    from = cut + 1;
+  }
+  chunks.emplace_back().text = body.substr(from);
+  return chunks;
+}
+
+/// Reports the first chunk's error (in file order) and returns true, if any chunk failed.
+bool report_chunk_error(std::vector<Chunk>& chunks, Reporter& r) {
+  for (auto& chunk : chunks) {
+    if (chunk.issues.empty()) continue;
+    for (auto& issue : chunk.issues) r.issues.push_back(std::move(issue));
+    r.failed = true;
+    return true;
+  }
+  return false;
+}
+
+enum class Route { done, failed, general };
+
+/// The sorted route (PRISM writes rows in source order): one pass, each transition stored at
+/// its place in file order, so the CSR arrays are written front to back; rows left empty get
+/// their self-loop afterwards by one backward shift. The second chunk starts storing after
+/// as many slots as the first chunk has lines (a vectorised count, not a parse). Gives up
+/// (Route::general) when rows come out of order or the first chunk holds blank or comment
+/// lines; any error before that point is final.
+Route read_sorted(const TraHeader& h, std::size_t parallel_chunks, Reporter& r, TraContents& out) {
+  const std::size_t n = h.n;
+  const TraShape shape{n, h.m, h.line};
+  std::vector<Chunk> chunks = cut_chunks(h.body, parallel_chunks);
+  const std::size_t nc = chunks.size();
+  // Room for every line the file can hold (at least 6 bytes each) or the header's count,
+  // whichever is smaller, and one self-loop per state: pages never written cost nothing.
+  const std::size_t capacity = std::min(h.m, (h.body.size() + 1) / 6 + 1) + n;
+  TransitionMatrix& matrix = out.matrix;
+  matrix.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(capacity));
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
+  double* value = matrix.valuePtr();
+  detail::advise_huge_pages(inner, capacity * sizeof(int));
+  detail::advise_huge_pages(value, capacity * sizeof(double));
+
+  FirstFailure failed(nc);
+  std::atomic<bool> give_up{false};
+  for_each_chunk(nc, [&](std::size_t k) {
+    Chunk& c = chunks[k];
+    if (k > 0) {
+      // Lines (then transitions) before this chunk, from the chunks before it.
+      std::size_t lines = 0;
+      for (std::size_t j = 0; j < k; ++j) {
+        auto count = count_digit_lines(chunks[j].text);
+        if (!count) {
+          give_up.store(true);
+          c.gave_up = true;
+          return;
+        }
+        lines += *count;
+      }
+      c.line_base = h.line + lines;
+      c.transitions_before = lines;
+    } else {
+      c.line_base = h.line;
+    }
+    std::size_t pos = c.transitions_before;
+    std::size_t prev = 0;
+    auto store = [&](std::size_t s, std::size_t t, double p) {
+      if (!c.any) {
+        c.any = true;
+        c.first_source = prev = s;
+      } else if (s != prev) {
+        if (s < prev) return false;
+        // Rows prev+1 .. s start here. Relaxed atomic stores: if a later chunk turns out
+        // to start below this one, both may write a row's start before the route gives up.
+        for (std::size_t row = prev + 1; row <= s; ++row)
+          std::atomic_ref<int>(outer[row]).store(static_cast<int>(pos), std::memory_order_relaxed);
+        prev = s;
+      }
+      if (pos >= capacity) return false;  // cannot happen (see capacity); never write past it
+      inner[pos] = static_cast<int>(t);
+      value[pos] = p;
+      ++pos;
+      return true;
+    };
+    parse_chunk(c, shape, r.file, store,
+                [&] { return failed.before(k) || give_up.load(std::memory_order_relaxed); });
+    c.last_source = prev;
+    if (!c.issues.empty() || c.gave_up) failed.fail(k);
+  });
+  // In file order: an error counts if every chunk before it was read to its end.
+  for (auto& chunk : chunks) {
+    if (!chunk.issues.empty()) {
+      report_chunk_error(chunks, r);
+      return Route::failed;
+    }
+    if (chunk.gave_up) return Route::general;
+  }
+  std::size_t total = 0;
+  for (std::size_t k = 0; k < nc; ++k) {
+    if (k > 0 && chunks[k].any && chunks[k - 1].any &&
+        chunks[k].first_source < chunks[k - 1].last_source)
+      return Route::general;
+    total += chunks[k].transitions;
+  }
+  if (total != h.m) {
+    r.error(chunks.back().line_base + chunks.back().lines,
+            "the file ends after " + std::to_string(total) + " transitions, but the header (line " +
+                std::to_string(h.line) + ") declares " + std::to_string(h.m) +
+                " (truncated file?)");
+    return Route::failed;
+  }
+  // The starts of the rows no chunk saw begin (the rows before the first source are empty,
+  // rows between two chunks' sources start where the later chunk does).
+  std::size_t row = 0;
+  for (const auto& chunk : chunks) {
+    if (!chunk.any) continue;
+    for (; row <= chunk.first_source; ++row)
+      outer[row] = static_cast<int>(chunk.transitions_before);
+    row = chunk.last_source + 1;
+  }
+  for (; row <= n; ++row) outer[row] = static_cast<int>(total);
+  // Empty rows get PRISM's self-loop: shift everything after each of them one slot right,
+  // from the back, in blocks between empty rows.
+  std::size_t empty = 0;
+  for (std::size_t s = 0; s < n; ++s) empty += outer[s] == outer[s + 1];
+  if (total + empty > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    r.error(0, "the model is too large (more than 2^31-1 states or transitions)");
+    return Route::failed;
+  }
+  if (empty > 0) {
+    int shift = static_cast<int>(empty);
+    int next = outer[n];  // the old start of row i + 1
+    int block_end = next;
+    outer[n] += shift;
+    for (std::size_t i = n; i-- > 0 && shift > 0;) {
+      const int b = outer[i];
+      if (b == next) {
+        const auto len = static_cast<std::size_t>(block_end - b);
+        std::memmove(inner + b + shift, inner + b, len * sizeof(int));
+        std::memmove(value + b + shift, value + b, len * sizeof(double));
+        --shift;
+        inner[b + shift] = static_cast<int>(i);
+        value[b + shift] = 1.0;
+        block_end = b;
+        out.deadlocks.push_back(i);
+      }
+      outer[i] = b + shift;
+      next = b;
+    }
+    std::reverse(out.deadlocks.begin(), out.deadlocks.end());
+  }
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(total + empty));
+  return Route::done;
+}
+
+/// The general route, for rows in any order (and blank or comment lines anywhere): a counting
+/// pass sizes every row, a filling pass puts each transition in its row's next free slot.
+/// Costs one more pass and 4 bytes per state and chunk for the slots.
+bool read_any_order(const TraHeader& h, std::size_t parallel_chunks, Reporter& r,
+                    TraContents& out) {
+  const std::size_t n = h.n;
+  const TraShape shape{n, h.m, h.line};
+  std::vector<Chunk> chunks = cut_chunks(h.body, parallel_chunks);
+  const std::size_t nc = chunks.size();
+
+  // Pass 1: count by the first field alone. A line whose source is not an index < n, or one
+  // more line than the header declares, makes its chunk irregular: the file has an error,
+  // which pass 2 then locates.
+  FirstFailure irregular(nc);
+  for_each_chunk(nc, [&](std::size_t k) {
+    Chunk& c = chunks[k];
+    c.rows.assign(n, 0);
+    std::uint32_t* rows = c.rows.data();
+    Lines lines(c.text);
+    std::string_view line;
+    std::size_t t = 0;
+    while (lines.next(line)) {
+      const char* b = line.data();
+      const char* e = b + line.size();
+      while (is_blank(*b)) ++b;  // Lines yields lines with a non-blank character
+      std::size_t s = 0;
+      auto [ptr, ec] = std::from_chars(b, e, s);
+      if (ec != std::errc() || s >= n || ++t > h.m || ((t & 0xffff) == 0 && irregular.before(k))) {
+        c.irregular = true;
+        break;
+      }
+      ++rows[s];
+    }
+    c.transitions = t;
+    c.lines = lines.number();
+    if (c.irregular) irregular.fail(k);
+  });
+  std::size_t total = 0;
+  bool regular = true;
+  for (std::size_t k = 0; k < nc; ++k) {
+    chunks[k].line_base = k == 0 ? h.line : chunks[k - 1].line_base + chunks[k - 1].lines;
+    chunks[k].transitions_before = total;
+    total += chunks[k].transitions;
+    regular = regular && !chunks[k].irregular;
+  }
+  regular = regular && total == h.m;
+
+  // The matrix, sized exactly: every row's count, or 1 for a deadlock's self-loop.
+  TransitionMatrix& matrix = out.matrix;
+  int* inner = nullptr;
+  double* value = nullptr;
+  if (regular) {
+    std::uint64_t nnz = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      std::uint64_t c = 0;
+      for (const auto& chunk : chunks) c += chunk.rows[s];
+      nnz += c == 0 ? 1 : c;
+    }
+    if (nnz > static_cast<std::uint64_t>(std::numeric_limits<int>::max())) {
+      r.error(0, "the model is too large (more than 2^31-1 states or transitions)");
+      return false;
+    }
+    matrix.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    matrix.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+    int* outer = matrix.outerIndexPtr();
+    inner = matrix.innerIndexPtr();
+    value = matrix.valuePtr();
+    detail::advise_huge_pages(inner, nnz * sizeof(int));
+    detail::advise_huge_pages(value, nnz * sizeof(double));
+    // Each chunk's counts become its first free slot per row: chunk 0 fills a row from its
+    // start, chunk 1 after chunk 0's transitions of that row (so a row keeps file order).
+    std::uint32_t at = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      outer[s] = static_cast<int>(at);
+      const std::uint32_t row = at;
+      for (auto& chunk : chunks) {
+        const std::uint32_t c = chunk.rows[s];
+        chunk.rows[s] = at;
+        at += c;
+      }
+      if (at == row) {  // no transition: PRISM's self-loop
+        inner[at] = static_cast<int>(s);
+        value[at] = 1.0;
+        ++at;
+        out.deadlocks.push_back(s);
+      }
+    }
+    outer[n] = static_cast<int>(at);
+  }
+
+  // Pass 2: fill (or, for a file already known to be bad, find its first error).
+  FirstFailure failed(nc);
+  for_each_chunk(nc, [&](std::size_t k) {
+    std::uint32_t* slots = regular ? chunks[k].rows.data() : nullptr;
+    auto store = [&](std::size_t s, std::size_t t, double p) {
+      if (slots != nullptr) {
+        const std::uint32_t slot = slots[s]++;
+        inner[slot] = static_cast<int>(t);
+        value[slot] = p;
+      }
+      return true;
+    };
+    parse_chunk(chunks[k], shape, r.file, store, [&] { return failed.before(k); });
+    if (!chunks[k].issues.empty()) failed.fail(k);
+  });
+  if (report_chunk_error(chunks, r)) return false;
+  if (!regular) {
+    // Every line is well-formed, so the count is what is wrong: the file ends early.
+    r.error(chunks.back().line_base + chunks.back().lines,
+            "the file ends after " + std::to_string(total) + " transitions, but the header (line " +
+                std::to_string(h.line) + ") declares " + std::to_string(h.m) +
+                " (truncated file?)");
+    return false;
+  }
+  return true;
+}
+
+/// Reads the `.tra` straight into its CSR matrix, by the sorted route where the rows come in
+/// source order (PRISM's files) and by the general route otherwise; then sorts and checks
+/// each row in place. Peak memory: the matrix (12 bytes a transition, 4 a state) beside the
+/// mapped file, plus 4 bytes per state and chunk on the general route. Files above
+/// `parallel_bytes` are cut in two at a line boundary and both halves are read at once;
+/// errors are those of a reading in file order.
+bool read_tra(const MappedFile& file, const BuildOptions& options, std::size_t parallel_bytes,
+              Reporter& r, TraContents& out) {
+  TraHeader h;
+  if (!read_tra_header(file.text(), h, r)) return false;
+  const std::size_t n = h.n;
+  const std::size_t chunks =
+      h.body.size() > parallel_bytes && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  switch (read_sorted(h, chunks, r, out)) {
+    case Route::failed:
+      return false;
+    case Route::general:
+      TransitionMatrix().swap(out.matrix);
+      out.deadlocks.clear();
+      if (!read_any_order(h, chunks, r, out)) return false;
+      break;
+    case Route::done:
+      break;
+  }
+  out.num_states = n;
+
+  // Rows: sorted, duplicates, sums; in two halves of the transitions where the file was big.
+  TransitionMatrix& matrix = out.matrix;
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
+  double* value = matrix.valuePtr();
+  std::vector<RowCheck> checks(chunks);
+  std::vector<std::size_t> bounds{0, n};
+  if (chunks == 2) {
+    const int half = outer[n] / 2;
+    bounds.insert(bounds.begin() + 1,
+                  static_cast<std::size_t>(std::upper_bound(outer, outer + n, half) - outer));
+  }
+  for_each_chunk(chunks, [&](std::size_t k) {
+    check_rows(bounds[k], bounds[k + 1], outer, inner, value, options, checks[k]);
+  });
+  std::vector<std::size_t> problem_states;
+  std::vector<std::string> problem_messages;
+  for (auto& check : checks)
+    for (auto& [state, message] : check.problems)
+      if (problem_states.size() < 5) {
+        problem_states.push_back(state);
+        problem_messages.push_back(std::move(message));
+      }
+  if (!problem_states.empty()) {
+    const auto lines_of = first_lines(h, problem_states);
+    for (std::size_t k = 0; k < problem_states.size(); ++k)
+      out.row_issues.push_back(
+          {FileIssue::Severity::error, r.file, lines_of[k], std::move(problem_messages[k])});
+    return true;
+  }
+  // Summed duplicates leave holes at the ends of their rows: close them.
+  std::vector<std::pair<std::size_t, int>> shrunk;
+  for (auto& check : checks) shrunk.insert(shrunk.end(), check.shrunk.begin(), check.shrunk.end());
+  if (!shrunk.empty()) {
+    int w = 0;
+    int b = outer[0];
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int e = outer[i + 1];
+      int len = e - b;
+      if (next < shrunk.size() && shrunk[next].first == i) len = shrunk[next++].second;
+      if (w != b) {
+        std::memmove(inner + w, inner + b, static_cast<std::size_t>(len) * sizeof(int));
+        std::memmove(value + w, value + b, static_cast<std::size_t>(len) * sizeof(double));
+      }
+      outer[i] = w;
+      w += len;
+      b = e;
+    }
+    outer[n] = w;
+    matrix.resizeNonZeros(w);
+  }
+  return true;
 }
 
 bool is_identifier(std::string_view s) {
@@ -398,20 +984,24 @@ std::string display(const std::filesystem::path& p) { return p.string(); }
 }  // namespace
 
 LoadResult load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& options) {
+  return detail::load_prism_explicit(paths, options, detail::kParallelParseBytes);
+}
+
+LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& options,
+                                       std::size_t parallel_bytes) {
   LoadResult result;
-  std::optional<DtmcBuilder> builder;
-  DtmcBuilder* b = nullptr;
-  std::optional<TraContents> tra;
+  const std::string tra_file = display(paths.tra);
+  TraContents tra;
   {
-    Reporter r{display(paths.tra), result.issues};
+    Reporter r{tra_file, result.issues};
     MappedFile file;
     if (auto err = file.open(paths.tra)) {
       r.error(0, *err);
       return result;
     }
-    tra = read_tra(file.text(), b, builder, r);
-    if (r.failed) return result;
+    if (!read_tra(file, options, parallel_bytes, r, tra)) return result;
   }
+  DtmcBuilder builder(tra.num_states);
   for (auto [path, reader] : {std::pair{paths.lab, &read_lab}, std::pair{paths.sta, &read_sta}}) {
     if (!path) continue;
     Reporter r{display(*path), result.issues};
@@ -420,10 +1010,21 @@ LoadResult load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& o
       r.error(0, *err);
       return result;
     }
-    reader(file.text(), *b, r);
+    reader(file.text(), builder, r);
     if (r.failed) return result;
   }
-  detail::finish(std::move(*b), options, display(paths.tra), tra->first_line_of_row, result);
+  if (!tra.row_issues.empty()) {
+    for (auto& issue : tra.row_issues) result.issues.push_back(std::move(issue));
+    return result;
+  }
+  std::vector<BuildProblem> problems;
+  auto model =
+      std::move(builder).build_from_csr(std::move(tra.matrix), std::move(tra.deadlocks), problems);
+  for (const auto& p : problems)
+    result.issues.push_back({FileIssue::Severity::error, tra_file, 0, p.message});
+  if (!model) return result;
+  detail::warn_fixed_deadlocks(*model, tra_file, result.issues);
+  result.model = std::move(model);
   return result;
 }
 

@@ -37,7 +37,11 @@ struct LoadResult {
 };
 
 /// Loads PRISM explicit files (see ../shared/PRISM-FORMATS.md): `#` comment lines, fields
-/// separated by any blanks, an optional action column in `.tra`, rows in any order. Never
+/// separated by any blanks, an optional action column in `.tra`, rows in any order. Files are
+/// memory-mapped (pipes and devices are read into a buffer); the `.tra` is parsed straight
+/// into the CSR matrix, by two threads above 16 MB; peak memory is about 12 bytes per
+/// transition and 4 per state beside the mapped file (plus 4 per state when rows are out of
+/// order). Errors are located by file and line, and are the first in file order. Never
 /// throws on bad input.
 LoadResult load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& options = {});
 

@@ -1,47 +1,8 @@
 #include "models/detail/text_input.hpp"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 
 namespace hrisk::models::detail {
-
-MappedFile::~MappedFile() {
-  if (data_ != nullptr && size_ > 0) munmap(const_cast<char*>(data_), size_);
-}
-
-std::optional<std::string> MappedFile::open(const std::filesystem::path& path) {
-  std::error_code ec;
-  auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) return "cannot open: no such file";
-  if (std::filesystem::is_directory(status)) return "is a directory, expected a file";
-  if (!std::filesystem::is_regular_file(status)) return "is not a regular file";
-  int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
-  struct stat st {};
-  if (fstat(fd, &st) != 0) {
-    ::close(fd);
-    return std::string("cannot read: ") + std::strerror(errno);
-  }
-  size_ = static_cast<std::size_t>(st.st_size);
-  if (size_ > 0) {
-    void* p = mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
-    if (p == MAP_FAILED) {
-      ::close(fd);
-      size_ = 0;
-      return std::string("cannot map: ") + std::strerror(errno);
-    }
-    madvise(p, size_, MADV_SEQUENTIAL);
-    data_ = static_cast<const char*>(p);
-  }
-  ::close(fd);
-  return std::nullopt;
-}
 
 std::string quote(std::string_view token) {
   std::string out = "'";
@@ -77,6 +38,21 @@ bool Lines::next(std::string_view& line) {
   return false;
 }
 
+void warn_fixed_deadlocks(const Dtmc& model, const std::string& file,
+                          std::vector<FileIssue>& issues) {
+  const auto& dead = model.fixed_deadlocks();
+  if (dead.empty()) return;
+  std::string list;
+  for (std::size_t i = 0; i < dead.size() && i < 5; ++i) {
+    if (i) list += ", ";
+    list += std::to_string(dead[i]);
+  }
+  if (dead.size() > 5) list += ", ...";
+  issues.push_back({FileIssue::Severity::warning, file, 0,
+                    "deadlocks detected and fixed in " + std::to_string(dead.size()) +
+                        " states (self-loop added, labelled \"deadlock\"): " + list});
+}
+
 void finish(DtmcBuilder&& builder, const BuildOptions& options, const std::string& file,
             const std::vector<std::uint32_t>& row_lines, LoadResult& result) {
   std::vector<BuildProblem> problems;
@@ -86,18 +62,7 @@ void finish(DtmcBuilder&& builder, const BuildOptions& options, const std::strin
     result.issues.push_back({FileIssue::Severity::error, file, line, p.message});
   }
   if (!model) return;
-  const auto& dead = model->fixed_deadlocks();
-  if (!dead.empty()) {
-    std::string list;
-    for (std::size_t i = 0; i < dead.size() && i < 5; ++i) {
-      if (i) list += ", ";
-      list += std::to_string(dead[i]);
-    }
-    if (dead.size() > 5) list += ", ...";
-    result.issues.push_back({FileIssue::Severity::warning, file, 0,
-                             "deadlocks detected and fixed in " + std::to_string(dead.size()) +
-                                 " states (self-loop added, labelled \"deadlock\"): " + list});
-  }
+  warn_fixed_deadlocks(*model, file, result.issues);
   result.model = std::move(model);
 }
 

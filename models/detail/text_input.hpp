@@ -12,26 +12,10 @@
 #include <system_error>
 #include <vector>
 
+#include "models/detail/mapped_file.hpp"
 #include "models/prism_explicit.hpp"
 
 namespace hrisk::models::detail {
-
-/// A read-only view of a whole file: mmap for regular files (no copy, no read of unused
-/// bytes, so a 2 GB garbage file costs nothing beyond its first bad line).
-class MappedFile {
- public:
-  MappedFile() = default;
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  ~MappedFile();
-  /// Opens `path`; on failure returns the message.
-  std::optional<std::string> open(const std::filesystem::path& path);
-  std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
-
- private:
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
 
 /// Shows a token in a message: printable ASCII kept, the rest escaped, at most 24 chars.
 std::string quote(std::string_view token);
@@ -43,7 +27,10 @@ class Lines {
       : rest_(text), comment_(comment) {}
   /// Next line that is neither blank nor a comment; false at end of file.
   bool next(std::string_view& line);
+  /// Number of lines consumed so far (the current line's number, 1-based).
   std::size_t number() const { return number_; }
+  /// The text after the current line.
+  std::string_view rest() const { return rest_; }
 
  private:
   std::string_view rest_;
@@ -82,6 +69,10 @@ struct Reporter {
     failed = true;
   }
 };
+
+/// The warning that `model`'s deadlocks were given self-loops (nothing if it has none).
+void warn_fixed_deadlocks(const Dtmc& model, const std::string& file,
+                          std::vector<FileIssue>& issues);
 
 /// Builds the model, reporting build problems at the line of their row's first transition
 /// (`row_lines[state]`, 0 if unknown) and fixed deadlocks as a warning; sets result.model.

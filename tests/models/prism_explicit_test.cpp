@@ -1,9 +1,17 @@
 #include "models/prism_explicit.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "models/detail/prism_explicit.hpp"
 
 #include "tests/support/chains.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -276,6 +284,305 @@ TEST(PrismExplicit, ReferenceCountsMatchTheReadme) {
   EXPECT_EQ(r.model->initial_states(), std::vector<std::size_t>{1});
   EXPECT_EQ(count(*r.model->find_label("configured")), 2140u);
   EXPECT_EQ(r.model->variables().size(), 22u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reader parses straight into the CSR arrays, by a sorted route (one pass) or a general one
+// (rows in any order), with one or two threads. Below: every error through both thread counts,
+// and the CSR against an independent reading (line by line with streams, then DtmcBuilder),
+// which is how the first reader built its models.
+
+/// Formats the issues of a load as load_texts does, paths relative to `dir`.
+std::string issues_text(const TempDir& dir, const LoadResult& r) {
+  std::string out;
+  for (const auto& issue : r.issues) {
+    auto text = format(issue);
+    auto pos = text.find(dir.path().string() + "/");
+    if (pos != std::string::npos) text.erase(pos, dir.path().string().size() + 1);
+    out += text + "\n";
+  }
+  return out;
+}
+
+TEST_P(BadTra, GivesTheSameErrorReadByTwoThreads) {
+  TempDir dir;
+  auto r = detail::load_prism_explicit(
+      {dir.write("m.tra", GetParam().tra), std::nullopt, std::nullopt}, {}, 0);
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(issues_text(dir, r), GetParam().expected);
+}
+
+TEST_P(BadLabSta, GivesTheSameErrorReadByTwoThreads) {
+  TempDir dir;
+  const auto& c = GetParam();
+  ExplicitPaths paths{dir.write("m.tra", kTra), std::nullopt, std::nullopt};
+  if (!c.lab.empty()) paths.lab = dir.write("m.lab", c.lab);
+  if (!c.sta.empty()) paths.sta = dir.write("m.sta", c.sta);
+  auto r = detail::load_prism_explicit(paths, {}, 0);
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(issues_text(dir, r), c.expected);
+}
+
+/// The independent reading: istream fields, DtmcBuilder::build (counting sort, std::sort per
+/// row), the same typing rules for .sta values. Only for files it is given valid.
+std::optional<Dtmc> read_independently(const ExplicitPaths& paths, const BuildOptions& options,
+                                       std::string* why = nullptr) {
+  auto content_lines = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    std::vector<std::string> out;
+    for (std::string line; std::getline(in, line);) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      auto first = line.find_first_not_of(" \t");
+      if (first == std::string::npos || line[first] == '#') continue;
+      out.push_back(line);
+    }
+    return out;
+  };
+  auto tra = content_lines(paths.tra);
+  std::size_t n = 0, m = 0;
+  std::istringstream(tra.at(0)) >> n >> m;
+  DtmcBuilder b(n);
+  for (std::size_t k = 1; k < tra.size(); ++k) {
+    std::istringstream line(tra[k]);
+    std::size_t s = 0, t = 0;
+    std::string p;
+    line >> s >> t >> p;
+    b.add_transition(s, t, std::stod(p));
+  }
+  if (paths.lab) {
+    auto lab = content_lines(*paths.lab);
+    std::map<std::size_t, std::string> names;
+    std::istringstream header(lab.at(0));
+    for (std::string decl; header >> decl;) {
+      auto eq = decl.find('=');
+      names[std::stoul(decl.substr(0, eq))] = decl.substr(eq + 2, decl.size() - eq - 3);
+    }
+    std::map<std::string, StateSet> sets;
+    for (const auto& [index, name] : names) sets[name] = StateSet(n, false);
+    for (std::size_t k = 1; k < lab.size(); ++k) {
+      std::istringstream line(lab[k]);
+      std::size_t s = 0;
+      char colon = 0;
+      line >> s >> colon;
+      for (std::size_t index; line >> index;) sets[names.at(index)][s] = true;
+    }
+    for (const auto& [index, name] : names) b.set_label(name, sets[name]);
+  }
+  if (paths.sta) {
+    auto sta = content_lines(*paths.sta);
+    std::vector<std::string> names;
+    {
+      std::string h = sta.at(0).substr(1, sta[0].size() - 2);
+      std::istringstream in(h);
+      for (std::string name; std::getline(in, name, ',');) names.push_back(name);
+    }
+    std::vector<StateVariable> vars(names.size());
+    std::vector<int> kind(names.size(), 0);  // 0 int, 1 real, 2 bool
+    for (std::size_t v = 0; v < names.size(); ++v) vars[v] = {names[v], {}, std::vector<double>(n)};
+    for (std::size_t k = 1; k < sta.size(); ++k) {
+      const auto colon = sta[k].find(':');
+      const std::size_t s = std::stoul(sta[k].substr(0, colon));
+      std::istringstream in(sta[k].substr(colon + 2, sta[k].size() - colon - 3));
+      std::size_t v = 0;
+      for (std::string value; std::getline(in, value, ','); ++v) {
+        if (value == "true" || value == "false") {
+          kind[v] = 2;
+          vars[v].values[s] = value == "true";
+        } else {
+          if (value.find_first_of(".eE") != std::string::npos) kind[v] = 1;
+          vars[v].values[s] = std::stod(value);
+        }
+      }
+    }
+    for (std::size_t v = 0; v < names.size(); ++v) {
+      vars[v].type = kind[v] == 1   ? StateVariable::Type::real
+                     : kind[v] == 2 ? StateVariable::Type::boolean
+                                    : StateVariable::Type::integer;
+      b.add_variable(std::move(vars[v]));
+    }
+  }
+  std::vector<BuildProblem> problems;
+  auto model = std::move(b).build(options, problems);
+  if (!model && why != nullptr && !problems.empty()) *why = problems.front().message;
+  return model;
+}
+
+/// Everything a Dtmc holds, compared exactly (the CSR arrays bit for bit).
+void expect_same_model(const Dtmc& a, const Dtmc& b) {
+  const auto& p = a.transitions();
+  const auto& q = b.transitions();
+  ASSERT_EQ(p.rows(), q.rows());
+  ASSERT_EQ(p.nonZeros(), q.nonZeros());
+  ASSERT_TRUE(p.isCompressed() && q.isCompressed());
+  for (Eigen::Index i = 0; i <= p.rows(); ++i)
+    ASSERT_EQ(p.outerIndexPtr()[i], q.outerIndexPtr()[i]) << "outer " << i;
+  for (Eigen::Index k = 0; k < p.nonZeros(); ++k) {
+    ASSERT_EQ(p.innerIndexPtr()[k], q.innerIndexPtr()[k]) << "inner " << k;
+    ASSERT_EQ(std::memcmp(&p.valuePtr()[k], &q.valuePtr()[k], sizeof(double)), 0) << "value " << k;
+  }
+  EXPECT_EQ(a.initial_states(), b.initial_states());
+  EXPECT_EQ(a.labels(), b.labels());
+  EXPECT_EQ(a.fixed_deadlocks(), b.fixed_deadlocks());
+  ASSERT_EQ(a.variables().size(), b.variables().size());
+  for (std::size_t v = 0; v < a.variables().size(); ++v) {
+    EXPECT_EQ(a.variables()[v].name, b.variables()[v].name);
+    EXPECT_EQ(a.variables()[v].type, b.variables()[v].type);
+    EXPECT_EQ(a.variables()[v].values, b.variables()[v].values);
+  }
+}
+
+TEST(PrismExplicit, EveryReferenceModelGivesTheCsrOfAnIndependentReading) {
+  const auto root = std::filesystem::path(HRISK_SHARED_DIR) / "reference";
+  if (!std::filesystem::exists(root))
+    GTEST_SKIP() << root << " is absent: no PRISM reference models";
+  std::size_t models = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(root)) {
+    if (!entry.is_directory()) continue;
+    const auto tra = entry.path() / (entry.path().filename().string() + ".tra");
+    if (!std::filesystem::exists(tra)) continue;
+    SCOPED_TRACE(tra.string());
+    const auto paths = sibling_paths(tra);
+    ASSERT_TRUE(paths.lab && paths.sta);
+    auto expected = read_independently(paths, {});
+    ASSERT_TRUE(expected);
+    for (std::size_t threshold : {detail::kParallelParseBytes, std::size_t{0}}) {
+      auto r = detail::load_prism_explicit(paths, {}, threshold);
+      ASSERT_TRUE(r.model) << (r.issues.empty() ? "" : format(r.issues.front()));
+      EXPECT_TRUE(r.issues.empty());
+      expect_same_model(*r.model, *expected);
+    }
+    ++models;
+  }
+  EXPECT_GE(models, 6u);
+}
+
+/// A random model file: rows in or out of order, comments, blank lines, CRLF, tabs, actions,
+/// deadlocks, duplicates (summed), targets in any order within a row.
+std::string random_tra(std::mt19937_64& rng, std::size_t n, bool sorted, bool messy,
+                       bool duplicates) {
+  std::vector<std::string> lines;
+  std::size_t m = 0;
+  std::uniform_int_distribution<int> coin(0, 9);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (coin(rng) == 0) continue;  // a deadlock
+    const std::size_t k = 1 + rng() % 4;
+    std::vector<std::size_t> targets;
+    for (std::size_t j = 0; j < k; ++j) targets.push_back(rng() % n);
+    if (!duplicates) {
+      std::sort(targets.begin(), targets.end());
+      targets.erase(std::unique(targets.begin(), targets.end()), targets.end());
+      std::shuffle(targets.begin(), targets.end(), rng);
+    }
+    double rest = 1.0;
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      const double p = j + 1 == targets.size() ? rest : rest / 2;
+      rest -= p;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.17g", p);
+      std::string line = std::to_string(s) + (messy && coin(rng) == 0 ? "\t " : " ") +
+                         std::to_string(targets[j]) + " " + buf;
+      if (messy && coin(rng) == 0) line += " act" + std::to_string(j);
+      if (messy && coin(rng) == 0) line += "\r";
+      lines.push_back(line);
+      ++m;
+    }
+  }
+  if (!sorted) std::shuffle(lines.begin(), lines.end(), rng);
+  std::string text = messy ? "# Transitions (DTMC)\n" : "";
+  text += std::to_string(n) + " " + std::to_string(m) + "\n";
+  for (const auto& line : lines) {
+    if (messy && coin(rng) == 0) text += coin(rng) < 5 ? "\n" : "# a comment\n";
+    text += line + "\n";
+  }
+  return text;
+}
+
+TEST(PrismExplicit, RandomFilesGiveTheCsrOfAnIndependentReading) {
+  std::mt19937_64 rng(20261215);
+  for (int round = 0; round < 120; ++round) {
+    TempDir dir;
+    const bool sorted = round % 2 == 0, messy = round % 3 == 0, duplicates = round % 5 == 0;
+    const std::size_t n = 1 + rng() % 300;
+    ExplicitPaths paths{dir.write("m.tra", random_tra(rng, n, sorted, messy, duplicates)),
+                        std::nullopt, std::nullopt};
+    BuildOptions options;
+    options.sum_duplicates = duplicates;
+    SCOPED_TRACE("round " + std::to_string(round));
+    std::string why;
+    auto expected = read_independently(paths, options, &why);
+    for (std::size_t threshold : {detail::kParallelParseBytes, std::size_t{0}}) {
+      auto r = detail::load_prism_explicit(paths, options, threshold);
+      ASSERT_EQ(r.model.has_value(), expected.has_value()) << why << issues_text(dir, r);
+      if (expected) expect_same_model(*r.model, *expected);
+    }
+  }
+}
+
+TEST(PrismExplicit, ErrorsInTheSecondHalfKeepTheirLine) {
+  TempDir dir;
+  std::string tra = "1000 1000\n";
+  for (int s = 0; s < 1000; ++s) tra += std::to_string(s) + " " + std::to_string(s) + " 1\n";
+  // `text` with its line `line` (1-based) replaced.
+  auto with = [](std::string text, std::size_t line, const std::string& replacement) {
+    std::size_t at = 0;
+    for (std::size_t l = 1; l < line; ++l) at = text.find('\n', at) + 1;
+    return text.replace(at, text.find('\n', at) - at, replacement);
+  };
+  for (std::size_t threshold : {detail::kParallelParseBytes, std::size_t{0}}) {
+    SCOPED_TRACE(threshold);
+    auto load = [&](const std::string& text) {
+      return issues_text(
+          dir, detail::load_prism_explicit({dir.write("m.tra", text), std::nullopt, std::nullopt},
+                                           {}, threshold));
+    };
+    EXPECT_EQ(load(with(tra, 901, "899 x 1")),
+              "m.tra:901: error: expected a target state index (a non-negative integer), found "
+              "'x'\n");
+    // The first error in file order wins, whichever thread saw it first.
+    EXPECT_EQ(load(with(with(tra, 901, "899 x 1"), 2, "0 0 7")),
+              "m.tra:2: error: probability 7 is outside [0, 1]\n");
+    // Out of order across the halves (the sorted route gives up), then a bad row sum.
+    EXPECT_EQ(load(with(tra, 950, "3 4 1")),
+              "m.tra:5: error: the probabilities out of state 3 sum to 2, expected 1 (tolerance "
+              "1.0000000000000001e-09)\n");
+    // A comment in the first half, an error in the second.
+    EXPECT_EQ(load(with(with(tra, 800, "# note"), 1001, "999 9")),
+              "m.tra:1001: error: expected 'SOURCE TARGET PROBABILITY', the line ends before the "
+              "probability\n");
+    // One transition too many, in the second half.
+    EXPECT_EQ(load(with(tra, 1, "1000 999")),
+              "m.tra:1001: error: more transitions than the header (line 1) declares: expected "
+              "999\n");
+  }
+}
+
+TEST(PrismExplicit, DeadlocksAnywhereGetTheirSelfLoop) {
+  TempDir dir;
+  // Deadlocks first, between rows, consecutive, and last; sorted and unsorted; 1 and 2 threads.
+  for (const char* text : {"6 3\n1 2 1\n2 1 1\n4 1 1\n", "6 3\n4 1 1\n2 1 1\n1 2 1\n"}) {
+    for (std::size_t threshold : {detail::kParallelParseBytes, std::size_t{0}}) {
+      auto r = detail::load_prism_explicit({dir.write("m.tra", text), std::nullopt, std::nullopt},
+                                           {}, threshold);
+      ASSERT_TRUE(r.model) << issues_text(dir, r);
+      EXPECT_EQ(r.model->fixed_deadlocks(), (std::vector<std::size_t>{0, 3, 5}));
+      const auto& P = r.model->transitions();
+      EXPECT_EQ(std::vector<int>(P.outerIndexPtr(), P.outerIndexPtr() + 7),
+                (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+      EXPECT_EQ(std::vector<int>(P.innerIndexPtr(), P.innerIndexPtr() + 6),
+                (std::vector<int>{0, 2, 1, 3, 1, 5}));
+    }
+  }
+}
+
+TEST(PrismExplicit, ReadsAPipe) {
+  TempDir dir;
+  const auto fifo = dir.path() / "m.tra";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] { std::ofstream(fifo) << kTra; });
+  auto r = load_prism_explicit({fifo, std::nullopt, std::nullopt});
+  writer.join();
+  ASSERT_TRUE(r.model) << issues_text(dir, r);
+  EXPECT_EQ(r.model->num_transitions(), 4u);
 }
 
 }  // namespace

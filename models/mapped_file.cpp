@@ -1,0 +1,96 @@
+#include "models/detail/mapped_file.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+
+#ifndef MADV_POPULATE_READ
+#define MADV_POPULATE_READ 22  // Linux 5.14; older kernels answer EINVAL, which is harmless
+#endif
+
+namespace hrisk::models::detail {
+
+MappedFile::~MappedFile() { close(); }
+
+void MappedFile::close() {
+  if (mapped_ && data_ != nullptr) munmap(const_cast<char*>(data_), size_);
+  data_ = nullptr;
+  size_ = 0;
+  mapped_ = false;
+  std::string().swap(buffer_);
+}
+
+std::optional<std::string> MappedFile::open(const std::filesystem::path& path) {
+  close();
+  std::error_code ec;
+  auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return "cannot open: no such file";
+  if (std::filesystem::is_directory(status)) return "is a directory, expected a file";
+  int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
+  struct stat st {};
+  if (fstat(fd, &st) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return std::string("cannot read: ") + std::strerror(err);
+  }
+  if (S_ISREG(st.st_mode) && st.st_size > 0) {
+    const auto size = static_cast<std::size_t>(st.st_size);
+    void* p = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p != MAP_FAILED) {
+      // Sequential: the kernel reads ahead further and drops pages behind sooner.
+      madvise(p, size, MADV_SEQUENTIAL);
+      ::close(fd);
+      data_ = static_cast<const char*>(p);
+      size_ = size;
+      mapped_ = true;
+      return std::nullopt;
+    }
+  }
+  // A pipe, a device, a file whose size stat does not know (/proc), or a failed mmap: read
+  // it all. The buffer grows geometrically (a pipe does not tell its length).
+  std::size_t used = 0;
+  buffer_.resize(S_ISREG(st.st_mode) && st.st_size > 0 ? static_cast<std::size_t>(st.st_size) + 1
+                                                       : std::size_t{1} << 16);
+  while (true) {
+    if (used == buffer_.size()) buffer_.resize(buffer_.size() * 2);
+    const ssize_t got = ::read(fd, buffer_.data() + used, buffer_.size() - used);
+    if (got == 0) break;
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      std::string().swap(buffer_);
+      return std::string("cannot read: ") + std::strerror(err);
+    }
+    used += static_cast<std::size_t>(got);
+  }
+  ::close(fd);
+  buffer_.resize(used);
+  data_ = buffer_.data();
+  size_ = used;
+  return std::nullopt;
+}
+
+void MappedFile::prefetch(std::size_t offset, std::size_t bytes) const {
+  if (!mapped_ || offset >= size_) return;
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const std::size_t begin = offset / page * page;
+  const std::size_t end = std::min(size_, offset + bytes);
+  madvise(const_cast<char*>(data_) + begin, end - begin, MADV_POPULATE_READ);
+}
+
+void advise_huge_pages(void* p, std::size_t bytes) {
+  constexpr std::uintptr_t huge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) / huge * huge;
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) / huge * huge;
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
+}  // namespace hrisk::models::detail
