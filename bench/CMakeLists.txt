@@ -16,3 +16,7 @@ target_compile_definitions(hrisk_bench_abstraction PRIVATE HRISK_SOURCE_DIR="${P
 add_executable(hrisk_generate_dtmc generate_main.cpp generate_random_dtmc.cpp)
 target_include_directories(hrisk_generate_dtmc PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hrisk_generate_dtmc PRIVATE hrisk_warnings)
+
+add_executable(hrisk_bench_import import_bench.cpp generate_random_dtmc.cpp)
+target_link_libraries(hrisk_bench_import PRIVATE hrisk_models benchmark::benchmark hrisk_warnings)
+target_include_directories(hrisk_bench_import PRIVATE ${PROJECT_SOURCE_DIR})
