@@ -4,6 +4,7 @@ add_library(hrisk_checker
   bounded_until.cpp
   until.cpp
   linear_solve.cpp
+  rewards.cpp
   direct_lu.cpp
   state_sets.cpp
   filter.cpp

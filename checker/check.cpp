@@ -3,14 +3,17 @@
 #include "checker/check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "checker/bounded_until.hpp"
 #include "checker/filter.hpp"
 #include "checker/next.hpp"
+#include "checker/rewards.hpp"
 #include "checker/state_sets.hpp"
 #include "checker/until.hpp"
 #include "properties/canonical.hpp"
+#include "properties/printer.hpp"
 
 namespace hrisk::checker {
 
@@ -55,6 +58,10 @@ class Checker {
     Result result;
     if (const auto* op = std::get_if<p::ProbOp>(&property.node)) {
       run_prob_op(*op, result);
+    } else if (const auto* r = std::get_if<p::RewardOp>(&property.node)) {
+      run_operator(property, r->comparison, r->bound, result);
+    } else if (const auto* st = std::get_if<p::SteadyOp>(&property.node)) {
+      run_operator(property, st->comparison, st->bound, result);
     } else if (const auto* filter = std::get_if<p::Filter>(&property.node)) {
       auto inner = evaluator_.values(*filter->property, 0);
       auto where =
@@ -91,7 +98,8 @@ class Checker {
             return node.op == p::UnaryOp::logical_not;
           } else if constexpr (std::is_same_v<T, p::Binary>) {
             return node.op < p::BinaryOp::add;
-          } else if constexpr (std::is_same_v<T, p::ProbOp>) {
+          } else if constexpr (std::is_same_v<T, p::ProbOp> || std::is_same_v<T, p::RewardOp> ||
+                               std::is_same_v<T, p::SteadyOp>) {
             return node.comparison != p::Comparison::query;
           } else if constexpr (std::is_same_v<T, p::Filter>) {
             return node.op == p::FilterOp::forall || node.op == p::FilterOp::exists;
@@ -174,7 +182,154 @@ class Checker {
   /// Per-state query values of a nested P, R or S operator.
   std::vector<double> operator_values(const p::Expr& e) {
     if (const auto* op = std::get_if<p::ProbOp>(&e.node)) return path_values(*op);
-    throw EvaluationError{"R and S operators are not supported yet"};
+    if (const auto* op = std::get_if<p::RewardOp>(&e.node)) return reward_values(*op);
+    return steady_values(std::get<p::SteadyOp>(e.node));
+  }
+
+  /// Top-level R or S: the values, then the bound if there is one (as run_prob_op does).
+  void run_operator(const p::Expr& e, p::Comparison comparison, const p::ExprPtr& bound,
+                    Result& result) {
+    auto values = operator_values(e);
+    result.method = top_method_;
+    result.iterations = top_iterations_;
+    result.error_bound = top_error_bound_;
+    if (comparison == p::Comparison::query) {
+      result.values = std::move(values);
+      summarise_initial(result);
+      return;
+    }
+    const Threshold t{threshold_op(comparison), literal_value(*bound)};
+    result.boolean = true;
+    bool all = true;
+    std::optional<double> deciding;
+    for (auto s : model_.initial_states())
+      if (!t.holds(values[s]) && all) {
+        all = false;
+        deciding = values[s];
+      }
+    result.probability = deciding ? *deciding : values[model_.initial_states().front()];
+    for (auto& v : values) v = t.holds(v);
+    result.values = std::move(values);
+    result.value = all ? 1.0 : 0.0;
+  }
+
+  /// The reward structure of `op` as vectors, state rewards per step up to `horizon` when
+  /// they use time-varying atoms. Rewards must be finite and >= 0 (PRISM's rule too).
+  RewardVectors reward_vectors(const p::RewardOp& op, std::size_t horizon) {
+    const std::size_t n = model_.num_states();
+    RewardVectors out;
+    const auto& resolved = *op.resolved;
+    if (resolved.model_index) {
+      const auto& structure = model_.rewards().at(*resolved.model_index);
+      out.state = StepRewards(structure.state);
+      if (!structure.transition.empty()) {
+        const auto& P = model_.transitions();
+        out.transition.assign(n, 0.0);
+        const int* outer = P.outerIndexPtr();
+        const double* value = P.valuePtr();
+        for (std::size_t s = 0; s < n; ++s)
+          for (int k = outer[s]; k < outer[s + 1]; ++k)
+            out.transition[s] += value[k] * structure.transition[static_cast<std::size_t>(k)];
+      }
+      return out;
+    }
+    bool varying = false;
+    for (const auto& item : resolved.items)
+      varying = varying || StateFormulaEvaluator::time_varying(*item.guard) ||
+                StateFormulaEvaluator::time_varying(*item.value);
+    auto at_step = [&](std::size_t step) {
+      std::vector<double> r(n, 0.0);
+      for (const auto& item : resolved.items) {
+        const auto guard = evaluator_.states(*item.guard, step);
+        const auto value = evaluator_.values(*item.value, step);
+        for (std::size_t s = 0; s < n; ++s) {
+          if (!guard[s]) continue;
+          if (!std::isfinite(value[s]) || value[s] < 0)
+            throw EvaluationError{"the reward " + properties::print(*item.value) +
+                                  " is " + std::to_string(value[s]) + " in state " +
+                                  std::to_string(s) +
+                                  (varying ? " at step " + std::to_string(step) : "") +
+                                  ": rewards must be finite and >= 0"};
+          r[s] += value[s];
+        }
+      }
+      return r;
+    };
+    if (!varying) {
+      out.state = StepRewards(at_step(0));
+    } else {
+      std::vector<std::vector<double>> steps;
+      for (std::size_t t = 0; t <= horizon; ++t) steps.push_back(at_step(t));
+      out.state = StepRewards::per_step(std::move(steps));
+    }
+    return out;
+  }
+
+  std::vector<double> reward_values(const p::RewardOp& op) {
+    const auto& P = model_.transitions();
+    const auto k = op.path.bound ? static_cast<std::size_t>(literal_value(*op.path.bound)) : 0;
+    std::vector<double> x;
+    top_error_bound_.reset();
+    top_iterations_ = 0;
+    switch (op.path.kind) {
+      case p::RewardPathKind::cumulative:
+        x = cumulative_reward(P, reward_vectors(op, k), k);
+        top_method_ = "reward-cumulative";
+        top_iterations_ = k;
+        break;
+      case p::RewardPathKind::instantaneous:
+        x = instantaneous_reward(P, reward_vectors(op, k).state, k);
+        top_method_ = "reward-instantaneous";
+        top_iterations_ = k;
+        break;
+      case p::RewardPathKind::reachability: {
+        const auto target = evaluator_.states(*op.path.target, 0);
+        auto solved = unbounded([&] {
+          return reachability_reward(P, reward_vectors(op, 0), target, options_.solver);
+        });
+        x = std::move(solved.values);
+        break;
+      }
+      case p::RewardPathKind::steady_state: {
+        const auto rewards = reward_vectors(op, 0);
+        std::vector<double> per_state = rewards.state.at(0);
+        per_state.resize(model_.num_states(), 0.0);
+        for (std::size_t s = 0; s < rewards.transition.size(); ++s)
+          per_state[s] += rewards.transition[s];
+        x = unbounded([&] { return long_run_average(P, per_state, options_.solver); }).values;
+        break;
+      }
+    }
+    return x;
+  }
+
+  std::vector<double> steady_values(const p::SteadyOp& op) {
+    const auto phi = evaluator_.states(*op.formula, 0);
+    std::vector<double> indicator(phi.size());
+    for (std::size_t s = 0; s < phi.size(); ++s) indicator[s] = phi[s] ? 1.0 : 0.0;
+    return unbounded([&] {
+             return long_run_average(model_.transitions(), indicator, options_.solver);
+           })
+        .values;
+  }
+
+  /// Runs an unbounded reward or steady-state computation and records how it ran (the error
+  /// bound at the initial states is the solver's worst one: the values come from one system).
+  template <typename F>
+  SolvedValues unbounded(F&& compute) {
+    SolvedValues solved;
+    try {
+      solved = compute();
+    } catch (const std::runtime_error& e) {
+      throw EvaluationError{e.what()};
+    }
+    top_method_ = solved.method;
+    top_iterations_ = solved.iterations;
+    if (solved.method == "graph" || std::isnan(solved.error_bound))
+      top_error_bound_.reset();
+    else
+      top_error_bound_ = solved.error_bound;
+    return solved;
   }
 
   /// Probabilities of the path formula of `op` for every state. Records how it ran: nested

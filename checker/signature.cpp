@@ -12,6 +12,7 @@ properties::Signature signature_of(const models::Dtmc& model,
     sig.variables.push_back({v.name, type});
   }
   for (const auto& [name, set] : model.labels()) sig.labels.push_back(name);
+  for (const auto& r : model.rewards()) sig.reward_structures.push_back(r.name);
   if (environment != nullptr)
     for (const auto& a : environment->atoms())
       sig.atoms.push_back({a.name, a.boolean ? properties::Type::boolean : properties::Type::real});

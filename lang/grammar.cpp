@@ -950,7 +950,7 @@ const auto item_def = const_decl | label_decl | formula_decl | property_item;
 // `rewards ["name"]`: a string is the name unless it starts the first item's guard.
 const auto rewards_head_def =
     (token[kw("rewards")] >>
-     -(&(label_name >> !x3::char_(":=!<>&|*/+-")) >> label_name))[start_rewards];
+     -(&(label_name >> !(x3::char_(":=<>&|*/+-") | x3::lit("!="))) >> label_name))[start_rewards];
 const auto reward_item_def =
     (token[x3::lit('[') >> -x3::lexeme[x3::char_("a-zA-Z_") >> *id_char]] >>
      expect("']' to close the action", ']') >> there >> expect("a guard after the action", expr) >>

@@ -1,8 +1,11 @@
 // Every ```pctl block of docs/property-language.md must parse and check without a
-// diagnostic against testing::test_signature(), so the reference cannot rot.
+// diagnostic against testing::test_signature(), so the reference cannot rot. So must every
+// ~~~pctl block: the examples with R and S operators, which tests/checker/doc_examples_test.cpp
+// does not run through the checker (its grid model has no reward structures).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "lang/check.hpp"
@@ -22,25 +25,25 @@ std::vector<Block> pctl_blocks(const std::string& markdown) {
   std::vector<Block> blocks;
   std::size_t line_no = 0;
   std::size_t pos = 0;
-  bool inside = false;
+  std::string fence;  // "```" or "~~~" inside a block, empty outside
   Block current;
   while (pos < markdown.size()) {
     std::size_t end = markdown.find('\n', pos);
     if (end == std::string::npos) end = markdown.size();
     const std::string line = markdown.substr(pos, end - pos);
     ++line_no;
-    if (!inside && line.rfind("```pctl", 0) == 0) {
-      inside = true;
+    if (fence.empty() && (line.rfind("```pctl", 0) == 0 || line.rfind("~~~pctl", 0) == 0)) {
+      fence = line.substr(0, 3);
       current = Block{line_no + 1, ""};
-    } else if (inside && line.rfind("```", 0) == 0) {
-      inside = false;
+    } else if (!fence.empty() && line.rfind(fence, 0) == 0) {
+      fence.clear();
       blocks.push_back(current);
-    } else if (inside) {
+    } else if (!fence.empty()) {
       current.text += line + "\n";
     }
     pos = end + 1;
   }
-  EXPECT_FALSE(inside) << "unterminated ```pctl block";
+  EXPECT_TRUE(fence.empty()) << "unterminated pctl block";
   return blocks;
 }
 
@@ -49,6 +52,9 @@ TEST(Docs, EveryPctlExampleParsesAndChecks) {
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   const auto blocks = pctl_blocks(testing::read_file(path.string()));
   EXPECT_GE(blocks.size(), 9u);
+  EXPECT_TRUE(std::any_of(blocks.begin(), blocks.end(), [](const Block& b) {
+    return b.text.find("endrewards") != std::string::npos;
+  })) << "the ~~~pctl blocks (R and S) are read too";
   std::size_t properties = 0;
   for (const Block& b : blocks) {
     const std::string name = "property-language.md block at line " + std::to_string(b.line);

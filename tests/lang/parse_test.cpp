@@ -233,6 +233,17 @@ TEST(Parse, RewardsBlocks) {
   EXPECT_EQ(rw[3].name, "e");
   EXPECT_TRUE(rw[3].items.empty());
   EXPECT_EQ(r.file->properties.size(), 1u);
+
+  // `!` cannot continue a guard, `!=` can
+  ParseResult n = parse(
+      "rewards \"n\" !\"goal\" : 1; endrewards\n"
+      "rewards \"a\" != \"b\" : 1; endrewards");
+  ASSERT_TRUE(n.file) << format(n.diagnostics, {"t", "t"});
+  ASSERT_EQ(n.file->rewards.size(), 2u);
+  EXPECT_EQ(n.file->rewards[0].name, "n");
+  EXPECT_EQ(sexpr(*n.file->rewards[0].items.at(0).guard), "(! \"goal\")");
+  EXPECT_FALSE(n.file->rewards[1].name);
+  EXPECT_EQ(sexpr(*n.file->rewards[1].items.at(0).guard), "(!= \"a\" \"b\")");
 }
 
 // A representative set; the reference properties are added below.

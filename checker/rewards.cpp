@@ -1,0 +1,283 @@
+// Reward and steady-state numerics (PRISM's semantics for DTMCs; Baier & Katoen 10.5 for the
+// long-run part: bottom SCCs, their stationary distributions, the probabilities of reaching
+// them).
+#include "checker/rewards.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "checker/detail/direct_lu.hpp"
+#include "checker/detail/graph.hpp"
+#include "checker/until.hpp"
+
+namespace hrisk::checker {
+
+namespace {
+
+using models::TransitionMatrix;
+
+/// y = P x (rows of P times x).
+void multiply(const TransitionMatrix& P, const std::vector<double>& x, std::vector<double>& y) {
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  const double* value = P.valuePtr();
+  const auto n = static_cast<std::size_t>(P.rows());
+  for (std::size_t s = 0; s < n; ++s) {
+    double sum = 0;
+    for (int k = outer[s]; k < outer[s + 1]; ++k)
+      sum += value[k] * x[static_cast<std::size_t>(inner[k])];
+    y[s] = sum;
+  }
+}
+
+/// The stationary distribution of one bottom SCC (states ascending): pi (I - P_B) = 0 with
+/// sum pi = 1, by LU on the transposed system with one equation replaced by the sum; by the
+/// power method on the lazy chain (I + P_B) / 2 (aperiodic, same pi) when the LU is too
+/// costly. `certified` is false for the power method (its stopping rule is a change below
+/// epsilon, not a proof).
+/// `local` maps the component's states to 0..n-1 (the caller sets it, -1 elsewhere unused).
+std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>& states,
+                               const std::vector<int>& local, const SolverOptions& options,
+                               bool& certified, std::string& method, std::size_t& iterations) {
+  const std::size_t n = states.size();
+  if (n == 1) return {1.0};
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max())) return {};  // int indices
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  const double* value = P.valuePtr();
+  const bool direct_ok = options.method != SolverOptions::Method::gauss_seidel &&
+                         options.method != SolverOptions::Method::jacobi && n <= 500'000;
+  if (direct_ok) {
+    // M = (I - P_B)^T, its row 0 replaced by ones (the sum of pi), so M pi = e_0. Row i of
+    // (I - P_B)^T holds -P(j, i) for the predecessors j and 1 - P(i, i) on the diagonal;
+    // filling by ascending source j keeps the columns ascending, the diagonal merged after.
+    std::vector<int> count(n + 1, 0);
+    std::vector<double> diagonal;
+    diagonal.resize(n, 1.0);
+    for (std::size_t j = 0; j < n; ++j)
+      for (int k = outer[states[j]]; k < outer[states[j] + 1]; ++k) {
+        const auto i = static_cast<std::size_t>(local[static_cast<std::size_t>(inner[k])]);
+        if (i == j)
+          diagonal[i] -= value[k];
+        else
+          ++count[i + 1];
+      }
+    std::vector<int> off_start(n + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) off_start[i + 1] = off_start[i] + count[i + 1];
+    std::vector<int> off_columns(static_cast<std::size_t>(std::max(0, off_start.back())));
+    std::vector<double> off_values(off_columns.size());
+    std::vector<int> fill(off_start.begin(), off_start.end() - 1);
+    for (std::size_t j = 0; j < n; ++j)
+      for (int k = outer[states[j]]; k < outer[states[j] + 1]; ++k) {
+        const auto i = static_cast<std::size_t>(local[static_cast<std::size_t>(inner[k])]);
+        if (i == j) continue;
+        off_columns[static_cast<std::size_t>(fill[i])] = static_cast<int>(j);
+        off_values[static_cast<std::size_t>(fill[i]++)] = -value[k];
+      }
+    std::vector<int> row_start{0}, columns;
+    std::vector<double> values;
+    columns.reserve(off_columns.size() + 2 * n);
+    values.reserve(columns.capacity());
+    for (std::size_t j = 0; j < n; ++j) {
+      columns.push_back(static_cast<int>(j));
+      values.push_back(1.0);
+    }
+    row_start.push_back(static_cast<int>(n));
+    for (std::size_t i = 1; i < n; ++i) {
+      bool placed = false;
+      for (int k = off_start[i]; k < off_start[i + 1]; ++k) {
+        const int j = off_columns[static_cast<std::size_t>(k)];
+        if (!placed && j > static_cast<int>(i)) {
+          columns.push_back(static_cast<int>(i));
+          values.push_back(diagonal[i]);
+          placed = true;
+        }
+        columns.push_back(j);
+        values.push_back(off_values[static_cast<std::size_t>(k)]);
+      }
+      if (!placed) {
+        columns.push_back(static_cast<int>(i));
+        values.push_back(diagonal[i]);
+      }
+      row_start.push_back(static_cast<int>(columns.size()));
+    }
+    detail::DirectLu lu;
+    std::string why;
+    const double limit = options.method == SolverOptions::Method::umfpack
+                             ? std::numeric_limits<double>::infinity()
+                             : options.direct_flops;
+    if (lu.factorise(static_cast<int>(n), row_start, columns, values, limit, why)) {
+      std::vector<double> e0(n, 0.0);
+      e0[0] = 1.0;
+      auto pi = lu.solve(e0);
+      if (!pi.empty()) {
+        double sum = 0;
+        for (double& v : pi) sum += (v = std::max(v, 0.0));
+        for (double& v : pi) v /= sum;
+        certified = false;  // a direct solve: exact up to rounding, no residual bound
+        method = "umfpack";
+        return pi;
+      }
+    }
+  }
+  std::vector<double> pi(n, 1.0 / static_cast<double>(n)), next(n);
+  method = "power";
+  certified = false;
+  for (std::size_t it = 1; it <= options.max_iterations; ++it) {
+    std::fill(next.begin(), next.end(), 0.0);
+    for (std::size_t j = 0; j < n; ++j)
+      for (int k = outer[states[j]]; k < outer[states[j] + 1]; ++k)
+        next[static_cast<std::size_t>(local[static_cast<std::size_t>(inner[k])])] +=
+            0.5 * pi[j] * value[k];
+    double change = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      next[j] += 0.5 * pi[j];
+      change += std::abs(next[j] - pi[j]);
+    }
+    std::swap(pi, next);
+    ++iterations;
+    if (change < options.epsilon) return pi;
+  }
+  return {};
+}
+
+}  // namespace
+
+std::vector<double> cumulative_reward(const TransitionMatrix& P, const RewardVectors& rewards,
+                                      std::size_t k) {
+  const auto n = static_cast<std::size_t>(P.rows());
+  std::vector<double> v(n, 0.0), next(n);
+  for (std::size_t step = k; step-- > 0;) {
+    multiply(P, v, next);
+    const auto& r = rewards.state.at(step);
+    for (std::size_t s = 0; s < n; ++s) {
+      next[s] += r.empty() ? 0.0 : r[s];
+      if (!rewards.transition.empty()) next[s] += rewards.transition[s];
+    }
+    std::swap(v, next);
+  }
+  return v;
+}
+
+std::vector<double> instantaneous_reward(const TransitionMatrix& P, const StepRewards& rewards,
+                                         std::size_t k) {
+  const auto n = static_cast<std::size_t>(P.rows());
+  std::vector<double> v = rewards.at(k);
+  if (v.empty()) return std::vector<double>(n, 0.0);
+  std::vector<double> next(n);
+  for (std::size_t step = 0; step < k; ++step) {
+    multiply(P, v, next);
+    std::swap(v, next);
+  }
+  return v;
+}
+
+SolvedValues reachability_reward(const TransitionMatrix& P, const RewardVectors& rewards,
+                                 const models::StateSet& target, const SolverOptions& options) {
+  const auto n = static_cast<std::size_t>(P.rows());
+  const detail::Predecessors pred(P);
+  const models::StateSet all(n, true);
+  const auto no = detail::prob0(pred, all, target);
+  const auto sure = detail::prob1(pred, all, target, no);
+  SolvedValues out;
+  out.values.assign(n, std::numeric_limits<double>::infinity());
+  LinearSystem system{&P, {}, std::vector<int>(n, -1), {}};
+  const auto& r = rewards.state.at(0);
+  for (std::size_t s = 0; s < n; ++s) {
+    if (target[s]) {
+      out.values[s] = 0.0;
+    } else if (sure[s]) {
+      system.local[s] = static_cast<int>(system.states.size());
+      system.states.push_back(static_cast<int>(s));
+      system.b.push_back((r.empty() ? 0.0 : r[s]) +
+                         (rewards.transition.empty() ? 0.0 : rewards.transition[s]));
+    }
+  }
+  if (system.states.empty()) {
+    out.method = "graph";
+    return out;
+  }
+  auto solved = solve(system, options);
+  if (!solved.error.empty()) throw std::runtime_error(solved.error);
+  for (std::size_t u = 0; u < system.states.size(); ++u)
+    out.values[static_cast<std::size_t>(system.states[u])] = solved.x[u];
+  out.error_bound = solved.error_bound;
+  out.method = solved.method;
+  out.iterations = solved.iterations;
+  return out;
+}
+
+SolvedValues long_run_average(const TransitionMatrix& P, const std::vector<double>& per_state,
+                              const SolverOptions& options) {
+  const auto n = static_cast<std::size_t>(P.rows());
+  std::vector<int> states(n), local(n);
+  for (std::size_t s = 0; s < n; ++s) states[s] = local[s] = static_cast<int>(s);
+  const auto c = detail::strongly_connected(P, states, local);
+  const int* outer = P.outerIndexPtr();
+  const int* inner = P.innerIndexPtr();
+  const double* value = P.valuePtr();
+  // A component is bottom when no edge leaves it.
+  std::vector<bool> bottom(c.count(), true);
+  for (std::size_t s = 0; s < n; ++s)
+    for (int k = outer[s]; k < outer[s + 1]; ++k)
+      if (c.of[static_cast<std::size_t>(inner[k])] != c.of[s])
+        bottom[static_cast<std::size_t>(c.of[s])] = false;
+  SolvedValues out;
+  out.values.assign(n, 0.0);
+  std::vector<bool> in_bottom(n, false);
+  bool certified = true;
+  std::string stationary_method;
+  std::vector<int> scratch(n, -1);  // a bottom component's local indices
+  for (std::size_t k = 0; k < c.count(); ++k) {
+    if (!bottom[k]) continue;
+    std::vector<int> members(c.members.begin() + c.start[k], c.members.begin() + c.start[k + 1]);
+    std::sort(members.begin(), members.end());
+    bool exact = true;
+    std::string method;
+    for (std::size_t i = 0; i < members.size(); ++i)
+      scratch[static_cast<std::size_t>(members[i])] = static_cast<int>(i);
+    auto pi = stationary(P, members, scratch, options, exact, method, out.iterations);
+    if (pi.empty())
+      throw std::runtime_error("the power method did not find the stationary distribution of a "
+                               "bottom component of " + std::to_string(members.size()) +
+                               " states within " + std::to_string(options.max_iterations) +
+                               " iterations");
+    if (members.size() > 1 && (stationary_method.empty() || method == "power"))
+      stationary_method = method;
+    certified = certified && (members.size() == 1);
+    double average = 0;
+    for (std::size_t i = 0; i < members.size(); ++i)
+      average += pi[i] * per_state[static_cast<std::size_t>(members[i])];
+    for (int s : members) {
+      out.values[static_cast<std::size_t>(s)] = average;
+      in_bottom[static_cast<std::size_t>(s)] = true;
+    }
+  }
+  LinearSystem system{&P, {}, std::vector<int>(n, -1), {}};
+  for (std::size_t s = 0; s < n; ++s) {
+    if (in_bottom[s]) continue;
+    system.local[s] = static_cast<int>(system.states.size());
+    system.states.push_back(static_cast<int>(s));
+    double b = 0;
+    for (int k = outer[s]; k < outer[s + 1]; ++k)
+      if (in_bottom[static_cast<std::size_t>(inner[k])])
+        b += value[k] * out.values[static_cast<std::size_t>(inner[k])];
+    system.b.push_back(b);
+  }
+  out.method = stationary_method.empty() ? "bscc" : "bscc(" + stationary_method + ")";
+  if (!system.states.empty()) {
+    auto solved = solve(system, options);
+    if (!solved.error.empty()) throw std::runtime_error(solved.error);
+    for (std::size_t u = 0; u < system.states.size(); ++u)
+      out.values[static_cast<std::size_t>(system.states[u])] = solved.x[u];
+    out.error_bound = solved.error_bound;
+    out.method += "+" + solved.method;
+    out.iterations += solved.iterations;
+  }
+  if (!certified) out.error_bound = std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+}  // namespace hrisk::checker
