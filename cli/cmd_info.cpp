@@ -1,4 +1,5 @@
 // hrisk info MODEL: what a model holds, and what the loader had to say about it.
+#include <algorithm>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -23,6 +24,11 @@ const char* type_name(models::StateVariable::Type t) {
   return "?";
 }
 
+std::size_t nonzero(const std::vector<double>& values) {
+  return static_cast<std::size_t>(
+      std::count_if(values.begin(), values.end(), [](double x) { return x != 0.0; }));
+}
+
 int run_info(const ModelOptions& options, bool json) {
   std::vector<models::FileIssue> warnings;
   auto model = load_model(options, &warnings);
@@ -38,6 +44,12 @@ int run_info(const ModelOptions& options, bool json) {
     auto& vars = j["variables"] = nlohmann::ordered_json::array();
     for (const auto& v : model->variables())
       vars.push_back({{"name", v.name}, {"type", type_name(v.type)}});
+    auto& rewards = j["rewards"] = nlohmann::ordered_json::array();
+    for (const auto& r : model->rewards())
+      rewards.push_back(
+          {{"name", r.name.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.name)},
+           {"state_rewards", nonzero(r.state)},
+           {"transition_rewards", nonzero(r.transition)}});
     auto& w = j["warnings"] = nlohmann::ordered_json::array();
     for (const auto& issue : warnings) w.push_back(models::format(issue));
     std::cout << j.dump(2) << "\n";
@@ -65,6 +77,14 @@ int run_info(const ModelOptions& options, bool json) {
     }
     std::cout << fmt::format("  {:<20} {:<6} [{}, {}]\n", v.name, type_name(v.type),
                              format_number(lo), format_number(hi));
+  }
+  std::cout << fmt::format("Rewards:        {}\n", model->rewards().size());
+  for (std::size_t k = 0; k < model->rewards().size(); ++k) {
+    const auto& r = model->rewards()[k];
+    std::cout << fmt::format(
+        "  {:<20} {} states, {} transitions with a non-zero reward\n",
+        r.name.empty() ? fmt::format("{} (unnamed)", k + 1) : "\"" + r.name + "\"",
+        nonzero(r.state), nonzero(r.transition));
   }
   std::cout << fmt::format("Warnings:       {}\n", warnings.size());
   return 0;

@@ -8,11 +8,23 @@ namespace hrisk::cli {
 
 void add_model_options(CLI::App& cmd, ModelOptions& options) {
   cmd.add_option("MODEL", options.path,
-                 "PRISM explicit model: model.tra (model.lab and model.sta beside it are read too)")
+                 "PRISM explicit model: model.tra (model.lab, model.sta and the reward files "
+                 "model.srew/model.trew, or model1.srew, model2.srew, ..., beside it are read "
+                 "too)")
       ->required();
   cmd.add_option("--lab", options.lab, "labels file (default: MODEL's .lab sibling, if any)");
   cmd.add_option("--sta", options.sta,
                  "state variables file (default: MODEL's .sta sibling, if any)");
+  cmd.add_option("--state-rewards", options.state_rewards,
+                 "PRISM state rewards file (.srew); repeatable: the i-th --state-rewards and the "
+                 "i-th --trans-rewards form reward structure i, as in PRISM (default: MODEL's "
+                 ".srew/.trew siblings; giving either option reads no sibling reward file)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd.add_option("--trans-rewards", options.trans_rewards,
+                 "PRISM transition rewards file (.trew); repeatable, see --state-rewards")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd.add_flag("--sum-duplicates", options.sum_duplicates,
                "add up duplicate (i, j) transitions, as PRISM does, instead of refusing them");
   cmd.add_option("--row-tolerance", options.row_tolerance, "allowed |row sum - 1| (default 1e-9)")
@@ -26,6 +38,10 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
   auto paths = models::sibling_paths(tra);
   if (!options.lab.empty()) paths.lab = options.lab;
   if (!options.sta.empty()) paths.sta = options.sta;
+  if (!options.state_rewards.empty() || !options.trans_rewards.empty()) {
+    paths.state_rewards.assign(options.state_rewards.begin(), options.state_rewards.end());
+    paths.transition_rewards.assign(options.trans_rewards.begin(), options.trans_rewards.end());
+  }
   models::BuildOptions build;
   build.sum_duplicates = options.sum_duplicates;
   build.row_sum_tolerance = options.row_tolerance;

@@ -15,11 +15,15 @@ namespace hrisk::cli {
 struct ModelOptions {
   std::string path;  // `model.tra`, or `model` (then `model.tra`)
   std::string lab, sta;
+  /// Reward files (repeatable, as PRISM's -importstaterewards / -importtransrewards); when
+  /// neither is given, MODEL's .srew/.trew siblings (or numbered ones) are read.
+  std::vector<std::string> state_rewards, trans_rewards;
   bool sum_duplicates = false;
   double row_tolerance = models::BuildOptions{}.row_sum_tolerance;
 };
 
-/// Adds MODEL, --lab, --sta, --sum-duplicates, --row-tolerance to `cmd`.
+/// Adds MODEL, --lab, --sta, --state-rewards, --trans-rewards, --sum-duplicates,
+/// --row-tolerance to `cmd`.
 void add_model_options(CLI::App& cmd, ModelOptions& options);
 
 /// Loads the model; prints errors to stderr (and warnings too unless `warnings` is given, in

@@ -4,6 +4,7 @@ add_library(hrisk_models
   mapped_file.cpp
   text_input.cpp
   prism_explicit.cpp
+  prism_rewards.cpp
   storm_drn.cpp
   human_motion.cpp
   robot.cpp

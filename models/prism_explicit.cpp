@@ -5,6 +5,7 @@
 #include "models/prism_explicit.hpp"
 
 #include "models/detail/prism_explicit.hpp"
+#include "models/detail/prism_rewards.hpp"
 #include "models/detail/text_input.hpp"
 
 #include <algorithm>
@@ -40,6 +41,21 @@ ExplicitPaths sibling_paths(const std::filesystem::path& tra) {
     auto p = tra;
     p.replace_extension(ext);
     if (std::filesystem::exists(p, ec)) *slot = p;
+  }
+  for (auto [ext, list] :
+       {std::pair{".srew", &paths.state_rewards}, std::pair{".trew", &paths.transition_rewards}}) {
+    auto p = tra;
+    p.replace_extension(ext);
+    if (std::filesystem::exists(p, ec)) {
+      list->push_back(p);
+      continue;
+    }
+    const auto stem = tra.stem().string();
+    for (int k = 1;; ++k) {
+      p = tra.parent_path() / (stem + std::to_string(k) + ext);
+      if (!std::filesystem::exists(p, ec)) break;
+      list->push_back(p);
+    }
   }
   return paths;
 }
@@ -1024,6 +1040,9 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
     result.issues.push_back({FileIssue::Severity::error, tra_file, 0, p.message});
   if (!model) return result;
   detail::warn_fixed_deadlocks(*model, tra_file, result.issues);
+  if (!detail::attach_reward_files(paths.state_rewards, paths.transition_rewards, *model,
+                                   result.issues))
+    return result;
   result.model = std::move(model);
   return result;
 }
@@ -1057,6 +1076,51 @@ std::optional<std::string> write_file(const std::filesystem::path& path, const s
   out.write(data.data(), static_cast<std::streamsize>(data.size()));
   out.close();
   if (!out) return "cannot write " + path.string() + ": " + std::strerror(errno);
+  return std::nullopt;
+}
+
+/// The reward structures as PRISM exports them (see models/detail/prism_rewards.hpp).
+std::optional<std::string> write_rewards(const Dtmc& model, const std::filesystem::path& dir,
+                                         const std::string& stem) {
+  const auto& structures = model.rewards();
+  const auto& P = model.transitions();
+  for (std::size_t k = 0; k < structures.size(); ++k) {
+    const auto& r = structures[k];
+    const std::string base = stem + (structures.size() == 1 ? "" : std::to_string(k + 1));
+    const std::string head =
+        "# Reward structure" + (r.name.empty() ? std::string() : " \"" + r.name + "\"") + "\n";
+    std::string body;
+    std::size_t entries = 0;
+    for (std::size_t s = 0; s < r.state.size(); ++s) {
+      if (r.state[s] == 0.0) continue;
+      body += std::to_string(s);
+      body += ' ';
+      append_double(body, r.state[s]);
+      body += '\n';
+      ++entries;
+    }
+    std::string out = head + "# State rewards\n" + std::to_string(model.num_states()) + " " +
+                      std::to_string(entries) + "\n" + body;
+    if (auto err = write_file(dir / (base + ".srew"), out)) return err;
+    body.clear();
+    entries = 0;
+    for (Eigen::Index i = 0; i < P.outerSize() && !r.transition.empty(); ++i) {
+      for (int k2 = P.outerIndexPtr()[i]; k2 < P.outerIndexPtr()[i + 1]; ++k2) {
+        const double x = r.transition[static_cast<std::size_t>(k2)];
+        if (x == 0.0) continue;
+        body += std::to_string(i);
+        body += ' ';
+        body += std::to_string(P.innerIndexPtr()[k2]);
+        body += ' ';
+        append_double(body, x);
+        body += '\n';
+        ++entries;
+      }
+    }
+    out = head + "# Transition rewards\n" + std::to_string(model.num_states()) + " " +
+          std::to_string(entries) + "\n" + body;
+    if (auto err = write_file(dir / (base + ".trew"), out)) return err;
+  }
   return std::nullopt;
 }
 
@@ -1108,6 +1172,7 @@ std::optional<std::string> save_prism_explicit(const Dtmc& model, const std::fil
     if (any) out += '\n';
   }
   if (auto err = write_file(dir / (stem + ".lab"), out)) return err;
+  if (auto err = write_rewards(model, dir, stem)) return err;
 
   const auto& vars = model.variables();
   if (vars.empty()) return std::nullopt;

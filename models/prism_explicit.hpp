@@ -21,19 +21,28 @@ struct FileIssue {
 /// `file:line: error: message`.
 std::string format(const FileIssue& issue);
 
-/// Paths of a PRISM explicit model; lab/sta optional.
+/// Paths of a PRISM explicit model; all but tra optional.
 struct ExplicitPaths {
   std::filesystem::path tra;
   std::optional<std::filesystem::path> lab;
   std::optional<std::filesystem::path> sta;
+  /// PRISM reward files (`.srew`, `.trew`): the i-th of each list together form reward
+  /// structure i, as PRISM's -importstaterewards / -importtransrewards pair them; either
+  /// list may be shorter (that structure then has no rewards of that kind). A structure is
+  /// named by its files' `# Reward structure "NAME"` line; two files of one structure must
+  /// not name it differently.
+  std::vector<std::filesystem::path> state_rewards = {};
+  std::vector<std::filesystem::path> transition_rewards = {};
 };
 
-/// `model.tra` -> with `model.lab` / `model.sta` beside it when they exist.
+/// `model.tra` -> with the files beside it that exist: `model.lab`, `model.sta`, and the
+/// reward files as PRISM exports them: `model.srew`, or else `model1.srew`, `model2.srew`, ...
+/// up to the first missing number (the same for `.trew`).
 ExplicitPaths sibling_paths(const std::filesystem::path& tra);
 
 struct LoadResult {
-  std::optional<Dtmc> model;     // absent if any error
-  std::vector<FileIssue> issues; // errors and warnings
+  std::optional<Dtmc> model;      // absent if any error
+  std::vector<FileIssue> issues;  // errors and warnings
 };
 
 /// Loads PRISM explicit files (see ../shared/PRISM-FORMATS.md): `#` comment lines, fields
@@ -46,8 +55,11 @@ struct LoadResult {
 LoadResult load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& options = {});
 
 /// Writes `stem.tra`, `stem.lab` (always) and `stem.sta` (when the model has variables) into
-/// `dir`, as PRISM writes them, probabilities with 17 significant digits (round-trips a
-/// double). Returns the error message on I/O failure.
+/// `dir`, as PRISM writes them, probabilities in the shortest form that reads back as the
+/// same double; and the reward structures as PRISM exports them: one `.srew` and one `.trew`
+/// per structure (header only where it has no rewards of that kind), `stem.srew` for a
+/// single structure, `stem1.srew`, `stem2.srew`, ... for several. Returns the error message
+/// on I/O failure.
 std::optional<std::string> save_prism_explicit(const Dtmc& model, const std::filesystem::path& dir,
                                                const std::string& stem);
 
