@@ -152,6 +152,7 @@ class Checker {
         deciding = probs[s];
       }
     }
+    result.verdict_unproved = unproved(probs, t.p);
     result.value = all ? 1.0 : 0.0;
     result.probability = deciding ? *deciding : probs[init.front()];
   }
@@ -186,6 +187,15 @@ class Checker {
     return steady_values(std::get<p::SteadyOp>(e.node));
   }
 
+  /// True when the certified error of the last unbounded solve reaches `bound` from the value
+  /// at an initial state.
+  bool unproved(const std::vector<double>& values, double bound) const {
+    if (!top_error_bound_) return false;
+    for (auto s : model_.initial_states())
+      if (std::abs(values[s] - bound) <= *top_error_bound_) return true;
+    return false;
+  }
+
   /// Top-level R or S: the values, then the bound if there is one (as run_prob_op does).
   void run_operator(const p::Expr& e, p::Comparison comparison, const p::ExprPtr& bound,
                     Result& result) {
@@ -208,6 +218,7 @@ class Checker {
         deciding = values[s];
       }
     result.probability = deciding ? *deciding : values[model_.initial_states().front()];
+    result.verdict_unproved = unproved(values, t.p);
     for (auto& v : values) v = t.holds(v);
     result.values = std::move(values);
     result.value = all ? 1.0 : 0.0;

@@ -42,6 +42,10 @@ struct Result {
   /// initial states; nested operators' bounds are not propagated). Absent for the bounded
   /// and graph methods, exact up to floating-point rounding.
   std::optional<double> error_bound;
+  /// For `P~p`, `R~r`, `S~p` with an error bound: the bound lies within it of the value at
+  /// an initial state, so the verdict follows the computed value but is not proved (the
+  /// exact value may sit on the bound itself, as in `R<=25` for an expected 25 steps).
+  bool verdict_unproved = false;
   std::size_t iterations = 0;  // matrix-vector products or solver sweeps
   bool stopped_early = false;  // forward path: decided before the bound
   std::size_t steps = 0;       // forward path: steps propagated

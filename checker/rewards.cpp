@@ -34,8 +34,8 @@ void multiply(const TransitionMatrix& P, const std::vector<double>& x, std::vect
 
 /// The stationary distribution of one bottom SCC (states ascending): pi (I - P_B) = 0 with
 /// sum pi = 1, by LU on the transposed system with one equation replaced by the sum; by the
-/// power method on the lazy chain (I + P_B) / 2 (aperiodic, same pi) when the LU is too
-/// costly. `certified` is false for the power method (its stopping rule is a change below
+/// power method on the lazy chain (I + P_B) / 2 (aperiodic, same pi) when UMFPACK estimates
+/// the LU above SolverOptions::direct_flops or the component has over 500,000 states. `certified` is false for the power method (its stopping rule is a change below
 /// epsilon, not a proof).
 /// `local` maps the component's states to 0..n-1 (the caller sets it, -1 elsewhere unused).
 std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>& states,
@@ -47,8 +47,9 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
   const int* outer = P.outerIndexPtr();
   const int* inner = P.innerIndexPtr();
   const double* value = P.valuePtr();
-  const bool direct_ok = options.method != SolverOptions::Method::gauss_seidel &&
-                         options.method != SolverOptions::Method::jacobi && n <= 500'000;
+  // LU wherever UMFPACK estimates it cheap, whatever --method forces for the transient part:
+  // the power method has no error bound to offer.
+  const bool direct_ok = n <= 500'000;
   if (direct_ok) {
     // M = (I - P_B)^T, its row 0 replaced by ones (the sum of pi), so M pi = e_0. Row i of
     // (I - P_B)^T holds -P(j, i) for the predecessors j and 1 - P(i, i) on the diagonal;
@@ -138,7 +139,9 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
     }
     std::swap(pi, next);
     ++iterations;
-    if (change < options.epsilon) return pi;
+    // L1 change per lazy step; the distance to pi can be larger by 1 / (1 - |lambda_2|), so
+    // the rule is three orders tighter than epsilon (no bound is claimed either way).
+    if (change < 1e-3 * options.epsilon) return pi;
   }
   return {};
 }

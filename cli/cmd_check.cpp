@@ -87,6 +87,9 @@ std::string result_text(const Checked& c) {
   if (r.error_bound)
     detail += *r.error_bound > 0 ? fmt::format(", certified error <= {:.2g}", *r.error_bound)
                                  : std::string(", certified exact up to rounding");
+  if (r.verdict_unproved)
+    detail += "; the bound lies within the certified error of the value: the verdict is not "
+              "proved";
   return fmt::format("{} ({}, {:.3f} ms)", main, detail, c.milliseconds);
 }
 
@@ -110,6 +113,7 @@ nlohmann::ordered_json to_json(const Checked& c) {
   j["method"] = r.method;
   j["iterations"] = r.iterations;
   if (r.error_bound) j["error_bound"] = *r.error_bound;
+  if (r.verdict_unproved) j["verdict_unproved"] = true;
   if (r.method == "bounded-forward") {
     j["steps"] = r.steps;
     j["stopped_early"] = r.stopped_early;

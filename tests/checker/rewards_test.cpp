@@ -115,11 +115,15 @@ TEST(SteadyState, BirthDeathChainIsGeometric) {
   EXPECT_NEAR(check_text("S=? [ \"empty\" ]", chain).value, 1 / z, 1e-14);
   EXPECT_EQ(check_text("S>=0.4 [ \"empty\" ]", chain).value, 1.0);
   EXPECT_EQ(check_text("S<0.4 [ \"empty\" ]", chain).value, 0.0);
-  // The power method (forced by an iterative method) agrees within its stopping rule.
+  // The power method (where the LU's estimated cost is over the limit) agrees within its
+  // stopping rule.
   CheckOptions options;
-  options.solver.method = SolverOptions::Method::gauss_seidel;
-  options.solver.epsilon = 1e-13;
-  EXPECT_NEAR(check_text("S=? [ \"empty\" ]", chain, nullptr, options).value, 1 / z, 1e-11);
+  options.solver.direct_flops = 0;
+  options.solver.epsilon = 1e-10;
+  auto power = check_text("S=? [ \"empty\" ]", chain, nullptr, options);
+  EXPECT_NEAR(power.value, 1 / z, 1e-11);
+  EXPECT_EQ(power.method, "bscc(power)");
+  EXPECT_FALSE(power.error_bound);  // the power method proves nothing
 }
 
 TEST(SteadyState, SeveralBottomComponentsWeighedByTheChanceOfEndingInThem) {
