@@ -18,5 +18,6 @@ target_include_directories(hrisk_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 target_link_libraries(hrisk_models PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)
 # Scenario files (models/scenario.cpp); static builds export it: hriskConfig needs find_dependency(yaml-cpp).
 target_link_libraries(hrisk_models PRIVATE yaml-cpp)
-# The .tra reader parses large files with two threads.
-target_link_libraries(hrisk_models PRIVATE Threads::Threads)
+# The .tra reader parses large files with two threads. The installed package's consumers get
+# -pthread as a flag (hriskConfig does not look for the Threads package).
+target_link_libraries(hrisk_models PRIVATE $<BUILD_INTERFACE:Threads::Threads> $<INSTALL_INTERFACE:-pthread>)

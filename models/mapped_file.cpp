@@ -5,14 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
-
-#ifndef MADV_POPULATE_READ
-#define MADV_POPULATE_READ 22  // Linux 5.14; older kernels answer EINVAL, which is harmless
-#endif
 
 namespace hrisk::models::detail {
 
@@ -76,14 +71,6 @@ std::optional<std::string> MappedFile::open(const std::filesystem::path& path) {
   data_ = buffer_.data();
   size_ = used;
   return std::nullopt;
-}
-
-void MappedFile::prefetch(std::size_t offset, std::size_t bytes) const {
-  if (!mapped_ || offset >= size_) return;
-  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  const std::size_t begin = offset / page * page;
-  const std::size_t end = std::min(size_, offset + bytes);
-  madvise(const_cast<char*>(data_) + begin, end - begin, MADV_POPULATE_READ);
 }
 
 void advise_huge_pages(void* p, std::size_t bytes) {

@@ -23,14 +23,9 @@ class MappedFile {
   /// Opens `path`; on failure returns the message ("cannot open: no such file", ...).
   std::optional<std::string> open(const std::filesystem::path& path);
   std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
-  bool mapped() const { return mapped_; }
 
   /// Unmaps (or frees) early, before destruction.
   void close();
-
-  /// Asks the kernel to read [offset, offset + bytes) ahead and map it in one go (fewer page
-  /// faults than touching it page by page). Does nothing for a buffered file.
-  void prefetch(std::size_t offset, std::size_t bytes) const;
 
  private:
   const char* data_ = nullptr;
