@@ -180,6 +180,20 @@ class Checker {
                          : std::pair{fwd.reached, fwd.reached + fwd.undecided};
   }
 
+  /// The products a step bound may take on this model: `max_work` matrix entries in all.
+  std::uint64_t step_limit() const {
+    const std::uint64_t entries = model_.num_transitions() + model_.num_states();
+    return std::max<std::uint64_t>(1000, options_.max_work / std::max<std::uint64_t>(1, entries));
+  }
+
+  std::string too_many_steps(std::int64_t bound) const {
+    return "a step bound of " + std::to_string(bound) + " needs more than " +
+           std::to_string(step_limit()) + " matrix-vector products on this model (" +
+           std::to_string(model_.num_transitions()) +
+           " transitions) and no fixed point ended them sooner; raise --max-work (now " +
+           std::to_string(options_.max_work) + " matrix entries) if that is meant";
+  }
+
   /// Per-state query values of a nested P, R or S operator.
   std::vector<double> operator_values(const p::Expr& e) {
     if (const auto* op = std::get_if<p::ProbOp>(&e.node)) return path_values(*op);
@@ -389,9 +403,13 @@ class Checker {
           bound = std::max({bound, solved.upper[s] - x[s], x[s] - solved.lower[s]});
         top_error_bound_ = path.lower > 0 ? solved.error_bound : bound;
       }
-      // U[a, inf): a further `lower` steps in which phi must hold.
+      // U[a, inf): a further `lower` steps in which phi must hold. The products stop early at
+      // a fixed point (identical iterates stay identical); a bound that reaches none within
+      // the limit is refused rather than run for hours.
       std::vector<double> y(n, 0.0);
+      const std::uint64_t limit = step_limit();
       for (std::int64_t step = 0; step < path.lower; ++step) {
+        if (static_cast<std::uint64_t>(step) >= limit) throw EvaluationError{too_many_steps(path.lower)};
         for (std::size_t s = 0; s < n; ++s) {
           double sum = 0;
           if (phi[s])
@@ -400,8 +418,10 @@ class Checker {
               sum += it.value() * x[static_cast<std::size_t>(it.col())];
           y[s] = sum;
         }
+        const bool fixed = x == y;
         std::swap(x, y);
         ++iterations;
+        if (fixed) break;
       }
     }
     if (path.complement)

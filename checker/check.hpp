@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,10 @@ struct CheckOptions {
   SolverOptions solver;
   /// Use the forward early-exit path for a top-level bounded `P~p` with one initial state.
   bool allow_forward = true;
+  /// The most work a step bound may ask for (`F>=k`, ...), in matrix entries visited (steps
+  /// times transitions plus states): about 10-30 s on this kind of machine. Iterations that
+  /// reach a fixed point stop there; more is refused with an error naming the limit.
+  std::uint64_t max_work = 20'000'000'000ULL;
 };
 
 /// The outcome of checking one property.

@@ -28,6 +28,7 @@ struct CheckCommand {
   std::string constants;
   std::string export_results;
   std::string method = "auto";
+  std::uint64_t max_work = checker::CheckOptions{}.max_work;
   double epsilon = checker::SolverOptions{}.epsilon;
   bool no_forward = false;
   bool json = false;
@@ -172,6 +173,7 @@ int run_check(const CheckCommand& o) {
 
   checker::CheckOptions options;
   options.allow_forward = !o.no_forward;
+  options.max_work = o.max_work;
   using Method = checker::SolverOptions::Method;
   options.solver.method = o.method == "umfpack"        ? Method::umfpack
                           : o.method == "gauss-seidel" ? Method::gauss_seidel
@@ -263,6 +265,10 @@ void register_check(CLI::App& app, int& exit_code) {
                   "their certified interval is this tight (default 1e-10)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-forward", o->no_forward, "never use the forward early-exit path");
+  cmd->add_option("--max-work", o->max_work,
+                  "refuse step bounds whose products would visit more matrix entries than this "
+                  "(default 2e10, some 10-30 s)")
+      ->check(CLI::Range(1.0, 1e18));
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->callback([o, &exit_code] { exit_code = run_check(*o); });
 }

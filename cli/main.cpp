@@ -1,4 +1,8 @@
 // hrisk: probabilistic model checking of DTMCs, and human-robot collision prediction.
+#include <cstdio>
+#include <exception>
+#include <new>
+
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
@@ -22,6 +26,17 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::bad_alloc&) {
+    // Work sized from the input is estimated and refused before allocating where hrisk knows
+    // how; this is the last line of defence, never a crash.
+    std::fprintf(stderr, "hrisk: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hrisk: internal error: %s\n", e.what());
+    return 1;
+  } catch (...) {
+    std::fprintf(stderr, "hrisk: internal error: an unknown exception\n");
+    return 1;
   }
   return exit_code;
 }

@@ -1,5 +1,6 @@
 #include "properties/canonical.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace hrisk::properties {
@@ -40,9 +41,13 @@ CanonicalPath canonicalise(const PathFormula& path) {
     case TimeBound::Kind::ge:
       c.lower = bound_value(path.bound.lower);
       break;
-    case TimeBound::Kind::gt:
-      c.lower = bound_value(path.bound.lower) + 1;
+    case TimeBound::Kind::gt: {
+      // Saturating: `>INT64_MAX` is `>=INT64_MAX` (no path of finite length distinguishes
+      // them, and k + 1 would overflow).
+      const std::int64_t k = bound_value(path.bound.lower);
+      c.lower = k == std::numeric_limits<std::int64_t>::max() ? k : k + 1;
       break;
+    }
     case TimeBound::Kind::interval:
       c.lower = bound_value(path.bound.lower);
       c.upper = bound_value(path.bound.upper);

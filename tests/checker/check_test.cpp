@@ -151,5 +151,28 @@ TEST(Check, UnboundedOperatorOverTimeVaryingAtomIsAnError) {
             "F<=m) to use time-varying atoms");
 }
 
+TEST(Check, StepBoundsAtTheEndOfTheIntegersNeitherOverflowNorHang) {
+  auto die = testing::knuth_yao_die();
+  // k + 1 used to overflow to a negative lower bound (the answer was 1).
+  EXPECT_EQ(check_text("P=? [ F>9223372036854775807 \"init\" ]", die).value, 0.0);
+  // The products after the unbounded solve stop at a fixed point: a 2^63 lower bound is quick.
+  auto r = check_text("P=? [ F>=9223372036854775807 \"six\" ]", die);
+  EXPECT_EQ(r.error, "");
+  EXPECT_NEAR(r.value, 1.0 / 6, 1e-15);
+  EXPECT_LT(r.iterations, 2000u);
+}
+
+TEST(Check, AStepBoundBeyondTheWorkLimitIsRefusedWithTheLimit) {
+  // A fair gambler's ruin on 0..400 converges too slowly to reach a fixed point in 1000 steps.
+  auto chain = testing::gamblers_ruin(400, 0.5, 200);
+  CheckOptions options;
+  options.max_work = 1;  // the floor: 1000 products
+  auto r = check_text("P=? [ F>=5000 \"rich\" ]", chain, nullptr, options);
+  EXPECT_EQ(r.error,
+            "a step bound of 5000 needs more than 1000 matrix-vector products on this model (800 "
+            "transitions) and no fixed point ended them sooner; raise --max-work (now 1 matrix "
+            "entries) if that is meant");
+}
+
 }  // namespace
 }  // namespace hrisk::checker
