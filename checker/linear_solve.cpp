@@ -26,7 +26,7 @@ constexpr std::size_t kLargestFactorised = 500'000;  // never analysed for a dir
 struct Block {
   std::vector<int> unknowns;  // sorted by model state, so columns stay ascending
   std::vector<int> row_start{0}, columns;
-  std::vector<double> values, diagonal, b_lower, b_upper;
+  std::vector<double> values, diagonal, scale, b_lower, b_upper;  // scale = 1 / (1 - diagonal)
   std::size_t size() const { return unknowns.size(); }
 };
 
@@ -50,16 +50,19 @@ struct Certificate {
 /// sub-solution. Invalid when some d <= 0 (w not yet a proof that the block is left).
 Certificate certify(const Block& block, const Iterates& it) {
   Certificate c;
+  const bool same = it.lo == it.hi;  // exact inflow: one system, one gather fewer
   for (std::size_t i = 0; i < block.size(); ++i) {
     const double a = block.diagonal[i];
-    double alo = a * it.lo[i], ahi = a * it.hi[i], aw = a * it.w[i];
+    double ahi = a * it.hi[i], aw = a * it.w[i];
+    double alo = same ? 0.0 : a * it.lo[i];
     for (int k = block.row_start[i]; k < block.row_start[i + 1]; ++k) {
       const auto j = static_cast<std::size_t>(block.columns[static_cast<std::size_t>(k)]);
       const double v = block.values[static_cast<std::size_t>(k)];
-      alo += v * it.lo[j];
       ahi += v * it.hi[j];
       aw += v * it.w[j];
+      if (!same) alo += v * it.lo[j];
     }
+    if (same) alo = ahi;
     const double d = it.w[i] - aw;
     if (!(d > 0)) return c;
     c.up = std::max(c.up, (block.b_upper[i] + ahi - it.hi[i]) / d);
@@ -86,51 +89,77 @@ double rounding_floor(const Iterates& it) {
   return 4 * std::numeric_limits<double>::epsilon() * big_x * big_w;
 }
 
-/// Gauss-Seidel (in place) or Jacobi sweeps on the iterates until the block's own error is at
-/// most `target`, or until it stops shrinking near the floor that rounding sets. Returns
-/// the sweeps done, or nothing when `budget` ran out.
+/// One sweep of x = A x + b over the block: Gauss-Seidel in place, or Jacobi (from a copy).
+/// One vector at a time, so the gathered entries stay in cache as long as they can (three
+/// side by side would triple the working set). Returns the largest change.
+double sweep(const Block& block, const std::vector<double>& b, std::vector<double>& x, bool jacobi,
+             std::vector<double>& copy) {
+  const double* from = x.data();
+  if (jacobi) {
+    copy = x;
+    from = copy.data();
+  }
+  const int* start = block.row_start.data();
+  const int* columns = block.columns.data();
+  const double* values = block.values.data();
+  double change = 0;
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    double sum = b[i];
+    for (int k = start[i]; k < start[i + 1]; ++k)
+      sum += values[k] * from[static_cast<std::size_t>(columns[k])];
+    const double v = sum * block.scale[i];
+    change = std::max(change, std::abs(v - x[i]));
+    x[i] = v;
+  }
+  return change;
+}
+
+/// Sweeps on x = A x + b_lower (and b_upper, unless the inflow is exact and both are the same
+/// system) until the block's own error is at most `target`, or until it stops shrinking near
+/// the floor that rounding sets. w = A w + 1 is swept only before a certificate, until it
+/// changes by less than 1e-3 relative (any w with w - A w > 0 proves the bound; a rough one
+/// only loosens it a little). Returns the sweeps done (of all three), or nothing when `budget`
+/// ran out.
 std::optional<std::size_t> iterate(const Block& block, bool jacobi, double target,
                                    std::size_t budget, Iterates& it, Certificate& cert) {
   const std::size_t n = block.size();
-  Iterates old(0);
-  std::size_t next_check = 16;
-  double best = std::numeric_limits<double>::infinity();
+  const bool exact = block.b_lower == block.b_upper;
+  const std::vector<double> ones(n, 1.0);
+  std::vector<double> copy;
+  std::size_t next_check = 64, last_check = 0, done = 0, sweeps = 0;
+  double best = std::numeric_limits<double>::infinity(), previous = 0;
   int stalls = 0;
-  for (std::size_t sweep = 1; sweep <= budget; ++sweep) {
-    if (jacobi) old = it;
-    const Iterates& from = jacobi ? old : it;
-    double change = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      double slo = block.b_lower[i], shi = block.b_upper[i], sw = 1.0;
-      for (int k = block.row_start[i]; k < block.row_start[i + 1]; ++k) {
-        const auto j = static_cast<std::size_t>(block.columns[static_cast<std::size_t>(k)]);
-        const double v = block.values[static_cast<std::size_t>(k)];
-        slo += v * from.lo[j];
-        shi += v * from.hi[j];
-        sw += v * from.w[j];
-      }
-      const double scale = 1.0 / (1.0 - block.diagonal[i]);
-      const double hi = shi * scale;
-      change = std::max(change, std::abs(hi - it.hi[i]));
-      it.lo[i] = slo * scale;
-      it.hi[i] = hi;
-      it.w[i] = sw * scale;
+  while (done < budget) {
+    double change = sweep(block, block.b_lower, it.lo, jacobi, copy);
+    if (!exact) change = std::max(change, sweep(block, block.b_upper, it.hi, jacobi, copy));
+    done += exact ? 1 : 2;
+    ++sweeps;
+    // The certificate costs about two sweeps: check once the geometric estimate of the
+    // remaining error, change * rho / (1 - rho) with rho the last ratio of changes, is within
+    // the target (then every few sweeps, an eighth of those done), else at doubling intervals.
+    const double rho = previous > 0 ? change / previous : 1.0;
+    previous = change;
+    const bool settled = change <= target || (rho < 1 && change * rho / (1 - rho) <= target);
+    if (sweeps < next_check && !(settled && sweeps >= last_check + 8)) continue;
+    last_check = sweeps;
+    for (std::size_t k = 0; k <= sweeps && done < budget; ++k) {
+      double relative = 0;
+      const double moved = sweep(block, ones, it.w, jacobi, copy);
+      ++done;
+      for (double w : it.w) relative = std::max(relative, moved / std::max(w, 1.0));
+      if (relative < 1e-3) break;
     }
-    // The certificate costs about a sweep: check at doubling intervals, and every few sweeps
-    // (an eighth of those done) once the iterates move by less than the target.
-    const bool settled = change <= target;
-    if (sweep >= next_check || (settled && sweep >= next_check / 2)) {
-      cert = certify(block, it);
-      const double width = cert.valid ? own_error(cert, it) : best;
-      if (cert.valid && width <= target) return sweep;
-      if (settled && cert.valid && width <= 100 * rounding_floor(it)) {
-        stalls = width >= 0.99 * best ? stalls + 1 : 0;
-        if (stalls >= 2) return sweep;  // rounding's floor: accept, the bound says so
-      }
-      best = std::min(best, width);
-      next_check = settled ? sweep + std::max<std::size_t>(8, sweep / 8)
-                           : std::max<std::size_t>(sweep * 2, 16);
+    if (exact) it.hi = it.lo;
+    cert = certify(block, it);
+    const double width = cert.valid ? own_error(cert, it) : best;
+    if (cert.valid && width <= target) return done;
+    if (settled && cert.valid && width <= 100 * rounding_floor(it)) {
+      stalls = width >= 0.99 * best ? stalls + 1 : 0;
+      if (stalls >= 2) return done;  // rounding's floor: accept, the bound says so
     }
+    best = std::min(best, width);
+    next_check = settled ? sweeps + std::max<std::size_t>(8, sweeps / 8)
+                         : std::max<std::size_t>(sweeps * 2, 64);
   }
   return std::nullopt;
 }
@@ -253,6 +282,7 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
       }
       block.b_lower[i] = lo;
       block.b_upper[i] = hi;
+      block.scale.push_back(1.0 / (1.0 - block.diagonal[i]));
       block.row_start.push_back(static_cast<int>(block.columns.size()));
     }
 
