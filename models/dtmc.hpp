@@ -93,6 +93,10 @@ struct BuildOptions {
   double row_sum_tolerance = 1e-9;
   /// Sum duplicate (i, j) entries (PRISM's explicit engine does) instead of refusing them.
   bool sum_duplicates = false;
+  /// Bytes a model read from a file may take (12 per transition + 40 per state, the reader's
+  /// bound), checked against its header before anything is allocated; 0: the machine's
+  /// physical memory.
+  std::size_t memory_limit = 0;
 };
 
 /// Collects transitions, labels and variables, then validates and freezes them into a Dtmc.

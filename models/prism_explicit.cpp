@@ -4,6 +4,8 @@
 // two threads for files above 16 MB; see read_tra and docs/model-formats.md for the figures.
 #include "models/prism_explicit.hpp"
 
+#include <unistd.h>
+
 #include "models/detail/prism_explicit.hpp"
 #include "models/detail/prism_rewards.hpp"
 #include "models/detail/text_input.hpp"
@@ -145,7 +147,15 @@ struct TraHeader {
   std::string_view body;  // the text after the header line
 };
 
-bool read_tra_header(std::string_view text, TraHeader& h, Reporter& r) {
+/// The machine's physical memory in bytes (a large number where it cannot be read).
+std::size_t physical_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || size <= 0) return std::numeric_limits<std::size_t>::max();
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(size);
+}
+
+bool read_tra_header(std::string_view text, TraHeader& h, Reporter& r, std::size_t memory_limit,
+                     bool memory_limit_given) {
   Lines lines(text);
   std::string_view line;
   if (!lines.next(line)) {
@@ -168,6 +178,19 @@ bool read_tra_header(std::string_view text, TraHeader& h, Reporter& r) {
   if (h.n > static_cast<std::size_t>(std::numeric_limits<int>::max()) ||
       h.m > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
     r.error(h.line, "the header declares more than 2^31-1 states or transitions");
+    return false;
+  }
+  // What the model will take (the documented bound, with every state a deadlock given a
+  // self-loop at worst), refused before anything is allocated when it exceeds the limit.
+  const double need = 12.0 * static_cast<double>(h.m + h.n) + 40.0 * static_cast<double>(h.n);
+  if (need > static_cast<double>(memory_limit)) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "the header declares %zu states and %zu transitions: the model would need up to "
+                  "%.3g GB, more than the limit of %.3g GB",
+                  h.n, h.m, need / 1e9, static_cast<double>(memory_limit) / 1e9);
+    r.error(h.line, std::string(message) + (memory_limit_given ? "" : " (this machine's memory)") +
+                        "; is the header right?");
     return false;
   }
   return true;
@@ -717,7 +740,10 @@ bool read_any_order(const TraHeader& h, std::size_t parallel_chunks, Reporter& r
 bool read_tra(const MappedFile& file, const BuildOptions& options, std::size_t parallel_bytes,
               Reporter& r, TraContents& out) {
   TraHeader h;
-  if (!read_tra_header(file.text(), h, r)) return false;
+  const bool limit_given = options.memory_limit > 0;
+  if (!read_tra_header(file.text(), h, r, limit_given ? options.memory_limit : physical_memory(),
+                       limit_given))
+    return false;
   const std::size_t n = h.n;
   const std::size_t chunks =
       h.body.size() > parallel_bytes && std::thread::hardware_concurrency() >= 2 ? 2 : 1;

@@ -147,6 +147,24 @@ TEST(PrismExplicit, RefusesADirectory) {
   EXPECT_EQ(r.issues[0].message, "is a directory, expected a file");
 }
 
+TEST(PrismExplicit, RefusesAHeaderWhoseModelWouldNotFitBeforeAllocatingIt) {
+  TempDir dir;
+  BuildOptions options;
+  options.memory_limit = 10'000;  // bytes: 100 states need 12 * 101 + 40 * 100 = 5212
+  EXPECT_TRUE(load_texts(dir, "100 1\n0 1 1\n", nullptr, nullptr, options).model);
+  auto r = load_texts(dir, "# big\n200 1\n0 1 1\n", nullptr, nullptr, options);
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(r.errors,
+            "m.tra:2: error: the header declares 200 states and 1 transitions: the model would "
+            "need up to 1.04e-05 GB, more than the limit of 1e-05 GB; is the header right?\n");
+  // Without a limit, the machine's memory: 2e9 states would need ~104 GB (it used to allocate
+  // until the process died).
+  auto huge = load_texts(dir, "2000000000 1\n0 0 1\n");
+  EXPECT_FALSE(huge.model);
+  EXPECT_NE(huge.errors.find("(this machine's memory); is the header right?"), std::string::npos)
+      << huge.errors;
+}
+
 TEST(PrismExplicit, RefusesAMissingFile) {
   TempDir dir;
   auto r = load_prism_explicit({dir.path() / "none.tra", std::nullopt, std::nullopt});
