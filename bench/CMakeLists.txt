@@ -20,3 +20,6 @@ target_link_libraries(hrisk_generate_dtmc PRIVATE hrisk_warnings)
 add_executable(hrisk_bench_import import_bench.cpp generate_random_dtmc.cpp)
 target_link_libraries(hrisk_bench_import PRIVATE hrisk_models benchmark::benchmark hrisk_warnings)
 target_include_directories(hrisk_bench_import PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(hrisk_bench_triad triad.cpp)
+target_link_libraries(hrisk_bench_triad PRIVATE OpenMP::OpenMP_CXX hrisk_warnings)

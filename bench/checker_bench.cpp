@@ -1,12 +1,19 @@
 // Load time and P=? [ F<=100 "bad" ] on a random sparse DTMC (1,000,000 states, 10
-// transitions each, 1 % bad), all states (backward) and from the initial state (forward).
-// The model is generated once into $HRISK_BENCH_DIR (default /tmp/hrisk-bench).
+// transitions each, 1 % bad), all states (backward, on 1 and 2 OpenMP threads) and from the
+// initial state (forward). The model is generated once into $HRISK_BENCH_DIR (default
+// /tmp/hrisk-bench).
 //
 //   ./build/bench/hrisk_bench_checker --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
 #include <filesystem>
+
+// The checker links OpenMP privately; the number of threads is set through its runtime.
+#if __has_include(<omp.h>)
+#include <omp.h>
+#define HRISK_BENCH_OPENMP 1
+#endif
 
 #include "bench/generate_random_dtmc.hpp"
 #include "checker/bounded_until.hpp"
@@ -46,16 +53,36 @@ void BM_LoadTra(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadTra)->Unit(benchmark::kMillisecond);
 
+// Arguments: the bound k, the number of threads.
 void BM_BoundedBackwardAllStates(benchmark::State& state) {
   const auto& m = model();
   hrisk::models::StateSet all(m.num_states(), true);
+#ifdef HRISK_BENCH_OPENMP
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+#endif
   for (auto _ : state) {
     auto x = hrisk::checker::bounded_until(m.transitions(), all, *m.find_label("bad"), 0,
                                            static_cast<std::size_t>(state.range(0)));
     benchmark::DoNotOptimize(x.data());
   }
+#ifdef HRISK_BENCH_OPENMP
+  omp_set_num_threads(saved);
+#endif
+  // Bytes one product moves at the least: per non-zero its value and column (12 B), per
+  // active row its two row pointers' worth (4 B) and the write of y (8 B), and x once (8 B
+  // per state) — the gathered entries are read at least once from memory.
+  const double nnz = static_cast<double>(m.transitions().nonZeros());
+  const double n = static_cast<double>(m.num_states());
+  state.counters["GB/s"] =
+      benchmark::Counter((12 * nnz + 20 * n) * static_cast<double>(state.range(0)) * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_BoundedBackwardAllStates)->Arg(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoundedBackwardAllStates)
+    ->Args({100, 1})
+    ->Args({100, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_BoundedForwardFromInitial(benchmark::State& state) {
   const auto& m = model();
@@ -66,8 +93,7 @@ void BM_BoundedForwardFromInitial(benchmark::State& state) {
   if (state.range(1) > 0) t = hrisk::checker::Threshold{hrisk::checker::Threshold::Op::ge, 0.5};
   std::size_t steps = 0;
   for (auto _ : state) {
-    auto r = hrisk::checker::forward_bounded_until(m.transitions(), init, all,
-                                                   *m.find_label("bad"),
+    auto r = hrisk::checker::forward_bounded_until(m.transitions(), init, all, *m.find_label("bad"),
                                                    static_cast<std::size_t>(state.range(0)), t);
     steps = r.steps;
     benchmark::DoNotOptimize(r.reached);
@@ -75,7 +101,10 @@ void BM_BoundedForwardFromInitial(benchmark::State& state) {
   state.counters["steps"] = static_cast<double>(steps);
 }
 // Second argument: 1 = with the threshold P>=0.5 (early exit), 0 = the full value.
-BENCHMARK(BM_BoundedForwardFromInitial)->Args({100, 0})->Args({100, 1})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BoundedForwardFromInitial)
+    ->Args({100, 0})
+    ->Args({100, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

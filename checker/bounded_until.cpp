@@ -7,6 +7,11 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "checker/detail/graph.hpp"
 
@@ -37,14 +42,173 @@ namespace {
 
 using models::TransitionMatrix;
 
-double row_times(const TransitionMatrix& P, std::size_t s, const std::vector<double>& x) {
-  const int* outer = P.outerIndexPtr();
-  const int* inner = P.innerIndexPtr();
-  const double* value = P.valuePtr();
+// Both cores, with OpenMP rather than TBB. GCC ships libgomp, and a sparse matrix-vector
+// product is memory-bound: it needs no task graph or work stealing, only the rows split into
+// contiguous ranges of about equal non-zeros (each thread streams its own stretch of the
+// matrix) and one barrier per step (a step reads x and writes y, then the roles swap) —
+// a parallel loop over row ranges, which is what OpenMP expresses in one pragma. Every row's
+// sum is computed by one thread in index order, so the result is bit-identical to the serial
+// loop whatever the number of threads (OMP_NUM_THREADS) and however the rows are handed out.
+//
+// Two measured facts of the shared 2-core machines this runs on (docs/benchmarks.md) shape
+// the rest. The ranges are handed out dynamically, kChunksPerThread per thread, rather than
+// one per thread: when another process preempts one thread, the other takes over its ranges
+// instead of idling at the barrier. And when the machine is loaded, a preempted thread still
+// holds the other at every step's barrier for a scheduler time slice, and one thread is then
+// up to twice as fast as two; since the result cannot depend on the choice, ThreadChoice
+// times both and runs the steps in blocks on whichever is currently faster. Below
+// kMinParallelWork non-zeros per step (~0.2 ms) everything stays on one thread (the small
+// models of the collision predictor among them).
+//
+// Software prefetch of the gathered x entries (__builtin_prefetch 8 to 32 entries or 2 to 8
+// rows ahead) was tried and gave nothing measurable on these machines (docs/benchmarks.md),
+// so the kernel is the plain loop.
+constexpr std::size_t kMinParallelWork = std::size_t{1} << 18;
+constexpr int kChunksPerThread = 16;
+
+int max_threads() {
+#ifdef _OPENMP
+  return std::max(1, omp_get_max_threads());
+#else
+  return 1;
+#endif
+}
+
+// Chooses, block by block, between one thread and all of them from measured step times. The
+// first block on all threads only wakes them (its time is not used); then each is timed, the
+// faster runs and the slower is timed again every kExploreEvery blocks, so that a change in
+// the machine's load is followed. A block lasts about kBlockSeconds and at least
+// kMinBlockSteps steps (long enough to time and to amortise waking the threads, short enough
+// to follow the load).
+class ThreadChoice {
+ public:
+  struct Block {
+    bool parallel;
+    std::size_t steps;
+  };
+  /// The next block, of at most `left` steps.
+  Block next(std::size_t left) {
+    bool parallel;
+    if (!warm_ || per_step_[1] == 0)
+      parallel = true;
+    else if (per_step_[0] == 0)
+      parallel = false;
+    else
+      parallel = (per_step_[1] < per_step_[0]) != (++blocks_ % kExploreEvery == 0);
+    const double per_step = per_step_[parallel ? 1 : 0];
+    std::size_t steps = kMinBlockSteps;
+    if (per_step > 0)
+      steps = static_cast<std::size_t>(
+          std::clamp(kBlockSeconds / per_step, static_cast<double>(kMinBlockSteps), 1e9));
+    return {parallel, std::min(steps, left)};
+  }
+  void record(const Block& block, double seconds) {
+    if (block.parallel && !warm_) {
+      warm_ = true;
+      return;
+    }
+    double& estimate = per_step_[block.parallel ? 1 : 0];
+    const double measured = std::max(seconds, 1e-9) / static_cast<double>(block.steps);
+    estimate = estimate > 0 ? 0.5 * (estimate + measured) : measured;
+  }
+
+ private:
+  static constexpr double kBlockSeconds = 0.01;
+  static constexpr std::size_t kMinBlockSteps = 4;
+  static constexpr std::size_t kExploreEvery = 8;
+  bool warm_ = false;
+  double per_step_[2] = {0, 0};  // seconds per step on one thread, on all; 0 = not yet timed
+  std::size_t blocks_ = 0;
+};
+
+struct Csr {
+  const int* outer;
+  const int* inner;
+  const double* value;
+  explicit Csr(const TransitionMatrix& P)
+      : outer(P.outerIndexPtr()), inner(P.innerIndexPtr()), value(P.valuePtr()) {}
+  // The cost of row s in a product: its non-zeros plus one for the row's own load and store.
+  std::size_t work(int s) const { return static_cast<std::size_t>(outer[s + 1] - outer[s]) + 1; }
+};
+
+// Row s of P times x, summed in index order (the order every thread count keeps).
+inline double row_times(const Csr& P, int s, const double* x) {
   double sum = 0.0;
-  for (int k = outer[s]; k < outer[s + 1]; ++k)
-    sum += value[k] * x[static_cast<std::size_t>(inner[k])];
+  for (int k = P.outer[s]; k < P.outer[s + 1]; ++k) sum += P.value[k] * x[P.inner[k]];
   return sum;
+}
+
+// Runs `steps` double-buffered steps over `count` items (rows): step(t, in, out, begin, end)
+// computes items [begin, end) of step t = 0 .. steps-1 from `in` into `out`, then the
+// buffers swap; the result ends in x. row(i) is the row of item i, for the split by work.
+template <class Row, class Step>
+void run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
+               std::vector<double>& y, std::size_t steps, Step step) {
+  double* in = x.data();
+  double* out = y.data();
+  std::size_t work = 0;
+  for (std::size_t i = 0; i < count; ++i) work += P.work(row(i));
+  const int threads = work >= kMinParallelWork && steps > 0 ? max_threads() : 1;
+  if (threads == 1) {
+    for (std::size_t t = 0; t < steps; ++t) {
+      step(t, in, out, std::size_t{0}, count);
+      std::swap(in, out);
+    }
+  } else {
+    // Contiguous chunks of about equal work: bounds[c] .. bounds[c + 1].
+    const std::size_t chunks = static_cast<std::size_t>(threads) * kChunksPerThread;
+    std::vector<std::size_t> bounds(chunks + 1, count);
+    bounds[0] = 0;
+    std::size_t done = 0, chunk = 1;
+    for (std::size_t i = 0; i < count && chunk < chunks; ++i) {
+      done += P.work(row(i));
+      while (chunk < chunks && done * chunks >= work * chunk) bounds[chunk++] = i + 1;
+    }
+    const auto last = static_cast<std::ptrdiff_t>(chunks);
+    ThreadChoice choice;
+    for (std::size_t t = 0; t < steps;) {
+      const auto block = choice.next(steps - t);
+      const auto start = std::chrono::steady_clock::now();
+      if (!block.parallel) {
+        for (std::size_t b = 0; b < block.steps; ++b) {
+          step(t + b, in, out, std::size_t{0}, count);
+          std::swap(in, out);
+        }
+      } else {
+#pragma omp parallel num_threads(threads)
+        {
+          double* a = in;
+          double* b = out;
+          for (std::size_t k = 0; k < block.steps; ++k) {
+            // The loop's implicit barrier ends the step.
+#pragma omp for schedule(dynamic, 1)
+            for (std::ptrdiff_t c = 0; c < last; ++c)
+              step(t + k, a, b, bounds[static_cast<std::size_t>(c)],
+                   bounds[static_cast<std::size_t>(c) + 1]);
+            std::swap(a, b);
+          }
+        }
+        if (block.steps % 2 == 1) std::swap(in, out);
+      }
+      choice.record(
+          block, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      t += block.steps;
+    }
+  }
+  if (in != x.data()) std::swap(x, y);
+}
+
+// `steps` products restricted to `rows`: y[s] = (P x)[s] for s in rows, then swap; the other
+// entries keep whatever both buffers hold. The result ends in x.
+void iterate_rows(const TransitionMatrix& matrix, const std::vector<int>& rows,
+                  std::vector<double>& x, std::vector<double>& y, std::size_t steps) {
+  if (steps == 0 || rows.empty()) return;
+  const Csr P(matrix);
+  run_steps(
+      P, rows.size(), [&](std::size_t i) { return rows[i]; }, x, y, steps,
+      [&](std::size_t, const double* in, double* out, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) out[rows[i]] = row_times(P, rows[i], in);
+      });
 }
 
 // Static sets: only rows of `active` states change; the others keep their fixed value, set
@@ -70,27 +234,20 @@ std::vector<double> backward_static(const TransitionMatrix& P, const models::Sta
       active.push_back(static_cast<int>(s));
   }
   std::vector<double> y = x;
-  for (std::size_t step = 0; step < span && !active.empty(); ++step) {
-    for (int s : active)
-      y[static_cast<std::size_t>(s)] = row_times(P, static_cast<std::size_t>(s), x);
-    std::swap(x, y);
-  }
+  iterate_rows(P, active, x, y, span);
   if (lower == 0) return x;
   // Phase 2 (steps 0..lower-1): phi must hold, psi does not count by itself.
   active.clear();
   for (std::size_t s = 0; s < n; ++s)
     if (phi[s]) active.push_back(static_cast<int>(s));
   y.assign(n, 0.0);
-  for (std::size_t step = 0; step < lower; ++step) {
-    for (int s : active)
-      y[static_cast<std::size_t>(s)] = row_times(P, static_cast<std::size_t>(s), x);
-    if (step == 0) x.assign(n, 0.0);  // rows outside phi must stay 0 from now on
-    std::swap(x, y);
-  }
+  iterate_rows(P, active, x, y, 1);
+  y.assign(n, 0.0);  // rows outside phi must stay 0 from now on
+  iterate_rows(P, active, x, y, lower - 1);
   return x;
 }
 
-std::vector<double> backward_varying(const TransitionMatrix& P, const StepSets& phi,
+std::vector<double> backward_varying(const TransitionMatrix& matrix, const StepSets& phi,
                                      const StepSets& psi, std::size_t lower, std::size_t upper) {
   const std::size_t n = phi.num_states();
   std::vector<double> x(n, 0.0), y(n, 0.0);
@@ -98,20 +255,24 @@ std::vector<double> backward_varying(const TransitionMatrix& P, const StepSets& 
     const auto& g = psi.at(upper);
     for (std::size_t s = 0; s < n; ++s) x[s] = g[s] ? 1.0 : 0.0;
   }
-  for (std::size_t t = upper; t-- > 0;) {
-    const auto& f = phi.at(t);
-    const auto& g = psi.at(t);
-    const bool psi_counts = t >= lower;
-    for (std::size_t s = 0; s < n; ++s) {
-      if (psi_counts && g[s])
-        y[s] = 1.0;
-      else if (f[s])
-        y[s] = row_times(P, s, x);
-      else
-        y[s] = 0.0;
-    }
-    std::swap(x, y);
-  }
+  const Csr P(matrix);
+  // Step b computes the values at time t = upper - 1 - b.
+  run_steps(
+      P, n, [](std::size_t s) { return static_cast<int>(s); }, x, y, upper,
+      [&](std::size_t b, const double* in, double* out, std::size_t begin, std::size_t end) {
+        const std::size_t t = upper - 1 - b;
+        const auto& f = phi.at(t);
+        const auto& g = psi.at(t);
+        const bool psi_counts = t >= lower;
+        for (std::size_t s = begin; s < end; ++s) {
+          if (psi_counts && g[s])
+            out[s] = 1.0;
+          else if (f[s])
+            out[s] = row_times(P, static_cast<int>(s), in);
+          else
+            out[s] = 0.0;
+        }
+      });
   return x;
 }
 

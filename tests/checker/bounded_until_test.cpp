@@ -2,7 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <stdexcept>
+#include <utility>
+
+// The checker links OpenMP privately; this binary is not compiled with it, but it links the
+// runtime through the checker and can set the number of threads.
+#if __has_include(<omp.h>)
+#include <omp.h>
+#define HRISK_TEST_OPENMP 1
+#endif
 
 #include "checker/until.hpp"
 #include "tests/support/chains.hpp"
@@ -99,8 +109,8 @@ TEST(BoundedUntil, TimeVaryingEqualsProductWithStepCounter) {
     phis.push_back(f);
     psis.push_back(g);
   }
-  auto varying = bounded_until(base->transitions(), StepSets::per_step(phis),
-                               StepSets::per_step(psis), 0, k);
+  auto varying =
+      bounded_until(base->transitions(), StepSets::per_step(phis), StepSets::per_step(psis), 0, k);
   // Product: index (t, s) = t * n + s; the last layer loops on itself.
   const std::size_t N = n * (k + 1);
   models::DtmcBuilder pb(N);
@@ -125,6 +135,122 @@ TEST(BoundedUntil, TimeVaryingEqualsProductWithStepCounter) {
   for (std::size_t s = 0; s < n; ++s) {
     EXPECT_NEAR(varying[s], stat[s], 1e-14) << s;
     EXPECT_NEAR(varying[s], unbounded[s], 1e-12) << s;  // the product's horizon is k
+  }
+}
+
+/// A random DTMC big enough for the products to run on several threads (rows of 1 to 16
+/// successors, so that a split by rows differs from a split by non-zeros).
+models::Dtmc random_chain(std::size_t n, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<std::size_t> length(1, 16), pick(0, n - 1);
+  std::uniform_real_distribution<double> weight(0.01, 1.0);
+  models::DtmcBuilder b(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    std::vector<std::size_t> to(length(rng));
+    std::vector<double> w(to.size());
+    double total = 0;
+    for (std::size_t i = 0; i < to.size(); ++i) {
+      to[i] = pick(rng);
+      total += w[i] = weight(rng);
+    }
+    for (std::size_t i = 0; i < to.size(); ++i) b.add_transition(s, to[i], w[i] / total);
+  }
+  std::vector<models::BuildProblem> problems;
+  auto m = std::move(b).build({1e-9, true}, problems);
+  if (!m) throw std::runtime_error("random chain does not build");
+  return std::move(*m);
+}
+
+std::vector<models::StateSet> random_sets(std::size_t n, std::size_t count, double p,
+                                          std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::bernoulli_distribution coin(p);
+  std::vector<models::StateSet> sets(count, models::StateSet(n));
+  for (auto& set : sets)
+    for (std::size_t s = 0; s < n; ++s) set[s] = coin(rng);
+  return sets;
+}
+
+/// The textbook iteration, one thread, every row at every step, summed in index order.
+std::vector<double> serial_reference(const models::TransitionMatrix& P, const StepSets& phi,
+                                     const StepSets& psi, std::size_t lower, std::size_t upper) {
+  const std::size_t n = static_cast<std::size_t>(P.rows());
+  std::vector<double> x(n), y(n);
+  for (std::size_t s = 0; s < n; ++s) x[s] = psi.at(upper)[s] ? 1.0 : 0.0;
+  for (std::size_t t = upper; t-- > 0;) {
+    for (std::size_t s = 0; s < n; ++s) {
+      if (t >= lower && psi.at(t)[s]) {
+        y[s] = 1.0;
+      } else if (phi.at(t)[s]) {
+        double sum = 0.0;
+        for (models::TransitionMatrix::InnerIterator it(P, static_cast<Eigen::Index>(s)); it; ++it)
+          sum += it.value() * x[static_cast<std::size_t>(it.col())];
+        y[s] = sum;
+      } else {
+        y[s] = 0.0;
+      }
+    }
+    std::swap(x, y);
+  }
+  return x;
+}
+
+/// Runs `f` with 1, 2 and 3 OpenMP threads (3: more threads than this machine has cores).
+/// With more than one, the steps run in blocks, some on all threads and some on one.
+template <class F>
+void for_thread_counts(F f) {
+#ifdef HRISK_TEST_OPENMP
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    f(threads);
+  }
+  omp_set_num_threads(saved);
+#else
+  f(1);
+#endif
+}
+
+TEST(BoundedUntil, ParallelStaticSetsAreBitIdenticalToTheSerialIteration) {
+  const std::size_t n = 40000;  // ~340,000 non-zeros: enough work per step for threads
+  auto chain = random_chain(n, 1234);
+  const auto& P = chain.transitions();
+  ASSERT_GT(P.nonZeros(), 300000);
+  const auto phi = random_sets(n, 1, 0.9, 5)[0];
+  const auto psi = random_sets(n, 1, 0.01, 6)[0];
+  for (auto [lower, upper] : {std::pair<std::size_t, std::size_t>{0, 0},
+                              {0, 1},
+                              {0, 25},
+                              {0, 100},
+                              {3, 3},
+                              {1, 2},
+                              {4, 30},
+                              {7, 40}}) {
+    const auto expected = serial_reference(P, phi, psi, lower, upper);
+    for_thread_counts([&](int threads) {
+      EXPECT_EQ(bounded_until(P, phi, psi, lower, upper), expected)
+          << "U[" << lower << "," << upper << "] with " << threads << " threads";
+    });
+  }
+  // A value that really took many products: not all zeros and ones.
+  auto x = bounded_until(P, phi, psi, 0, 100);
+  EXPECT_GT(std::count_if(x.begin(), x.end(), [](double v) { return v > 0 && v < 1; }), 1000);
+}
+
+TEST(BoundedUntil, ParallelTimeVaryingSetsAreBitIdenticalToTheSerialIteration) {
+  const std::size_t n = 40000, k = 24;
+  auto chain = random_chain(n, 99);
+  const auto& P = chain.transitions();
+  // A phi and psi per step for steps 0 .. k-3: the last sets repeat up to k.
+  const auto phi = StepSets::per_step(random_sets(n, k - 2, 0.85, 7));
+  const auto psi = StepSets::per_step(random_sets(n, k - 2, 0.02, 8));
+  for (auto [lower, upper] :
+       {std::pair<std::size_t, std::size_t>{0, 1}, {0, 2}, {0, k}, {2, 2}, {5, k}, {0, k + 7}}) {
+    const auto expected = serial_reference(P, phi, psi, lower, upper);
+    for_thread_counts([&](int threads) {
+      EXPECT_EQ(bounded_until(P, phi, psi, lower, upper), expected)
+          << "U[" << lower << "," << upper << "] with " << threads << " threads";
+    });
   }
 }
 
