@@ -58,8 +58,12 @@ void DtmcBuilder::reserve(std::size_t transitions) {
 }
 
 void DtmcBuilder::add_transition(std::size_t from, std::size_t to, double probability) {
-  from_.push_back(static_cast<std::uint32_t>(from));
-  to_.push_back(static_cast<std::uint32_t>(to));
+  // Stored in 32 bits; an index beyond them is kept out of range (0xffffffff >= any n
+  // build() accepts, which is at most 2^31-1) so that build() reports it instead of a
+  // truncated index silently naming another state.
+  constexpr std::size_t kMax = std::numeric_limits<std::uint32_t>::max();
+  from_.push_back(static_cast<std::uint32_t>(std::min(from, kMax)));
+  to_.push_back(static_cast<std::uint32_t>(std::min(to, kMax)));
   prob_.push_back(probability);
 }
 

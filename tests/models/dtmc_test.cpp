@@ -43,6 +43,17 @@ TEST(DtmcBuilder, ReportsRowSumsWithTheirState) {
             "1.0000000000000001e-09)");
 }
 
+TEST(DtmcBuilder, AnIndexBeyond32BitsIsOutOfRangeNotAnotherState) {
+  // 2^32 + 1 used to be stored as 1, a valid state: the transition went to the wrong place.
+  DtmcBuilder b(2);
+  b.add_transition(0, (std::size_t{1} << 32) + 1, 1.0);
+  b.add_transition(1, 1, 1.0);
+  std::vector<BuildProblem> problems;
+  EXPECT_FALSE(std::move(b).build({}, problems));
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0].message, "transition 0 -> 4294967295: state index out of range [0, 1]");
+}
+
 TEST(DtmcBuilder, RefusesDuplicatesUnlessSummingIsAsked) {
   auto make = [] {
     DtmcBuilder b(1);
