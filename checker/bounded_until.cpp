@@ -211,20 +211,62 @@ void iterate_rows(const TransitionMatrix& matrix, const std::vector<int>& rows,
       });
 }
 
+// Breadth-first distances to psi through `through` states, as detail::distance_to computes
+// them (unreachable beyond max_steps), searched bottom-up (Beamer, Asanovic & Patterson,
+// "Direction-optimizing breadth-first search", SC 2012): each level scans the rows not
+// reached yet for a successor reached at an earlier level. It needs no predecessor graph,
+// whose construction costs about as much as ten products on rand1m (scattered writes), and
+// on a well-connected model it ends within a few levels. Where it would take many (long
+// chains, a slowly growing frontier) it stops after scanning kBottomUpBudget entries per
+// non-zero and searches top-down on the predecessor graph instead.
+constexpr std::size_t kBottomUpBudget = 4;
+
+std::vector<std::uint32_t> distances(const TransitionMatrix& matrix, const models::StateSet& psi,
+                                     const models::StateSet& through, std::size_t max_steps) {
+  const std::size_t n = psi.size();
+  const auto max_level =
+      static_cast<std::uint32_t>(std::min<std::size_t>(max_steps, detail::unreachable - 1));
+  const Csr P(matrix);
+  std::vector<std::uint32_t> dist(n, detail::unreachable);
+  std::vector<int> open;  // through states not reached yet
+  for (std::size_t s = 0; s < n; ++s) {
+    if (psi[s])
+      dist[s] = 0;
+    else if (through[s])
+      open.push_back(static_cast<int>(s));
+  }
+  const std::size_t budget = kBottomUpBudget * static_cast<std::size_t>(P.outer[n]) + n;
+  std::size_t scanned = 0;
+  for (std::uint32_t level = 1; level <= max_level && !open.empty(); ++level) {
+    if (scanned > budget)
+      return detail::distance_to(detail::Predecessors(matrix), psi, through, max_level);
+    std::size_t kept = 0;
+    for (int s : open) {
+      int k = P.outer[s];
+      while (k < P.outer[s + 1] && dist[static_cast<std::size_t>(P.inner[k])] >= level) ++k;
+      scanned += static_cast<std::size_t>(k - P.outer[s]) + 1;
+      if (k < P.outer[s + 1])
+        dist[static_cast<std::size_t>(s)] = level;
+      else
+        open[kept++] = s;
+    }
+    if (kept == open.size()) break;  // nothing new: the rest cannot reach psi
+    open.resize(kept);
+  }
+  return dist;
+}
+
 // Static sets: only rows of `active` states change; the others keep their fixed value, set
 // once in both buffers.
 std::vector<double> backward_static(const TransitionMatrix& P, const models::StateSet& phi,
                                     const models::StateSet& psi, std::size_t lower,
                                     std::size_t upper) {
   const std::size_t n = phi.size();
-  detail::Predecessors pred(P);
   // Phase 1 (steps lower..upper): psi states are 1; phi & !psi states that can reach psi
   // within upper - lower steps iterate; the rest are 0.
   const models::StateSet through = detail::unsettled(phi, psi);
   const std::size_t span = upper - lower;
-  auto dist = detail::distance_to(
-      pred, psi, through,
-      static_cast<std::uint32_t>(std::min<std::size_t>(span, detail::unreachable - 1)));
+  const auto dist = distances(P, psi, through, span);
   std::vector<double> x(n, 0.0);
   std::vector<int> active;
   for (std::size_t s = 0; s < n; ++s) {
@@ -290,16 +332,12 @@ ForwardResult forward_bounded_until(const TransitionMatrix& P, const std::vector
                                     const StepSets& phi, const StepSets& psi, std::size_t k,
                                     std::optional<Threshold> threshold) {
   const std::size_t n = initial.size();
-  detail::Predecessors pred(P);
   // live(s, t): from s at step t, psi can still be reached by step k. Static sets: a distance
   // bound; time-varying ones: one backward graph sweep per step.
   std::vector<std::uint32_t> dist;
   std::vector<models::StateSet> live;
   if (phi.is_static() && psi.is_static()) {
-    const models::StateSet through = detail::unsettled(phi.at(0), psi.at(0));
-    dist = detail::distance_to(
-        pred, psi.at(0), through,
-        static_cast<std::uint32_t>(std::min<std::size_t>(k, detail::unreachable - 1)));
+    dist = distances(P, psi.at(0), detail::unsettled(phi.at(0), psi.at(0)), k);
   } else {
     live.assign(k + 1, models::StateSet(n, false));
     live[k] = psi.at(k);

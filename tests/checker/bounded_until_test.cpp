@@ -254,6 +254,46 @@ TEST(BoundedUntil, ParallelTimeVaryingSetsAreBitIdenticalToTheSerialIteration) {
   }
 }
 
+/// A long chain (0 -> 1 -> ... -> n-1, each step taken with probability 1/2): the
+/// search for the states that can reach psi in time takes one level per state, so it gives up
+/// the bottom-up search for the predecessor graph; the values must not change.
+TEST(BoundedUntil, LongChainEqualsTheSerialIteration) {
+  const std::size_t n = 3000;
+  models::DtmcBuilder b(n);
+  for (std::size_t s = 0; s + 1 < n; ++s) {
+    b.add_transition(s, s, 0.5);
+    b.add_transition(s, s + 1, 0.5);
+  }
+  b.add_transition(n - 1, n - 1, 1.0);
+  auto chain = testing::build(std::move(b));
+  const auto& P = chain.transitions();
+  models::StateSet psi(n, false), phi(n, true);
+  psi[n - 1] = true;
+  phi[n / 2] = false;  // states below n/2 cannot get through
+  for (std::size_t k : {0, 1, 3, 10, 400, 2000, 5000}) {
+    EXPECT_EQ(bounded_until(P, phi, psi, 0, k), serial_reference(P, phi, psi, 0, k)) << k;
+    EXPECT_EQ(bounded_until(P, all(n), psi, 2, k + 2), serial_reference(P, all(n), psi, 2, k + 2))
+        << k;
+  }
+  auto x = bounded_until(P, all(n), psi, 0, 5000);
+  EXPECT_GT(x[0], 0.0);
+  EXPECT_LT(x[0], 1.0);
+}
+
+TEST(ForwardBoundedUntil, EqualsBackwardOnARandomModel) {
+  const std::size_t n = 40000, k = 60;
+  auto chain = random_chain(n, 4321);
+  const auto& P = chain.transitions();
+  const auto phi = random_sets(n, 1, 0.95, 11)[0];
+  const auto psi = random_sets(n, 1, 0.002, 12)[0];
+  const auto backward = bounded_until(P, phi, psi, 0, k);
+  for (std::size_t s : {0, 17, 20000, 39999}) {
+    std::vector<double> init(n, 0.0);
+    init[s] = 1.0;
+    EXPECT_NEAR(forward_bounded_until(P, init, phi, psi, k).reached, backward[s], 1e-12) << s;
+  }
+}
+
 TEST(ForwardBoundedUntil, EqualsBackwardAtTheInitialState) {
   auto chain = testing::gamblers_ruin(20, 0.48, 10);
   const auto& rich = *chain.find_label("rich");
