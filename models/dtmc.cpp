@@ -72,11 +72,11 @@ void DtmcBuilder::set_initial_states(std::vector<std::size_t> states) {
 }
 
 void DtmcBuilder::set_label(const std::string& name, StateSet states) {
-  for (auto& [label, set] : labels_) {
-    if (label == name) {
-      set = std::move(states);
-      return;
-    }
+  // By an index: a .lab may declare hundreds of thousands of labels.
+  const auto [it, added] = label_index_.try_emplace(name, labels_.size());
+  if (!added) {
+    labels_[it->second].second = std::move(states);
+    return;
   }
   labels_.emplace_back(name, std::move(states));
 }

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/SparseCore>
@@ -136,6 +137,7 @@ class DtmcBuilder {
   std::vector<double> prob_;
   std::optional<std::vector<std::size_t>> initial_;
   std::vector<std::pair<std::string, StateSet>> labels_;
+  std::unordered_map<std::string, std::size_t> label_index_;  // name -> position in labels_
   std::vector<StateVariable> variables_;
 
   /// Adds the labels ("init", "deadlock" first), initial states and variables to `dtmc`, whose

@@ -25,6 +25,7 @@
 #include <string_view>
 #include <system_error>
 #include <thread>
+#include <unordered_set>
 
 namespace hrisk::models {
 
@@ -833,6 +834,7 @@ void read_lab(std::string_view text, DtmcBuilder& builder, Reporter& r) {
   const std::size_t header_line = lines.number();
   std::map<std::size_t, std::size_t> slot_of_index;  // label index in file -> slot
   std::vector<std::pair<std::string, StateSet>> labels;
+  std::unordered_set<std::string> names;
   for (auto f = field(line); !f.empty(); f = field(line)) {
     auto eq = f.find('=');
     std::size_t index = 0;
@@ -849,11 +851,17 @@ void read_lab(std::string_view text, DtmcBuilder& builder, Reporter& r) {
       r.error(header_line, "label index " + std::to_string(index) + " is declared twice");
       return;
     }
-    for (const auto& l : labels)
-      if (l.first == label) {
-        r.error(header_line, "label \"" + label + "\" is declared twice");
-        return;
-      }
+    if (!names.insert(label).second) {  // a set: a header may declare 10^5 labels
+      r.error(header_line, "label \"" + label + "\" is declared twice");
+      return;
+    }
+    if (static_cast<double>(labels.size() + 1) * (static_cast<double>(n) / 8 + 16) >
+        static_cast<double>(physical_memory())) {
+      r.error(header_line, "the header declares more labels than fit in this machine's memory "
+                           "for " + std::to_string(n) + " states (" +
+                           std::to_string(labels.size() + 1) + " so far)");
+      return;
+    }
     slot_of_index[index] = labels.size();
     labels.emplace_back(std::move(label), StateSet(n, false));
   }

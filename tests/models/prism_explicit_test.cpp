@@ -165,6 +165,18 @@ TEST(PrismExplicit, RefusesAHeaderWhoseModelWouldNotFitBeforeAllocatingIt) {
       << huge.errors;
 }
 
+TEST(PrismExplicit, ReadsAHeaderOfTwoHundredThousandLabelsInLinearTime) {
+  // The duplicate-name checks were quadratic: this header took over a minute.
+  TempDir dir;
+  std::string lab = "0=\"init\"";
+  for (int i = 1; i < 200'000; ++i) lab += " " + std::to_string(i) + "=\"l" + std::to_string(i) + "\"";
+  lab += "\n0: 0 199999\n";
+  auto r = load_texts(dir, "1 1\n0 0 1\n", &lab);
+  ASSERT_TRUE(r.model) << r.errors;
+  EXPECT_EQ(r.model->labels().size(), 200'000u + 1);  // and "deadlock"
+  EXPECT_TRUE(r.model->find_label("l199999")->at(0));
+}
+
 TEST(PrismExplicit, RefusesAMissingFile) {
   TempDir dir;
   auto r = load_prism_explicit({dir.path() / "none.tra", std::nullopt, std::nullopt});
