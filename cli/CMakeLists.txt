@@ -11,6 +11,7 @@ add_executable(hrisk
   cmd_monitor.cpp
   cmd_simulate.cpp
   cell_setup.cpp
+  cli_options.cpp
   model_input.cpp
   scripts.cpp
 )

@@ -2,7 +2,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -15,6 +14,7 @@
 #include "abstraction/kernel.hpp"
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 
 namespace hrisk::cli {
@@ -47,23 +47,6 @@ std::optional<int> parse_factor(const std::string& name, const std::string& text
     return std::nullopt;
   }
   return k;
-}
-
-// MemAvailable from /proc/meminfo, bytes (0 if unknown).
-double available_memory() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  double kb;
-  std::string unit;
-  while (in >> key >> kb >> unit)
-    if (key == "MemAvailable:") return kb * 1024;
-  return 0;
-}
-
-std::string bytes_text(double b) {
-  if (b >= 1024.0 * 1024 * 1024) return fmt::format("{:.2f} GiB", b / (1024.0 * 1024 * 1024));
-  if (b >= 1024.0 * 1024) return fmt::format("{:.1f} MiB", b / (1024.0 * 1024));
-  return fmt::format("{:.0f} KiB", b / 1024.0);
 }
 
 int run_abstract(const AbstractArgs& a) {
@@ -149,21 +132,30 @@ void register_abstract(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "abstract", "Build the discrete abstraction's transition kernels from a motion model");
   cmd->add_option("model", args->model, "motion-model.json written by 'hrisk fit'")->required();
-  cmd->add_option("--dx", args->dx, "Position cell size, m")->capture_default_str();
-  cmd->add_option("--dt", args->dt, "Time step, s")->capture_default_str();
+  cmd->add_option("--dx", args->dx, "Position cell size, m")
+      ->check(real_in(1e-4, 100))
+      ->capture_default_str();
+  cmd->add_option("--dt", args->dt, "Time step, s")
+      ->check(real_in(1e-3, 60))
+      ->capture_default_str();
   cmd->add_option("--max-speed", args->max_speed, "Speed bound of the velocity grid, m/s")
+      ->check(real_in(0, 100))
       ->capture_default_str();
   cmd->add_option("--max-accel", args->max_accel,
-                  "Acceleration bound, m/s^2 (default: the model's support, nothing truncated)");
+                  "Acceleration bound, m/s^2 (default 0: the model's support, nothing truncated)")
+      ->check(zero_or_real_in(1e-3, 1e3));
   cmd->add_option("--cut", args->cut, "Successors with probability <= CUT go to epsilon")
+      ->check(real_in(0, 1, Ends::open_high))
       ->capture_default_str();
   cmd->add_option("--pdf", args->pdf, "Which fitted pdfs to use")
       ->check(CLI::IsMember({"selected", "gaussian", "kernels"}))
       ->capture_default_str();
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")
+      ->check(integer_in(0, kMaxThreads))
       ->capture_default_str();
   cmd->add_option("--memory-limit", args->memory_limit,
-                  "Refuse builds needing more bytes than this (default: available memory)");
+                  "Refuse builds needing more bytes than this (default 0: available memory)")
+      ->check(real_in(0, 1e18));
   cmd->add_option("--dv-factor", args->dv_factor,
                   "Velocity cells K dx/dt wide (integer >= 1; 1: the paper's aligned grid)")
       ->capture_default_str();

@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/resample.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
 
@@ -28,6 +30,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace hrisk::abstraction;
+
+// Bounds of the options (docs: hrisk fit --help).
+constexpr double kMinStep = 1e-3, kMaxStep = 3600;  // s: sampling and resampling steps
+constexpr double kMaxSpeed = 100;                   // m/s
+constexpr double kMaxAccel = 1000;                  // m/s^2: supports, edges, widths
+constexpr double kMinWidth = 1e-6;                  // m/s^2: histogram and kernel widths
+constexpr std::size_t kMaxBinsPerAxis = 100;
 
 struct FitArgs {
   std::vector<std::string> inputs;
@@ -45,8 +54,27 @@ struct FitArgs {
   std::string out;
   std::string plot;
   std::size_t plot_pdfs = 4;
+  double max_bins = 1e5;
   std::string command_line;
 };
+
+/// Histogram bins per pdf, estimated before the fit allocates them: the support over the
+/// width, the support as fit_motion_model derives it when not given (whole bins covering the
+/// 0.999 quantile of |U|).
+double histogram_bins(const std::vector<Transition>& transitions, double width,
+                      const std::optional<std::vector<double>>& support) {
+  if (support && support->size() == 2) return ((*support)[1] - (*support)[0]) / width;
+  std::vector<double> all;
+  all.reserve(2 * transitions.size());
+  for (const Transition& t : transitions) {
+    all.push_back(std::abs(t.next_par));
+    all.push_back(std::abs(t.next_perp));
+  }
+  const auto q =
+      all.begin() + static_cast<std::ptrdiff_t>(0.999 * static_cast<double>(all.size() - 1));
+  std::nth_element(all.begin(), q, all.end());
+  return 2 * std::max(1.0, std::ceil(*q / width - 0.5)) + 1;
+}
 
 std::string fmt_metric(double x) {
   return std::isfinite(x) ? fmt::format("{:7.4f}", x) : "      -";
@@ -110,13 +138,7 @@ int run_fit(const FitArgs& a) {
     return 1;
   }
   TrajectorySet set = std::move(loaded.set);
-  if (a.resample_dt) {
-    if (!(*a.resample_dt > 0.0)) {
-      std::cerr << "--resample: error: the step must be > 0\n";
-      return 1;
-    }
-    set = resample(set, *a.resample_dt);
-  }
+  if (a.resample_dt) set = resample(set, *a.resample_dt);
   const std::vector<Transition> transitions =
       extract_transitions(set.tracks, set.dt, a.standing_speed);
   if (transitions.empty()) {
@@ -162,9 +184,17 @@ int run_fit(const FitArgs& a) {
     }
     o.support = std::pair{(*a.support)[0], (*a.support)[1]};
   }
-  if (!(a.holdout >= 0.0 && a.holdout < 1.0)) {
-    std::cerr << "--holdout: error: expected a fraction in [0, 1)\n";
-    return 1;
+  {
+    const double width = a.histogram_width > 0 ? a.histogram_width : 0.01 / (set.dt * set.dt);
+    const double bins = histogram_bins(transitions, width, a.support);
+    if (!(bins <= a.max_bins)) {
+      std::cerr << fmt::format(
+          "error: the histograms would have about {:.3g} bins per pdf (the acceleration "
+          "support over the width {:g} m/s^2); the limit is {:g} (--max-bins): use a wider "
+          "--hist-width{}\n",
+          bins, width, a.max_bins, a.support ? " or a narrower --support" : "");
+      return 1;
+    }
   }
   MotionModelFile model;
   try {
@@ -219,8 +249,8 @@ int run_fit(const FitArgs& a) {
       std::cerr << "error: scripts/plot_fit.py not found (set HRISK_SCRIPTS_DIR)\n";
       return 1;
     }
-    const int rc =
-        run_program({python_interpreter(), script, a.out, a.plot, "--pdfs", std::to_string(a.plot_pdfs)});
+    const int rc = run_program(
+        {python_interpreter(), script, a.out, a.plot, "--pdfs", std::to_string(a.plot_pdfs)});
     if (rc != 0) {
       std::cerr << fmt::format(
           "error: the plot script failed (exit {}); it needs Python 3 with "
@@ -248,40 +278,59 @@ void register_fit(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--dt", args->dt,
                   "Sampling time, s (ETH/UCY: one annotation step, default 0.4; CSV: must "
-                  "match the data)");
+                  "match the data)")
+      ->check(real_in(kMinStep, kMaxStep));
   cmd->add_option("--resample", args->resample_dt,
-                  "Resample the tracks to this step, s (linear interpolation)");
+                  "Resample the tracks to this step, s (linear interpolation)")
+      ->check(real_in(kMinStep, kMaxStep));
   cmd->add_option("--bins", args->bins,
                   "Number of speed,a_par,a_perp bins for the data-derived default edges (speed: "
                   "quantiles; accelerations: symmetric about 0), e.g. 3,3,3")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(integer_in(1, kMaxBinsPerAxis));
   cmd->add_option("--speed-edges", args->speed_edges, "Speed bin edges, m/s (comma list)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(0, kMaxSpeed));
   cmd->add_option("--apar-edges", args->a_par_edges,
                   "Tangential acceleration bin edges, m/s^2 (comma list)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(-kMaxAccel, kMaxAccel));
   cmd->add_option("--aperp-edges", args->a_perp_edges,
                   "Normal acceleration bin edges, m/s^2 (comma list)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(-kMaxAccel, kMaxAccel));
   cmd->add_option("--min-samples", args->min_samples,
                   "Cells with fewer transitions use a pooled bin")
+      ->check(integer_in(1, 1'000'000'000))
       ->capture_default_str();
   cmd->add_option("--standing-speed", args->standing_speed,
                   "Below this speed (m/s) the heading is undefined: the standing class")
+      ->check(real_in(0, kMaxSpeed))
       ->capture_default_str();
   cmd->add_option("--support", args->support,
                   "Acceleration support LOWER,UPPER, m/s^2 (default: from the data)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(-kMaxAccel, kMaxAccel));
   cmd->add_option("--hist-width", args->histogram_width,
-                  "Histogram bin width, m/s^2 (default 0.01 m / dt^2)");
+                  "Histogram bin width, m/s^2 (default 0: 0.01 m / dt^2)")
+      ->check(zero_or_real_in(kMinWidth, kMaxAccel));
   cmd->add_option("--min-width", args->min_width,
-                  "Floor on kernel widths c, m/s^2 (default: the histogram width)");
+                  "Floor on kernel widths c, m/s^2 (default 0: the histogram width)")
+      ->check(zero_or_real_in(kMinWidth, kMaxAccel));
   cmd->add_option("--holdout", args->holdout, "Fraction of the tracks held out")
+      ->check(real_in(0, 1, Ends::open_high))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "The motion model file to write")->required();
   cmd->add_option("--plot", args->plot,
                   "Draw data pmfs and both fits of the most populated bins (PNG or SVG)");
-  cmd->add_option("--plot-pdfs", args->plot_pdfs, "Number of bins to plot")->capture_default_str();
+  cmd->add_option("--plot-pdfs", args->plot_pdfs, "Number of bins to plot")
+      ->check(integer_in(1, 100))
+      ->capture_default_str();
+  cmd->add_option("--max-bins", args->max_bins,
+                  "Refuse histograms of more bins per pdf than this (the support over "
+                  "--hist-width), estimated before the fit")
+      ->check(real_in(1, 1e9))
+      ->capture_default_str();
   cmd->callback([args, &exit_code] {
     std::ostringstream cl;
     cl << "fit";

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cell_setup.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 
 namespace hrisk::cli {
@@ -273,14 +274,19 @@ void register_monitor(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<MonitorCommand>();
   cmd->add_option("--scenario", o->scenario, "scenario file (.yaml)")->required();
   cmd->add_option("--abstraction", o->abstraction, "abstraction file (.hra)")->required();
-  cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)");
+  cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
+      ->check(seed());
   cmd->add_option("--deadline-ms", o->deadline_ms,
-                  "a prediction slower than this halts (default dt)");
+                  "a prediction slower than this halts, ms (default 0: dt)")
+      ->check(real_in(0, 1e6));
   cmd->add_option("--max-age", o->max_age,
-                  "a track not updated for this long halts, s (default 1.5 dt)");
+                  "a track not updated for this long halts, s (default 0: 1.5 dt)")
+      ->check(real_in(0, 1e6));
   cmd->add_option("--forget-after", o->forget_after,
-                  "forget a track unseen this long near the workspace border, s (default 1)");
-  cmd->add_option("--border", o->border, "width of the border band, m (default 0.5)");
+                  "forget a track unseen this long near the workspace border, s (default 1)")
+      ->check(real_in(0, 1e6));
+  cmd->add_option("--border", o->border, "width of the border band, m (default 0.5)")
+      ->check(real_in(0, 1e3));
   cmd->callback([o, &exit_code] { exit_code = run_monitor(*o); });
 }
 

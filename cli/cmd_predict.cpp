@@ -13,6 +13,7 @@
 #include "abstraction/local_dtmc.hpp"
 #include "api/hrisk.hpp"
 #include "cli/cell_setup.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/model_input.hpp"
 #include "models/robot_environment.hpp"
@@ -84,8 +85,8 @@ int run_predict(const PredictCommand& o) {
   j["question"] = sc.question == models::Question::plan ? "plan" : "go_commitment";
   j["go_time"] = sc.question == models::Question::plan ? nlohmann::ordered_json(nullptr)
                                                        : nlohmann::ordered_json(sc.go_time());
-  j["impact_rule"] = sc.impact_rule == models::ImpactRule::robot_speed ? "robot_speed"
-                                                                        : "relative_speed";
+  j["impact_rule"] =
+      sc.impact_rule == models::ImpactRule::robot_speed ? "robot_speed" : "relative_speed";
   j["probability"] = {p.bad, p.upper()};
   j["bad"] = p.bad;
   j["truncation"] = p.truncation;
@@ -189,8 +190,12 @@ void register_predict(CLI::App& app, int& exit_code) {
   cmd->add_option("--abstraction", o->abstraction, "abstraction file (.hra, hrisk abstract)")
       ->required();
   cmd->add_option("--state", o->state, "x,y,vx,vy[,ax,ay] in m, m/s, m/s^2")->required();
-  cmd->add_option("--time", o->time, "plan time of the robot, s (default 0)");
-  cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)");
+  cmd->add_option("--time", o->time,
+                  "plan time of the robot, s (default 0; the plan is realised up to it)")
+      ->check(real_in(0, kMaxPlanTime, Ends::closed,
+                      "the plan is realised up to this time, in memory"));
+  cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
+      ->check(seed());
   cmd->add_option("--props", o->props,
                   "also check these properties on the local DTMC (general path; atoms occupied, "
                   "relspeed, dist)");

@@ -31,6 +31,7 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "cli/cell_setup.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
 #include "sim/baselines.hpp"
@@ -74,6 +75,14 @@ struct SimulateCommand {
   bool no_plot = false;
   std::string command_line;
 };
+
+// Bounds of the options. A day is at most 24 h; the days, settings and shares multiply the
+// simulated steps (every prediction's latency is kept), so the days are bounded too.
+constexpr double kMaxHours = 24;
+constexpr std::size_t kMaxDays = 1000;
+constexpr double kMaxBootstrapDraws = 1e8;  // replicates x days, 8 bytes each
+constexpr double kMaxSpeed = 100;           // m/s
+constexpr double kMaxDistance = 1000;       // m
 
 /// The default sweep of the sensor's range, as factors of the reference range.
 constexpr double kRangeFactors[] = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5};
@@ -638,17 +647,14 @@ bool check_options(const SimulateCommand& o) {
     return fail(
         "give the operators' paths: --trajectories FILES (e.g. ETH/UCY) and/or --model "
         "motion-model.json");
-  if (!(o.hours > 0) || o.thresholds.empty())
-    return fail("--hours must be > 0 and --thresholds non-empty");
-  if (o.days == 0) return fail("--days must be at least 1");
-  for (double t : o.thresholds)
-    if (!(t > 0 && t <= 1)) return fail(fmt::format("threshold {} is not in (0, 1]", t));
-  for (double r : o.proximity_ranges)
-    if (!(r > 0)) return fail(fmt::format("proximity range {} is not > 0", r));
-  for (double v : o.ssm_speeds)
-    if (!(v >= 0)) return fail(fmt::format("SSM human speed {} is not >= 0", v));
-  if (!(o.proximity_quantile > 0 && o.proximity_quantile <= 1))
-    return fail("--proximity-quantile must be in (0, 1]");
+  // Each value's range is checked by its option's validator; what is left spans options.
+  if (o.thresholds.empty()) return fail("--thresholds must not be empty");
+  const double draws = static_cast<double>(o.bootstrap) * static_cast<double>(o.days);
+  if (draws > kMaxBootstrapDraws)
+    return fail(fmt::format(
+        "the bootstrap would draw {:.3g} day indices (--bootstrap {} x --days {}), held in "
+        "memory (about {}); at most {:g}: fewer --bootstrap replicates",
+        draws, o.bootstrap, o.days, bytes_text(8 * draws), kMaxBootstrapDraws));
   return true;
 }
 
@@ -813,30 +819,39 @@ void register_simulate(CLI::App& app, int& exit_code) {
   cmd->add_option("--abstraction", o->abstraction, "abstraction file (.hra, hrisk abstract)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--hours", o->hours, "length of each day, h (default 8)");
+  cmd->add_option("--hours", o->hours, "length of each day, h (default 8)")
+      ->check(positive_up_to(kMaxHours));
   cmd->add_option("--days", o->days,
-                  "paired days: every setting runs on the same operators and plan (default 1)");
+                  "paired days: every setting runs on the same operators and plan (default 1)")
+      ->check(integer_in(1, kMaxDays));
   cmd->add_option("--thresholds", o->thresholds,
                   "halt thresholds θ of the predictor (default 0.001,0.01,0.05,0.1)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(positive_up_to(1));
   cmd->add_option("--fast-share", o->fast_shares,
                   "shares of fast motion to simulate, dwells rescaled (default: the scenario's)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(0, 1));
   cmd->add_option("--proximity-ranges", o->proximity_ranges,
                   "m: the proximity sensor's ranges swept (default 0.25,0.5,0.75,1,1.25,1.5 × the "
                   "reference range, which is always included)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(positive_up_to(kMaxDistance));
   cmd->add_option("--proximity-quantile", o->proximity_quantile,
                   "the reference range is this quantile of the distance a person covers in "
-                  "T_stop on the operators' paths (default 0.999)");
+                  "T_stop on the operators' paths (default 0.999)")
+      ->check(positive_up_to(1));
   cmd->add_option("--max-human-speed", o->max_human_speed,
-                  "m/s: instead, the reference range is this speed times T_stop");
+                  "m/s: instead, the reference range is this speed times T_stop")
+      ->check(positive_up_to(kMaxSpeed));
   cmd->add_option("--ssm-speeds", o->ssm_speeds,
                   "m/s: ISO/TS 15066 SSM's assumed human speeds swept (default "
                   "0.4,0.8,1.2,1.6,2.0)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(real_in(0, kMaxSpeed));
   cmd->add_option("--seed", o->seed,
-                  "seed of the plans, the operators, their paths and the bootstrap (default 1)");
+                  "seed of the plans, the operators, their paths and the bootstrap (default 1)")
+      ->check(seed());
   cmd->add_option("--out", o->out, "output directory")->required();
   cmd->add_option("--trajectories", o->trajectories,
                   "recorded trajectory files (ETH/UCY or CSV), placed around the robot")
@@ -848,26 +863,35 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "compared with the operators' (held_out in outcomes.json)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--arrivals-per-hour", o->arrivals_per_hour,
-                  "rate of the Poisson process of operators entering (default 30)");
+                  "rate of the Poisson process of operators entering (default 30)")
+      ->check(positive_up_to(3600));
   cmd->add_option("--approach-radius", o->approach_radius,
-                  "m: paths are centred uniformly within this distance of the base (default 1.8)");
+                  "m: paths are centred uniformly within this distance of the base (default 1.8)")
+      ->check(real_in(0, kMaxDistance));
   cmd->add_option("--entry-distance", o->entry_distance,
                   "m: operators are first seen at least this far from the base (default: reach + "
                   "inflation + the reference proximity range, so every policy sees them coming; "
-                  "0: anywhere, as a recorded track may start mid-scene)");
+                  "0: anywhere, as a recorded track may start mid-scene)")
+      ->check(real_in(0, kMaxDistance));
   cmd->add_option("--min-path-length", o->min_path_length,
-                  "m: shorter paths are not used (default 2)");
+                  "m: shorter paths are not used (default 2)")
+      ->check(real_in(0, kMaxDistance));
   cmd->add_option("--braking-time", o->braking_time,
                   "s: after a halt takes effect the robot slows to a stop over this time "
-                  "(default T_stop; 0: it stops at once)");
+                  "(default T_stop; 0: it stops at once)")
+      ->check(real_in(0, 60));
   cmd->add_option("--resume-after", o->resume_after,
-                  "a halted robot resumes after this many consecutive go decisions (default 1)");
+                  "a halted robot resumes after this many consecutive go decisions (default 1)")
+      ->check(integer_in(1, 1'000'000));
   cmd->add_option("--substeps", o->substeps,
-                  "checks of the true trajectories for contacts per step (default 10)");
+                  "checks of the true trajectories for contacts per step (default 10)")
+      ->check(integer_in(1, 1000));
   cmd->add_option("--threads", o->threads,
-                  "days simulated in parallel (default 0: the hardware's threads)");
+                  "days simulated in parallel (default 0: the hardware's threads)")
+      ->check(integer_in(0, kMaxThreads));
   cmd->add_option("--bootstrap", o->bootstrap,
-                  "bootstrap replicates over the days for the 95 % intervals (default 2000)");
+                  "bootstrap replicates over the days for the 95 % intervals (default 2000)")
+      ->check(integer_in(1, 1'000'000));
   cmd->add_flag("--no-plot", o->no_plot, "do not draw the figures");
   cmd->callback([o, &exit_code] {
     std::string cl =

@@ -12,12 +12,17 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/write_trajectories.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "models/human_motion.hpp"
 
 namespace hrisk::cli {
 
 namespace {
+
+// The states are held in memory, then written as CSV (about 100 bytes per sample in all).
+constexpr std::size_t kMaxTracks = 1'000'000, kMaxSteps = 1'000'000;
+constexpr double kMaxSamples = 1e7;
 
 struct SimulateArgs {
   std::string model;
@@ -36,8 +41,12 @@ int run_simulate(const SimulateArgs& a) {
     std::cerr << loaded.error << "\n";
     return 1;
   }
-  if (!(a.speed >= 0.0) || !(a.area >= 0.0)) {
-    std::cerr << "error: --speed and --area must be >= 0\n";
+  const double samples = static_cast<double>(a.tracks) * (static_cast<double>(a.steps) + 1);
+  if (samples > kMaxSamples) {
+    std::cerr << fmt::format(
+        "error: {} tracks of {} steps are {:.3g} samples, held in memory (about {}); at most {:g} "
+        "(fewer --tracks or --steps; run it several times with different --seed for more)\n",
+        a.tracks, a.steps, samples, bytes_text(100 * samples), kMaxSamples);
     return 1;
   }
   const abstraction::PdfChoice choice = a.pdf == "gaussian"  ? abstraction::PdfChoice::gaussian
@@ -77,12 +86,18 @@ void register_simulate_trajectories(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "simulate-trajectories", "Synthetic trajectories (CSV t,id,x,y) from a motion model, seeded");
   cmd->add_option("--model", args->model, "motion-model.json written by 'hrisk fit'")->required();
-  cmd->add_option("--tracks", args->tracks, "Number of trajectories")->capture_default_str();
-  cmd->add_option("--steps", args->steps, "Steps per trajectory")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--tracks", args->tracks, "Number of trajectories")
+      ->check(integer_in(1, kMaxTracks))
+      ->capture_default_str();
+  cmd->add_option("--steps", args->steps, "Steps per trajectory")
+      ->check(integer_in(1, kMaxSteps))
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Random seed")->check(seed())->capture_default_str();
   cmd->add_option("--speed", args->speed, "Initial speed, m/s (random heading)")
+      ->check(real_in(0, 100))
       ->capture_default_str();
   cmd->add_option("--area", args->area, "Start positions uniform in [0, AREA]^2, m")
+      ->check(real_in(0, 1e6))
       ->capture_default_str();
   cmd->add_option("--pdf", args->pdf, "Which fitted pdfs to sample")
       ->check(CLI::IsMember({"selected", "gaussian", "kernels"}))

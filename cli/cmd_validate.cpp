@@ -16,9 +16,12 @@
 #include <fmt/format.h>
 
 #include "abstraction/abstraction_file.hpp"
+#include "abstraction/grid.hpp"
+#include "abstraction/kernel.hpp"
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/validate.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
 
@@ -40,7 +43,39 @@ struct ValidateArgs {
   std::string sweep;
   std::string plot;
   std::string csv;
+  double max_states = 2e7;
 };
+
+constexpr std::size_t kMaxSamples = 1'000'000'000;   // Monte Carlo: about 10 min a step
+constexpr double kMinDx = 1e-4, kMaxDx = 100;        // m, as hrisk abstract --dx
+constexpr double kStateBounds[] = {1e4, 100, 1000};  // |position| m, |velocity| m/s, |a| m/s^2
+
+/// The states region_probability stores before its last step, estimated before it runs: it
+/// expands every state by its kernel's successors and merges equal cells, so step t holds at
+/// most about s^t states for s successors per kernel (s^t is close while the reachable cells
+/// are not exhausted: the s^m successor terms of the last step, which it counts, were 1.9e5
+/// estimated against 1.7e5 counted at 5 cm and m = 3, 1.1e7 against 9.4e6 at m = 4; beyond,
+/// merging makes it an overestimate). The last step only sums successor probabilities (a few ns
+/// each) and stores nothing; a stored state costs about 1 us and 100 bytes (m = 5 at 5 cm: 1.1e7
+/// estimated, 13 s).
+double stored_states(double successors_per_kernel, std::size_t steps) {
+  double total = 0, layer = 1;
+  for (std::size_t t = 1; t < steps && total < 1e300; ++t) total += layer *= successors_per_kernel;
+  return total;
+}
+
+/// Refuses a horizon whose DTMC exploration would store more than `limit` states.
+bool horizon_fits(double successors_per_kernel, std::size_t steps, double limit,
+                  const std::string& where) {
+  const double stored = stored_states(std::max(1.0, successors_per_kernel), steps);
+  if (stored <= limit) return true;
+  std::cerr << fmt::format(
+      "error: P(F<={} region){} on the DTMC would store about {:.3g} states ({:.3g} successors "
+      "per kernel, to the power of each step but the last); the limit is {:g} (--max-states); "
+      "use fewer --steps or raise --max-states (about 100 bytes and 1 us per state)\n",
+      steps, where, stored, successors_per_kernel, limit);
+  return false;
+}
 
 bool parse_list(const std::string& text, std::vector<double>& out) {
   out.clear();
@@ -53,6 +88,44 @@ bool parse_list(const std::string& text, std::vector<double>& out) {
     out.push_back(v);
   }
   return !out.empty();
+}
+
+/// The grid study builds an abstraction at each dx and explores its DTMC: both are estimated
+/// first. Kernels have the same spread in m/s^2 at every dx, so a kernel's successors scale
+/// with (dx0 / dx)^2 from the loaded abstraction's dx0; the build's memory is
+/// Abstraction::estimate's for the whole grid (the study builds only the velocities its steps
+/// reach, so this is an upper bound).
+bool sweep_fits(const abstraction::Abstraction& abs, const models::HumanMotionParameters& params,
+                const std::vector<double>& dxs, std::size_t steps, double max_states) {
+  const abstraction::Grid& g = abs.grid();
+  const double per_kernel =
+      abs.num_kernels() ? static_cast<double>(abs.num_successors()) / abs.num_kernels() : 1.0;
+  double reach_accel = 0;
+  for (const auto& m : params.pdfs)
+    reach_accel = std::max(reach_accel, std::hypot(std::max(-m.a_par.lower(), m.a_par.upper()),
+                                                   std::max(-m.a_perp.lower(), m.a_perp.upper())));
+  const double memory = available_memory();
+  for (double dx : dxs) {
+    const double scale = g.dx() / dx;
+    if (!horizon_fits(per_kernel * scale * scale, steps, max_states,
+                      fmt::format(" of the grid study at dx = {} m", dx)))
+      return false;
+    std::string err;
+    const auto grid = abstraction::Grid::make(
+        {dx, g.dt(), g.spec().max_speed, reach_accel, g.dv_factor(), g.da_factor()}, err);
+    if (!grid) continue;  // the study skips it
+    abstraction::KernelOptions ko;
+    ko.cut = abs.cut();
+    const auto est = abstraction::Abstraction::estimate(*grid, params, ko);
+    if (memory > 0 && static_cast<double>(est.peak_bytes) > memory) {
+      std::cerr << fmt::format(
+          "error: --sweep-dx {}: the abstraction at this dx needs up to {} ({} kernels) but {} "
+          "are available; use a coarser dx\n",
+          dx, bytes_text(static_cast<double>(est.peak_bytes)), est.kernels, bytes_text(memory));
+      return false;
+    }
+  }
+  return true;
 }
 
 int run_validate(const ValidateArgs& a) {
@@ -98,8 +171,42 @@ int run_validate(const ValidateArgs& a) {
     std::cerr << "error: --region must be x_min,x_max,y_min,y_max with min < max (m)\n";
     return 1;
   }
-  if (a.samples == 0) {
-    std::cerr << "error: --samples must be > 0\n";
+  // Cells are ints: positions, velocities and accelerations far beyond any grid would overflow
+  // them (the velocity and acceleration cells are then checked against the grid).
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (!(std::abs(st[i]) <= kStateBounds[i / 2])) {
+      std::cerr << fmt::format(
+          "error: --state: |x|, |y| must be <= {:g} m, |vx|, |vy| <= {:g} m/s, |ax|, |ay| <= "
+          "{:g} m/s^2 (found {})\n",
+          kStateBounds[0], kStateBounds[1], kStateBounds[2], st[i]);
+      return 1;
+    }
+  for (double r : rg)
+    if (!(std::abs(r) <= kStateBounds[0])) {
+      std::cerr << fmt::format("error: --region: every bound must be within +-{:g} m (found {})\n",
+                               kStateBounds[0], r);
+      return 1;
+    }
+  const double successors_per_kernel =
+      abs.num_kernels() ? static_cast<double>(abs.num_successors()) / abs.num_kernels() : 1.0;
+  if (!horizon_fits(successors_per_kernel, a.steps, a.max_states, "")) return 1;
+  // The grid study's values are checked before anything runs.
+  std::vector<double> dxs;
+  if (!a.sweep.empty()) {
+    if (!parse_list(a.sweep, dxs)) {
+      std::cerr << "error: --sweep-dx must be a comma list of cell sizes (m)\n";
+      return 1;
+    }
+    for (double d : dxs)
+      if (!(d >= kMinDx && d <= kMaxDx)) {
+        std::cerr << fmt::format(
+            "error: --sweep-dx: every dx must be in [{:g}, {:g}] m (found {})\n", kMinDx, kMaxDx,
+            d);
+        return 1;
+      }
+    if (!sweep_fits(abs, params, dxs, a.steps, a.max_states)) return 1;
+  } else if (!a.plot.empty()) {
+    std::cerr << "error: --plot needs --sweep-dx\n";
     return 1;
   }
   const abstraction::Box region{rg[0], rg[1], rg[2], rg[3]};
@@ -173,16 +280,6 @@ int run_validate(const ValidateArgs& a) {
 
   // 3. The grid study.
   if (!a.sweep.empty()) {
-    std::vector<double> dxs;
-    if (!parse_list(a.sweep, dxs)) {
-      std::cerr << "error: --sweep-dx must be a comma list of cell sizes (m)\n";
-      return 1;
-    }
-    for (double d : dxs)
-      if (!(d > 0)) {
-        std::cerr << fmt::format("error: --sweep-dx: every dx must be > 0 (found {})\n", d);
-        return 1;
-      }
     const auto mc0 =
         abstraction::region_probability_mc(model, start, a.steps, region, a.samples, a.seed + 2);
     abstraction::KernelOptions ko;
@@ -237,9 +334,6 @@ int run_validate(const ValidateArgs& a) {
       }
       std::cout << "wrote " << a.plot << "\n";
     }
-  } else if (!a.plot.empty()) {
-    std::cerr << "error: --plot needs --sweep-dx\n";
-    return 1;
   }
   return 0;
 }
@@ -255,18 +349,30 @@ void register_validate(CLI::App& app, int& exit_code) {
   cmd->add_option("--pdf", args->pdf, "Which fitted pdfs (as given to 'hrisk abstract')")
       ->check(CLI::IsMember({"selected", "gaussian", "kernels"}))
       ->capture_default_str();
-  cmd->add_option("--samples", args->samples, "Monte Carlo samples")->capture_default_str();
+  cmd->add_option("--samples", args->samples, "Monte Carlo samples")
+      ->check(integer_in(1, kMaxSamples))
+      ->capture_default_str();
   cmd->add_option("--state", args->state, "Start state x,y,vx,vy[,ax,ay] (m, m/s, m/s^2)")
       ->capture_default_str();
-  cmd->add_option("--steps", args->steps, "Horizon m of the region probability")
+  cmd->add_option("--steps", args->steps,
+                  "Horizon m of the region probability (the predictor's horizon is at most " +
+                      std::to_string(kMaxHorizonSteps) + " steps)")
+      ->check(integer_in(
+          0, kMaxHorizonSteps,
+          "the predictor's horizon is at most " + std::to_string(kMaxHorizonSteps) + " steps"))
       ->capture_default_str();
   cmd->add_option("--region", args->region, "Region box x_min,x_max,y_min,y_max (m)")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Random seed")->check(seed())->capture_default_str();
   cmd->add_option("--sweep-dx", args->sweep,
                   "Grid study over these cell sizes, e.g. 0.1,0.05,0.02");
   cmd->add_option("--plot", args->plot, "Plot of the grid study (PNG or SVG)");
   cmd->add_option("--csv", args->csv, "Write the grid study table as CSV");
+  cmd->add_option("--max-states", args->max_states,
+                  "Refuse a region probability whose DTMC exploration would store more states "
+                  "than this, estimated before it runs")
+      ->check(real_in(1, 1e15))
+      ->capture_default_str();
   cmd->callback([args, &exit_code] { exit_code = run_validate(*args); });
 }
 

@@ -1,8 +1,12 @@
 #include "cli/model_input.hpp"
 
+#include <cmath>
+
 #include <charconv>
 #include <filesystem>
 #include <iostream>
+
+#include "cli/cli_options.hpp"
 
 namespace hrisk::cli {
 
@@ -28,7 +32,7 @@ void add_model_options(CLI::App& cmd, ModelOptions& options) {
   cmd.add_flag("--sum-duplicates", options.sum_duplicates,
                "add up duplicate (i, j) transitions, as PRISM does, instead of refusing them");
   cmd.add_option("--row-tolerance", options.row_tolerance, "allowed |row sum - 1| (default 1e-9)")
-      ->check(CLI::PositiveNumber);
+      ->check(real_in(0, 1));
 }
 
 std::optional<models::Dtmc> load_model(const ModelOptions& options,
@@ -56,6 +60,7 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
 }
 
 std::string format_number(double value) {
+  if (std::isinf(value)) return value > 0 ? "Infinity" : "-Infinity";  // as PRISM prints it
   char buf[32];
   auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
   return std::string(buf, ptr);
