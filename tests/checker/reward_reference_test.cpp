@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,34 @@ TEST_P(PrismRewardReference, AgreesWithPrism) {
     ++checked;
   }
   EXPECT_EQ(checked, expected.size());
+}
+
+TEST(ExampleFiles, DieRewardsGivesItsResultLines) {
+  const auto examples = std::filesystem::path(HRISK_SOURCE_DIR) / "examples";
+  auto loaded = models::load_prism_explicit(models::sibling_paths(examples / "die.tra"));
+  ASSERT_TRUE(loaded.model);
+  std::ifstream in(examples / "die-rewards.pctl");
+  std::stringstream text;
+  text << in.rdbuf();
+  auto properties = testing::resolve(text.str(), *loaded.model);
+  // The RESULT lines, in order.
+  std::vector<std::string> results;
+  std::istringstream lines(text.str());
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("// RESULT: ", 0) == 0) results.push_back(line.substr(11));
+  ASSERT_EQ(properties.size(), results.size());
+  ASSERT_EQ(properties.size(), 5u);
+  for (std::size_t i = 0; i < properties.size(); ++i) {
+    SCOPED_TRACE(properties[i].text);
+    auto r = check(*loaded.model, *properties[i].expr);
+    ASSERT_EQ(r.error, "");
+    const double expected = results[i] == "Infinity" ? std::numeric_limits<double>::infinity()
+                                                     : std::stod(results[i]);
+    if (std::isinf(expected))
+      EXPECT_EQ(r.value, expected);
+    else
+      EXPECT_NEAR(r.value, expected, 1e-12);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Prism, PrismRewardReference,
