@@ -142,6 +142,10 @@ int run_check(const CheckCommand& o) {
   }
   std::vector<properties::Diagnostic> const_diags;
   auto overrides = lang::parse_const_overrides(o.constants, const_diags);
+  if (!properties::has_errors(const_diags)) {
+    auto unknown = lang::check_const_names(*parsed.file, overrides, o.props);
+    const_diags.insert(const_diags.end(), unknown.begin(), unknown.end());
+  }
   if (properties::has_errors(const_diags)) {
     std::cerr << properties::format(const_diags, properties::Source{"--const", o.constants});
     return 1;

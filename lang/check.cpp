@@ -1217,10 +1217,29 @@ std::vector<ConstOverride> parse_const_overrides(std::string_view text,
                              [&](const ConstOverride& o) { return o.name == name; })) {
         diagnostics.push_back({Severity::error, item, "constant '" + name + "' is given twice"});
       } else {
-        out.push_back({name, value});
+        out.push_back(
+            {name, value, Span{static_cast<std::uint32_t>(nb), static_cast<std::uint32_t>(ne)}});
       }
     }
     pos = end + 1;
+  }
+  return out;
+}
+
+std::vector<Diagnostic> check_const_names(const PropertyFile& file,
+                                          const std::vector<ConstOverride>& overrides,
+                                          std::string_view file_name) {
+  std::vector<std::string> declared;
+  for (const ConstDecl& c : file.constants) declared.push_back(c.name);
+  std::vector<Diagnostic> out;
+  for (const ConstOverride& o : overrides) {
+    if (std::find(declared.begin(), declared.end(), o.name) != declared.end()) continue;
+    std::string message = "no constant named '" + o.name + "' in " + std::string(file_name);
+    if (auto s = nearest(o.name, declared))
+      message += "; did you mean '" + *s + "'?";
+    else if (declared.empty())
+      message += " (it declares no constants)";
+    out.push_back({Severity::error, o.name_span, std::move(message)});
   }
   return out;
 }

@@ -44,11 +44,19 @@ struct CheckedProperty {
 struct ConstOverride {
   std::string name;
   std::string value;
+  properties::Span name_span{};  // of `name` in the text given to parse_const_overrides
 };
 
 /// Parses `m=3,theta=0.05`. Diagnostics refer to the text itself (show it as "--const").
 std::vector<ConstOverride> parse_const_overrides(std::string_view text,
                                                  std::vector<properties::Diagnostic>& diagnostics);
+
+/// An error for each override that names no constant declared in `file`, at its name in the
+/// --const text, with the nearest declared name suggested. `file_name`: the property file, as
+/// the message names it.
+std::vector<properties::Diagnostic> check_const_names(const properties::PropertyFile& file,
+                                                      const std::vector<ConstOverride>& overrides,
+                                                      std::string_view file_name);
 
 struct CheckResult {
   std::vector<CheckedProperty> properties;  // empty if any error

@@ -93,7 +93,8 @@ TEST(Cli, ExportRoundTrips) {
 TEST(Cli, CheckPrintsEveryPropertyAndItsResult) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "die.pctl");
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("Model checking: P=? [ F \"six\" ]\nResult: 0.16666666666666666 (closed-form+umfpack, certified exact up to rounding"),
+  EXPECT_NE(r.out.find("Model checking: P=? [ F \"six\" ]\nResult: 0.16666666666666666 "
+                       "(closed-form+umfpack, certified exact up to rounding"),
             std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find(
@@ -131,7 +132,8 @@ TEST(Cli, CheckExportsResultsAsCsvAndJson) {
   std::getline(in, header);
   std::getline(in, first);
   EXPECT_EQ(header, "index,name,property,value,method,iterations,time_ms");
-  EXPECT_EQ(first.rfind("1,,\"P=? [ F \"\"six\"\" ]\",0.16666666666666666,closed-form+umfpack,", 0), 0u)
+  EXPECT_EQ(first.rfind("1,,\"P=? [ F \"\"six\"\" ]\",0.16666666666666666,closed-form+umfpack,", 0),
+            0u)
       << first;
 }
 
@@ -144,13 +146,35 @@ TEST(Cli, CheckReportsPropertyErrorsWithFileLineAndColumn) {
   EXPECT_NE(r.out.find("six"), std::string::npos);  // the suggestion
 }
 
+TEST(Cli, CheckRefusesUnknownConstantNamesWithASuggestion) {
+  hrisk::testing::TempDir dir;
+  auto props = dir.write("c.pctl", "const int typo;\nP>=0.1 [ F<=typo \"six\" ]\n");
+  auto r = hrisk("check " + kExamples + "die.tra --props " + props.string() + " --const tpyo=3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "--const:1:1: error: no constant named 'tpyo' in " + props.string() +
+                       "; did you mean 'typo'?\n  tpyo=3\n  ^~~~\n");
+  // Located at each unknown name; a file without constants says so.
+  auto none = hrisk("check " + kExamples + "die.tra --props " + kExamples +
+                    "die.pctl --const 'm=1, zzz=2'");
+  EXPECT_EQ(none.exit_code, 1);
+  const std::string file = kExamples + "die.pctl";
+  EXPECT_EQ(none.out, "--const:1:1: error: no constant named 'm' in " + file +
+                          " (it declares no constants)\n  m=1, zzz=2\n  ^\n"
+                          "--const:1:6: error: no constant named 'zzz' in " +
+                          file + " (it declares no constants)\n  m=1, zzz=2\n       ^~~\n");
+  // The declared name works.
+  auto ok = hrisk("check " + kExamples + "die.tra --props " + props.string() + " --const typo=3");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out;
+}
+
 TEST(Cli, CheckExplainsRobotAtomsOnAModelWithoutEnvironment) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "collision.pctl");
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.out.find("collision.pctl:12:19: error: unknown variable or constant 'occupied'; it is "
-                       "a time-varying atom of the robot environment, which this model has none "
-                       "of (check such properties with hrisk predict --props)"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("collision.pctl:12:19: error: unknown variable or constant 'occupied'; it is "
+                 "a time-varying atom of the robot environment, which this model has none "
+                 "of (check such properties with hrisk predict --props)"),
+      std::string::npos)
       << r.out;
 }
 
