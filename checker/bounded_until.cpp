@@ -60,9 +60,6 @@ using models::TransitionMatrix;
 // kMinParallelWork non-zeros per step (~0.2 ms) everything stays on one thread (the small
 // models of the collision predictor among them).
 //
-// Software prefetch of the gathered x entries (__builtin_prefetch 8 to 32 entries or 2 to 8
-// rows ahead) was tried and gave nothing measurable on these machines (docs/benchmarks.md),
-// so the kernel is the plain loop.
 constexpr std::size_t kMinParallelWork = std::size_t{1} << 18;
 constexpr int kChunksPerThread = 16;
 
@@ -125,14 +122,27 @@ struct Csr {
   const int* outer;
   const int* inner;
   const double* value;
+  int nnz;
   explicit Csr(const TransitionMatrix& P)
-      : outer(P.outerIndexPtr()), inner(P.innerIndexPtr()), value(P.valuePtr()) {}
+      : outer(P.outerIndexPtr()),
+        inner(P.innerIndexPtr()),
+        value(P.valuePtr()),
+        nnz(std::max(1, outer[P.rows()])) {}
   // The cost of row s in a product: its non-zeros plus one for the row's own load and store.
   std::size_t work(int s) const { return static_cast<std::size_t>(outer[s + 1] - outer[s]) + 1; }
 };
 
-// Row s of P times x, summed in index order (the order every thread count keeps).
+// Row s of P times x, summed in index order (the order every thread count keeps). It first
+// asks for the matrix's values and columns kStreamAhead bytes further on: the products stream
+// both arrays, and on these machines the prefetch saves 20-30 % of a product's time
+// (docs/benchmarks.md), while prefetching the gathered x entries saves nothing measurable.
+// (A prefetch never faults; the clamp keeps the address inside the arrays.)
+constexpr int kStreamAhead = 2048;
+
 inline double row_times(const Csr& P, int s, const double* x) {
+  const int room = P.nnz - 1 - P.outer[s];
+  __builtin_prefetch(P.value + P.outer[s] + std::min(room, kStreamAhead / 8), 0, 0);
+  __builtin_prefetch(P.inner + P.outer[s] + std::min(room, kStreamAhead / 4), 0, 0);
   double sum = 0.0;
   for (int k = P.outer[s]; k < P.outer[s + 1]; ++k) sum += P.value[k] * x[P.inner[k]];
   return sum;
