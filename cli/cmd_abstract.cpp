@@ -132,12 +132,10 @@ void register_abstract(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "abstract", "Build the discrete abstraction's transition kernels from a motion model");
   cmd->add_option("model", args->model, "motion-model.json written by 'hrisk fit'")->required();
-  cmd->add_option("--dx", args->dx, "Position cell size, m")
-      ->check(real_in(1e-4, 100))
-      ->capture_default_str();
-  cmd->add_option("--dt", args->dt, "Time step, s")
-      ->check(real_in(1e-3, 60))
-      ->capture_default_str();
+  // --dx and --dt: finite and > 0, checked by Grid::make (with the grid's size: a grid too fine
+  // is refused there, one too coarse is a single cell), before the memory estimate.
+  cmd->add_option("--dx", args->dx, "Position cell size, m")->capture_default_str();
+  cmd->add_option("--dt", args->dt, "Time step, s")->capture_default_str();
   cmd->add_option("--max-speed", args->max_speed, "Speed bound of the velocity grid, m/s")
       ->check(real_in(0, 100))
       ->capture_default_str();

@@ -649,6 +649,7 @@ bool check_options(const SimulateCommand& o) {
         "motion-model.json");
   // Each value's range is checked by its option's validator; what is left spans options.
   if (o.thresholds.empty()) return fail("--thresholds must not be empty");
+  if (o.days == 0) return fail("--days must be at least 1");
   const double draws = static_cast<double>(o.bootstrap) * static_cast<double>(o.days);
   if (draws > kMaxBootstrapDraws)
     return fail(fmt::format(
@@ -823,7 +824,7 @@ void register_simulate(CLI::App& app, int& exit_code) {
       ->check(positive_up_to(kMaxHours));
   cmd->add_option("--days", o->days,
                   "paired days: every setting runs on the same operators and plan (default 1)")
-      ->check(integer_in(1, kMaxDays));
+      ->check(integer_in(0, kMaxDays));  // 0: refused by check_options, with its own message
   cmd->add_option("--thresholds", o->thresholds,
                   "halt thresholds θ of the predictor (default 0.001,0.01,0.05,0.1)")
       ->delimiter(',')

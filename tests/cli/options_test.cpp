@@ -79,6 +79,19 @@ TEST(Options, AbstractCutIsAFractionBelowOne) {
   expect_refused(abstract + " --cut 1", "--cut: Value 1 not in range [0, 1)");
 }
 
+TEST(Options, AbstractGridStepsAreFiniteAndPositive) {
+  // Checked by Grid::make, after the motion model is read (tests/abstraction has the rest).
+  hrisk::testing::TempDir dir;
+  const std::string abstract =
+      "abstract " + kExamples + "motion-model-0.33.json --out " + (dir.path() / "x.hra").string();
+  const Outcome dx = hrisk(abstract + " --dx nan");
+  EXPECT_EQ(dx.exit_code, 1) << dx.out;
+  EXPECT_EQ(dx.out, "error: --dx must be > 0 (found nan)\n");
+  const Outcome dt = hrisk(abstract + " --dt inf");
+  EXPECT_EQ(dt.exit_code, 1) << dt.out;
+  EXPECT_EQ(dt.out, "error: --dt must be > 0 (found inf)\n");
+}
+
 TEST(Options, NegativeValuesOfUnsignedOptionsAreRefused) {
   // Were converted to 2^64 - 5 and 2^64 - 1 (and ran for hours).
   expect_refused("validate none.hra --model none.json --samples -5",
@@ -140,9 +153,6 @@ TEST(Options, EveryNumericOptionHasARange) {
       {fit + " --plot-pdfs 0", "--plot-pdfs: Value 0 not in range [1, 100]"},
       {fit + " --max-bins nan",
        "--max-bins: Value nan is not a finite number (expected one in [1, 1e+09])"},
-      {abstract + " --dx 0", "--dx: Value 0 not in range [0.0001, 100]"},
-      {abstract + " --dt inf",
-       "--dt: Value inf is not a finite number (expected one in [0.001, 60])"},
       {abstract + " --max-speed nan",
        "--max-speed: Value nan is not a finite number (expected one in [0, 100])"},
       {abstract + " --max-accel -1", "--max-accel: Value -1 is neither 0 nor in [0.001, 1000]"},
@@ -172,7 +182,7 @@ TEST(Options, EveryNumericOptionHasARange) {
        "--border: Value nan is not a finite number (expected one in [0, 1000])"},
       {simulate + " --hours 0", "--hours: Value 0 not in range (0, 24]"},
       {simulate + " --hours 25", "--hours: Value 25 not in range (0, 24]"},
-      {simulate + " --days -1", "--days: Value -1 not in range [1, 1000]"},
+      {simulate + " --days -1", "--days: Value -1 not in range [0, 1000]"},
       {simulate + " --thresholds 0.1,nan",
        "--thresholds: Value nan is not a finite number (expected one in (0, 1])"},
       {simulate + " --fast-share 1.5", "--fast-share: Value 1.5 not in range [0, 1]"},
