@@ -167,6 +167,44 @@ TEST(Cli, CheckRefusesUnknownConstantNamesWithASuggestion) {
   EXPECT_EQ(ok.exit_code, 0) << ok.out;
 }
 
+// The README's hrisk validate line, run as written (in a folder with examples/) on the
+// abstraction its earlier line builds: it once named the 0.4 s model, which the abstraction was
+// not built from, and failed.
+TEST(Cli, ReadmeValidateLineWorksAsWritten) {
+  std::ifstream in(std::string(HRISK_SOURCE_DIR) + "/README.md");
+  const std::string prefix = "build/cli/hrisk ";
+  std::string line, abstract, validate;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix + "abstract ", 0) == 0 &&
+        line.find("--out shoe-5cm.hra") != std::string::npos && abstract.empty())
+      abstract = line.substr(prefix.size());
+    if (line.rfind(prefix + "validate shoe-5cm.hra ", 0) == 0)
+      validate = line.substr(prefix.size());
+  }
+  ASSERT_FALSE(abstract.empty()) << "README: no 'hrisk abstract ... --out shoe-5cm.hra' line";
+  ASSERT_FALSE(validate.empty()) << "README: no 'hrisk validate shoe-5cm.hra' line";
+  hrisk::testing::TempDir dir;
+  std::filesystem::create_directory_symlink(std::string(HRISK_SOURCE_DIR) + "/examples",
+                                            dir.path() / "examples");
+  auto version = hrisk("--version");  // the binary is there and runs
+  ASSERT_EQ(version.exit_code, 0) << version.out;
+  for (const std::string& args : {abstract, validate}) {
+    const std::string cmd =
+        "cd '" + dir.path().string() + "' && " + HRISK_BINARY + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << args << "\n" << out;
+    if (args == validate) {
+      EXPECT_NE(out.find("P(F<=3 region [0.8, 1.2) x [-0.2, 0.2)) from the cell centre"),
+                std::string::npos)
+          << out;
+    }
+  }
+}
+
 TEST(Cli, CheckExplainsRobotAtomsOnAModelWithoutEnvironment) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "collision.pctl");
   EXPECT_EQ(r.exit_code, 1);
