@@ -37,5 +37,26 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/hriskConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/hriskConfig.cmake ${PROJECT_BINARY_DIR}/hriskConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrisk)
 
-configure_file(${PROJECT_SOURCE_DIR}/cmake/hrisk.pc.in ${PROJECT_BINARY_DIR}/hrisk.pc @ONLY)
-install(FILES ${PROJECT_BINARY_DIR}/hrisk.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+# The pkg-config file names the prefix it is installed to, which `cmake --install --prefix X`
+# chooses after configuring: it is written at install time, when CMAKE_INSTALL_PREFIX is X
+# (straight to its destination, so two installs from one build folder never share a file).
+foreach(kind LIBDIR INCLUDEDIR)
+  if(IS_ABSOLUTE "${CMAKE_INSTALL_${kind}}")
+    set(HRISK_PC_${kind} "${CMAKE_INSTALL_${kind}}")
+    set(HRISK_PC_${kind}_DEST "${CMAKE_INSTALL_${kind}}")
+  else()
+    set(HRISK_PC_${kind} "\${prefix}/${CMAKE_INSTALL_${kind}}")
+    set(HRISK_PC_${kind}_DEST "\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_${kind}}")
+  endif()
+endforeach()
+set(hrisk_pc_code [=[
+  set(HRISK_PC_LIBDIR [[@HRISK_PC_LIBDIR@]])
+  set(HRISK_PC_INCLUDEDIR [[@HRISK_PC_INCLUDEDIR@]])
+  set(PROJECT_VERSION [[@PROJECT_VERSION@]])
+  set(hrisk_pc "$ENV{DESTDIR}@HRISK_PC_LIBDIR_DEST@/pkgconfig/hrisk.pc")
+  message(STATUS "Installing: ${hrisk_pc}")
+  configure_file([[@PROJECT_SOURCE_DIR@/cmake/hrisk.pc.in]] "${hrisk_pc}" @ONLY)
+  list(APPEND CMAKE_INSTALL_MANIFEST_FILES "${hrisk_pc}")
+]=])
+string(CONFIGURE "${hrisk_pc_code}" hrisk_pc_code @ONLY)
+install(CODE "${hrisk_pc_code}")

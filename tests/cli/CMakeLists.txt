@@ -2,3 +2,8 @@ hrisk_test(cli_test
   SOURCES cli_test.cpp predict_monitor_test.cpp options_test.cpp ${PROJECT_SOURCE_DIR}/cli/cli_options.cpp
   LIBS hrisk_models nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 add_dependencies(cli_test hrisk)
+
+# The installed hrisk.pc names the prefix given at install time.
+add_test(NAME pkgconfig_prefix
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/pkgconfig_prefix.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(pkgconfig_prefix PROPERTIES TIMEOUT 300)
