@@ -69,18 +69,22 @@ void BM_BoundedBackwardAllStates(benchmark::State& state) {
 #ifdef HRISK_BENCH_OPENMP
   omp_set_num_threads(saved);
 #endif
-  // Bytes one product moves at the least: per non-zero its value and column (12 B), per
-  // active row its two row pointers' worth (4 B) and the write of y (8 B), and x once (8 B
-  // per state) — the gathered entries are read at least once from memory.
+  // Bytes one product moves at the least, counted as STREAM counts (no write-allocate): per
+  // non-zero its value and column (12 B); per active row its row pointer and its entry in the
+  // list of active rows (8 B) and the write of y (8 B); x once (8 B per state), if the gathered
+  // entries stay in the cache. The setup (finding the active rows) is in the time, too: the
+  // difference between k = 200 and k = 100 is the time of 100 products alone.
   const double nnz = static_cast<double>(m.transitions().nonZeros());
   const double n = static_cast<double>(m.num_states());
   state.counters["GB/s"] =
-      benchmark::Counter((12 * nnz + 20 * n) * static_cast<double>(state.range(0)) * 1e-9,
+      benchmark::Counter((12 * nnz + 24 * n) * static_cast<double>(state.range(0)) * 1e-9,
                          benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_BoundedBackwardAllStates)
     ->Args({100, 1})
     ->Args({100, 2})
+    ->Args({200, 1})
+    ->Args({200, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

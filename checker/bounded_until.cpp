@@ -72,7 +72,7 @@ int max_threads() {
 }
 
 // Chooses, block by block, between one thread and all of them from measured step times. The
-// first block on all threads only wakes them (its time is not used); then each is timed, the
+// first step on all threads only wakes them (its time is not used); then each is timed, the
 // faster runs and the slower is timed again every kExploreEvery blocks, so that a change in
 // the machine's load is followed. A block lasts about kBlockSeconds and at least
 // kMinBlockSteps steps (long enough to time and to amortise waking the threads, short enough
@@ -93,7 +93,7 @@ class ThreadChoice {
     else
       parallel = (per_step_[1] < per_step_[0]) != (++blocks_ % kExploreEvery == 0);
     const double per_step = per_step_[parallel ? 1 : 0];
-    std::size_t steps = kMinBlockSteps;
+    std::size_t steps = warm_ ? kMinBlockSteps : 1;
     if (per_step > 0)
       steps = static_cast<std::size_t>(
           std::clamp(kBlockSeconds / per_step, static_cast<double>(kMinBlockSteps), 1e9));
