@@ -1,6 +1,7 @@
 // hrisk check MODEL --props FILE: the property's path from text to verdict,
 // lang::parse -> lang::check -> checker::check.
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "checker/check.hpp"
 #include "checker/signature.hpp"
 #include "cli/commands.hpp"
+#include "cli/cli_options.hpp"
 #include "cli/model_input.hpp"
 #include "lang/check.hpp"
 #include "lang/parse.hpp"
@@ -45,9 +47,19 @@ std::optional<std::string> read_text(const std::string& path, std::string& error
     error = path + ": error: cannot open the property file";
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Read in blocks up to a size no property file comes near, so that /dev/zero or a pipe
+  // that never ends is an error rather than a process that eats the machine's memory.
+  constexpr std::size_t kMaxBytes = 64u << 20;
+  std::string text;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) {
+      error = path + ": error: the property file is longer than 64 MiB; is it the right file?";
+      return std::nullopt;
+    }
+  }
+  return text;
 }
 
 struct Checked {
@@ -106,6 +118,8 @@ nlohmann::ordered_json to_json(const Checked& c) {
   }
   if (r.boolean) {
     j["value"] = r.value != 0;
+  } else if (std::isinf(r.value)) {
+    j["value"] = format_number(r.value);  // JSON has no infinity: "Infinity", as PRISM prints
   } else {
     j["value"] = r.value;
   }
@@ -267,12 +281,12 @@ void register_check(CLI::App& app, int& exit_code) {
   cmd->add_option("--epsilon", o->epsilon,
                   "guaranteed absolute error of unbounded results: iterative solvers run until "
                   "their certified interval is this tight (default 1e-10)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_up_to(1.0));
   cmd->add_flag("--no-forward", o->no_forward, "never use the forward early-exit path");
   cmd->add_option("--max-work", o->max_work,
                   "refuse step bounds whose products would visit more matrix entries than this "
                   "(default 2e10, some 10-30 s)")
-      ->check(CLI::Range(1.0, 1e18));
+      ->check(integer_in(1, 1'000'000'000'000'000'000ULL));
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->callback([o, &exit_code] { exit_code = run_check(*o); });
 }

@@ -146,6 +146,31 @@ TEST(Cli, CheckReportsPropertyErrorsWithFileLineAndColumn) {
   EXPECT_NE(r.out.find("six"), std::string::npos);  // the suggestion
 }
 
+TEST(Cli, CheckRefusesAPropertyFileThatNeverEnds) {
+  // /dev/zero used to be read until the machine ran out of memory.
+  auto r = hrisk("check " + kExamples + "die.tra --props /dev/zero");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, "/dev/zero: error: the property file is longer than 64 MiB; is it the right file?\n");
+}
+
+TEST(Cli, CheckRefusesSolverOptionsOutOfRange) {
+  for (const char* option : {"--epsilon nan", "--epsilon 0", "--epsilon 2", "--max-work -5",
+                             "--max-work 0"}) {
+    auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "die.pctl " + option);
+    EXPECT_NE(r.exit_code, 0) << option;
+    EXPECT_NE(r.out.find(std::string(option).substr(0, std::string(option).find(' '))),
+              std::string::npos)
+        << option << ": " << r.out;
+  }
+}
+
+TEST(Cli, CheckPrintsTheCertifiedErrorAndInfinity) {
+  auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "die-rewards.pctl");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("Result: Infinity (graph"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("certified"), std::string::npos) << r.out;
+}
+
 TEST(Cli, CheckRefusesUnknownConstantNamesWithASuggestion) {
   hrisk::testing::TempDir dir;
   auto props = dir.write("c.pctl", "const int typo;\nP>=0.1 [ F<=typo \"six\" ]\n");
