@@ -20,6 +20,10 @@ namespace {
 constexpr std::size_t kSmallBlock = 2000;            // factorised without trying to iterate
 constexpr std::size_t kTrialSweeps = 200;            // the iterative try of a larger block
 constexpr std::size_t kLargestFactorised = 500'000;  // never analysed for a direct solve
+// The LU is worth it only while its flops are within what the iterations would cost: some 200
+// sweeps of about two flops per entry, with a factor for the LU's better use of the cache.
+// A random 1,000-state component (an LU of ~3e8 flops, ~0.2 s) iterates in a few ms.
+constexpr double kFlopsPerEntry = 1000;
 
 /// One component: A restricted to it (off-diagonal by rows, diagonal apart) and its
 /// right-hand sides.
@@ -316,7 +320,9 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
       if (!solved && (options.method == Method::umfpack || n <= kLargestFactorised)) {
         const double limit = options.method == Method::umfpack
                                  ? std::numeric_limits<double>::infinity()
-                                 : options.direct_flops;
+                                 : std::min(options.direct_flops,
+                                            kFlopsPerEntry * static_cast<double>(
+                                                block.columns.size() + n));
         Iterates direct_it(n);
         solved = direct(block, limit, direct_it, why);
         if (solved) {
