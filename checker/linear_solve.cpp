@@ -24,6 +24,9 @@ constexpr std::size_t kLargestFactorised = 500'000;  // never analysed for a dir
 // sweeps of about two flops per entry, with a factor for the LU's better use of the cache.
 // A random 1,000-state component (an LU of ~3e8 flops, ~0.2 s) iterates in a few ms.
 constexpr double kFlopsPerEntry = 1000;
+// After the trial, a block whose changes still shrink by this factor per sweep or faster is
+// left to the iterations (0.97: a further factor 1e-6 within ~450 sweeps).
+constexpr double kSlowRate = 0.97;
 
 /// One component: A restricted to it (off-diagonal by rows, diagonal apart) and its
 /// right-hand sides.
@@ -125,7 +128,8 @@ double sweep(const Block& block, const std::vector<double>& b, std::vector<doubl
 /// only loosens it a little). Returns the sweeps done (of all three), or nothing when `budget`
 /// ran out.
 std::optional<std::size_t> iterate(const Block& block, bool jacobi, double target,
-                                   std::size_t budget, Iterates& it, Certificate& cert) {
+                                   std::size_t budget, Iterates& it, Certificate& cert,
+                                   double* rate = nullptr) {
   const std::size_t n = block.size();
   const bool exact = block.b_lower == block.b_upper;
   const std::vector<double> ones(n, 1.0);
@@ -143,6 +147,7 @@ std::optional<std::size_t> iterate(const Block& block, bool jacobi, double targe
     // the target (then every few sweeps, an eighth of those done), else at doubling intervals.
     const double rho = previous > 0 ? change / previous : 1.0;
     previous = change;
+    if (rate) *rate = rho;
     const bool settled = change <= target || (rho < 1 && change * rho / (1 - rho) <= target);
     if (sweeps < next_check && !(settled && sweeps >= last_check + 8)) continue;
     last_check = sweeps;
@@ -293,7 +298,7 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
     Iterates it(n);
     Certificate cert;
     std::string why;
-    bool solved = false;
+    bool solved = false, mixing = false;
     if (n == 1 && block.columns.empty()) {
       const double scale = 1.0 / (1.0 - block.diagonal[0]);
       it.lo[0] = block.b_lower[0] * scale;
@@ -308,16 +313,20 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
       if (options.method == Method::automatic && n > kSmallBlock) {
         const double target = options.epsilon / static_cast<double>(depth);
         const std::size_t trial = std::min<std::size_t>(budget, kTrialSweeps);
-        if (auto sweeps = iterate(block, false, target, trial, it, cert)) {
+        double rate = 1;
+        if (auto sweeps = iterate(block, false, target, trial, it, cert, &rate)) {
           budget -= *sweeps;
           out.iterations += *sweeps;
           used[2] = solved = true;
         } else {
           budget -= trial;
           out.iterations += trial;
+          // Still converging at a useful rate: another few hundred sweeps cost less than
+          // UMFPACK's analysis of a large block, which random graphs then refuse anyway.
+          mixing = rate < kSlowRate;
         }
       }
-      if (!solved && (options.method == Method::umfpack || n <= kLargestFactorised)) {
+      if (!solved && !mixing && (options.method == Method::umfpack || n <= kLargestFactorised)) {
         const double limit = options.method == Method::umfpack
                                  ? std::numeric_limits<double>::infinity()
                                  : std::min(options.direct_flops,
