@@ -55,7 +55,7 @@ using models::TransitionMatrix;
 // one per thread: when another process preempts one thread, the other takes over its ranges
 // instead of idling at the barrier. And when the machine is loaded, a preempted thread still
 // holds the other at every step's barrier for a scheduler time slice, and one thread is then
-// up to twice as fast as two; since the result cannot depend on the choice, ThreadChoice
+// up to four times as fast as two; since the result cannot depend on the choice, ThreadChoice
 // times both and runs the steps in blocks on whichever is currently faster. Below
 // kMinParallelWork non-zeros per step (~0.2 ms) everything stays on one thread (the small
 // models of the collision predictor among them).
