@@ -35,12 +35,13 @@ void multiply(const TransitionMatrix& P, const std::vector<double>& x, std::vect
 /// The stationary distribution of one bottom SCC (states ascending): pi (I - P_B) = 0 with
 /// sum pi = 1, by LU on the transposed system with one equation replaced by the sum; by the
 /// power method on the lazy chain (I + P_B) / 2 (aperiodic, same pi) when UMFPACK estimates
-/// the LU above SolverOptions::direct_flops or the component has over 500,000 states. `certified` is false for the power method (its stopping rule is a change below
-/// epsilon, not a proof).
+/// the LU above SolverOptions::direct_flops or the component has over 500,000 states.
+/// Neither proves an error bound (the power method's rule is a change below epsilon), so a
+/// long-run value over a bottom component of several states carries none.
 /// `local` maps the component's states to 0..n-1 (the caller sets it, -1 elsewhere unused).
 std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>& states,
                                const std::vector<int>& local, const SolverOptions& options,
-                               bool& certified, std::string& method, std::size_t& iterations) {
+                               std::string& method, std::size_t& iterations) {
   const std::size_t n = states.size();
   if (n == 1) return {1.0};
   if (n > static_cast<std::size_t>(std::numeric_limits<int>::max())) return {};  // int indices
@@ -117,7 +118,6 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
         double sum = 0;
         for (double& v : pi) sum += (v = std::max(v, 0.0));
         for (double& v : pi) v /= sum;
-        certified = false;  // a direct solve: exact up to rounding, no residual bound
         method = "umfpack";
         return pi;
       }
@@ -125,7 +125,6 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
   }
   std::vector<double> pi(n, 1.0 / static_cast<double>(n)), next(n);
   method = "power";
-  certified = false;
   for (std::size_t it = 1; it <= options.max_iterations; ++it) {
     std::fill(next.begin(), next.end(), 0.0);
     for (std::size_t j = 0; j < n; ++j)
@@ -237,11 +236,10 @@ SolvedValues long_run_average(const TransitionMatrix& P, const std::vector<doubl
     if (!bottom[k]) continue;
     std::vector<int> members(c.members.begin() + c.start[k], c.members.begin() + c.start[k + 1]);
     std::sort(members.begin(), members.end());
-    bool exact = true;
     std::string method;
     for (std::size_t i = 0; i < members.size(); ++i)
       scratch[static_cast<std::size_t>(members[i])] = static_cast<int>(i);
-    auto pi = stationary(P, members, scratch, options, exact, method, out.iterations);
+    auto pi = stationary(P, members, scratch, options, method, out.iterations);
     if (pi.empty())
       throw std::runtime_error("the power method did not find the stationary distribution of a "
                                "bottom component of " + std::to_string(members.size()) +

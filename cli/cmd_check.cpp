@@ -167,8 +167,6 @@ int run_check(const CheckCommand& o) {
   auto model = load_model(o.model);
   if (!model) return 1;
   properties::Signature signature = checker::signature_of(*model);
-  signature.reward_structures.clear();  // the model's, in order: what R{"name"} and R{i} read
-  for (const auto& rewards : model->rewards()) signature.reward_structures.push_back(rewards.name);
   auto checked = lang::check(*parsed.file, signature, overrides, *text);
   if (!checked.diagnostics.empty()) std::cerr << properties::format(checked.diagnostics, source);
   if (properties::has_errors(checked.diagnostics)) return 1;
