@@ -180,19 +180,10 @@ bool direct(const Block& block, double flops_limit, Iterates& it, std::string& w
   columns.reserve(block.columns.size() + n);
   values.reserve(block.columns.size() + n);
   for (std::size_t i = 0; i < n; ++i) {
-    bool placed = false;
-    for (int k = block.row_start[i]; k <= block.row_start[i + 1]; ++k) {
-      const bool end = k == block.row_start[i + 1];
-      const int j = end ? -1 : block.columns[static_cast<std::size_t>(k)];
-      if (!placed && (end || j > static_cast<int>(i))) {
-        columns.push_back(static_cast<int>(i));
-        values.push_back(1.0 - block.diagonal[i]);
-        placed = true;
-      }
-      if (end) break;
-      columns.push_back(j);
-      values.push_back(-block.values[static_cast<std::size_t>(k)]);
-    }
+    // I - A: the off-diagonal entries negated, 1 - a_ii on the diagonal.
+    detail::append_row(static_cast<int>(i), block.columns.data(), block.values.data(),
+                       block.row_start[i], block.row_start[i + 1], -1.0,
+                       1.0 - block.diagonal[i], columns, values);
     row_start.push_back(static_cast<int>(columns.size()));
   }
   detail::DirectLu lu;

@@ -88,21 +88,8 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
     }
     row_start.push_back(static_cast<int>(n));
     for (std::size_t i = 1; i < n; ++i) {
-      bool placed = false;
-      for (int k = off_start[i]; k < off_start[i + 1]; ++k) {
-        const int j = off_columns[static_cast<std::size_t>(k)];
-        if (!placed && j > static_cast<int>(i)) {
-          columns.push_back(static_cast<int>(i));
-          values.push_back(diagonal[i]);
-          placed = true;
-        }
-        columns.push_back(j);
-        values.push_back(off_values[static_cast<std::size_t>(k)]);
-      }
-      if (!placed) {
-        columns.push_back(static_cast<int>(i));
-        values.push_back(diagonal[i]);
-      }
+      detail::append_row(static_cast<int>(i), off_columns.data(), off_values.data(),
+                         off_start[i], off_start[i + 1], 1.0, diagonal[i], columns, values);
       row_start.push_back(static_cast<int>(columns.size()));
     }
     detail::DirectLu lu;

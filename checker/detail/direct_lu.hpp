@@ -6,6 +6,28 @@
 
 namespace hrisk::checker::detail {
 
+/// Appends row `i` of a matrix to `columns`/`values`: the off-diagonal entries
+/// [first, last) of `off_columns`/`off_values` (ascending columns, none equal to i), each
+/// times `scale`, with `diagonal` merged in at its place so the columns stay ascending.
+inline void append_row(int i, const int* off_columns, const double* off_values, int first,
+                       int last, double scale, double diagonal, std::vector<int>& columns,
+                       std::vector<double>& values) {
+  bool placed = false;
+  for (int k = first; k < last; ++k) {
+    if (!placed && off_columns[k] > i) {
+      columns.push_back(i);
+      values.push_back(diagonal);
+      placed = true;
+    }
+    columns.push_back(off_columns[k]);
+    values.push_back(scale * off_values[k]);
+  }
+  if (!placed) {
+    columns.push_back(i);
+    values.push_back(diagonal);
+  }
+}
+
 /// A sparse LU factorisation of a square matrix given by rows (UMFPACK underneath, asked for
 /// the transpose of its column form so no copy is made). Column indices within a row must be
 /// ascending. Move-only.
