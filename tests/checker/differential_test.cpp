@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <optional>
 #include <string>
@@ -30,6 +31,7 @@
 #include "checker/rewards.hpp"
 #include "checker/signature.hpp"
 #include "checker/until.hpp"
+#include "models/robot.hpp"
 #include "models/robot_environment.hpp"
 #include "models/scenario.hpp"
 #include "tests/support/chains.hpp"
@@ -392,6 +394,246 @@ TEST(Differential, EveryGeneratedPropertyParsesChecksAndComputes) {
   EXPECT_GT(declared, 1500);
 }
 
+/// A solver's value against UMFPACK's: within both certificates, plus what a nested unbounded
+/// operator (whose error is not propagated) may move a sum or a filter by, plus rounding.
+::testing::AssertionResult same_value(const Result& a, const Result& direct,
+                                      const testing::GeneratedProperty& p, std::size_t states) {
+  if (a.boolean != direct.boolean)
+    return ::testing::AssertionFailure() << "Boolean against numeric";
+  if (std::isinf(a.value) || std::isinf(direct.value)) {
+    if (a.value == direct.value) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << a.value << " against " << direct.value;
+  }
+  if (a.boolean && (a.verdict_unproved || direct.verdict_unproved))
+    return ::testing::AssertionSuccess();  // within the bound of the threshold: either verdict
+  // Unbounded values without a certificate (nested ones, filters and sums of them, long-run
+  // averages by an iterative solver) may differ by each solver's epsilon (1e-10) per state.
+  const bool uncertified =
+      p.nested_unbounded || (p.unbounded && !(a.error_bound && direct.error_bound));
+  const double tol = a.error_bound.value_or(0) + direct.error_bound.value_or(0) +
+                     (uncertified ? 2 * 1e-10 * static_cast<double>(states) : 0.0) +
+                     1e-12 * std::max(1.0, std::abs(direct.value));
+  if (std::abs(a.value - direct.value) <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure()
+         << std::setprecision(17) << a.value << " (" << a.method << ") against " << direct.value
+         << " (" << direct.method << "), allowed " << tol;
+}
+
+TEST(Differential, GeneratedPropertiesHaveTheSameValueWhicheverSolver) {
+  // 2000 properties on random models of up to 40 states, each checked with the four methods.
+  auto options = small_models();
+  options.max_states = 40;
+  int unbounded = 0, flips = 0, unconverged = 0;
+  for (std::uint64_t seed = 10000; seed < 12000; ++seed) {
+    SCOPED_TRACE(seed_text(seed));
+    const auto model = testing::random_dtmc(seed, options);
+    testing::PropertyGenerator gen(signature_of(model));
+    const auto p = gen.generate(seed);
+    const std::string text = p.text();
+    SCOPED_TRACE(text);
+    CheckOptions direct_options;
+    direct_options.solver.method = Method::umfpack;
+    const auto direct = try_check(text, model, direct_options);
+    if (!direct) continue;
+    ASSERT_TRUE(direct->error.empty()) << direct->error;
+    unbounded += direct->error_bound.has_value();
+    for (const auto method : {Method::automatic, Method::gauss_seidel, Method::jacobi}) {
+      CheckOptions o;
+      o.solver.method = method;
+      const auto r = try_check(text, model, o);
+      if (!r) continue;
+      if (method != Method::automatic &&
+          r->error.find("did not reach the error bound") != std::string::npos) {
+        // An ill-conditioned system (expected times to leave of ~1e5 steps and more) that a
+        // forced iterative method cannot certify to 1e-10 in its budget: an error, not a
+        // wrong value. Counted (see Regression.DISABLED_SteadyStateCertificateHoldsTheValue).
+        ++unconverged;
+        continue;
+      }
+      ASSERT_TRUE(r->error.empty()) << r->error;
+      const auto same = same_value(*r, *direct, p, model.num_states());
+      // A nested operator compared with a bound may be decided differently within its
+      // (unpropagated) error: rare, counted, never for a property without one.
+      if (!same && p.nested_unbounded) {
+        ++flips;
+        continue;
+      }
+      EXPECT_TRUE(same) << "method " << static_cast<int>(method);
+    }
+  }
+  EXPECT_GT(unbounded, 200);
+  EXPECT_LE(flips, 5) << flips;
+  EXPECT_LE(unconverged, 20) << unconverged;
+}
+
+TEST(Differential, BoundedOperatorsAgreeWithTheirQueries) {
+  // The top-level P=?, R=? and S=? of generated properties, turned into P~p, R~r, S~p with p
+  // on either side of the value (beyond its certified error) and at random: the verdict must
+  // be the comparison of the value, with the forward path and without, and by Gauss-Seidel.
+  auto options = small_models();
+  options.max_states = 40;
+  int compared = 0;
+  for (std::uint64_t seed = 20000; seed < 22000; ++seed) {
+    SCOPED_TRACE(seed_text(seed));
+    const auto model = testing::random_dtmc(seed, options);
+    testing::PropertyGenerator gen(signature_of(model));
+    const auto p = gen.generate(seed);
+    if (!p.top_query) continue;
+    const char top = p.body[0];
+    const auto query_at = p.body.find("=?");
+    const auto query = try_check(p.text(), model);
+    if (!query) continue;
+    ASSERT_TRUE(query->error.empty()) << query->error;
+    const double v = query->value;
+    if (std::isinf(v)) continue;
+    const double d = query->error_bound.value_or(0) + 1e-9 * std::max(1.0, v);
+    SplitMix64 rng{seed};
+    const double hi = top == 'R' ? std::max(2.0, 2 * v) : 1.0;
+    for (const double bound : {v - d, v + d, hi * rng.uniform()}) {
+      if (bound < 0 || bound > hi || std::abs(bound - v) <= d) continue;
+      for (const char* op : {"<", "<=", ">", ">="}) {
+        std::string body = p.body;
+        body.replace(query_at, 2, std::string(op) + number_text(bound));
+        const std::string text = p.declarations + body;
+        const bool expected =
+            op[0] == '<' ? (op[1] ? v <= bound : v < bound) : (op[1] ? v >= bound : v > bound);
+        CheckOptions no_forward, gauss_seidel;
+        no_forward.allow_forward = false;
+        gauss_seidel.solver.method = Method::gauss_seidel;
+        for (const auto& o : {CheckOptions{}, no_forward, gauss_seidel}) {
+          const auto r = try_check(text, model, o);
+          if (!r) continue;
+          ASSERT_TRUE(r->error.empty()) << text << ": " << r->error;
+          EXPECT_EQ(r->value, expected ? 1.0 : 0.0) << text << " (value " << std::setprecision(17)
+                                                    << v << ", method " << r->method << ")";
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 6000);
+}
+
+// ---- (d) the collision predictor against the general path -----------------------------------
+
+/// The bundled shoe cell on the abstraction of examples/motion-model.json at 10 cm: the
+/// minimum of predictor_abstraction_test.cpp's ShoeCell (the paper's question, or a GO's).
+struct ShoeCell {
+  models::Scenario scenario;
+  std::optional<abstraction::Abstraction> abs;
+  std::unique_ptr<abstraction::KernelTransitions> transitions;
+  models::PlanarRobot robot;
+  models::Plan plan;
+
+  explicit ShoeCell(bool paper) {
+    const std::string src = HRISK_SOURCE_DIR;
+    auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
+    EXPECT_TRUE(sc.scenario);
+    scenario = *sc.scenario;
+    scenario.dx = 0.10;
+    if (paper) {
+      scenario.question = models::Question::plan;
+      scenario.stop_time_tolerance = 0.01;
+      scenario.swept_occupancy = false;
+      scenario.impact_rule = models::ImpactRule::relative_speed;
+    }
+    auto mm = abstraction::load_motion_model(src + "/examples/motion-model.json");
+    EXPECT_TRUE(mm.model) << mm.error;
+    const auto params = abstraction::to_parameters(mm.model->fit, abstraction::PdfChoice::selected);
+    std::string error;
+    auto grid = abstraction::Grid::make({scenario.dx, scenario.dt, 2.5, 1.8, 1, 1}, error);
+    EXPECT_TRUE(grid) << error;
+    abs = abstraction::Abstraction::build(*grid, params);
+    transitions =
+        std::make_unique<abstraction::KernelTransitions>(*abs, static_cast<int>(scenario.steps()));
+    robot = scenario.planar_robot();
+    plan = models::realize(scenario.program, 3, 120);
+  }
+};
+
+/// `trials` random cell states (positions within 1.5 m of the robot's base, velocities and
+/// accelerations anywhere on the grid) and plan times (anywhere in the plan, so that the horizon
+/// ends inside it): the predictor without early exit against P=? [ F<=m "impact" ] on the
+/// exported local DTMC, to 1e-12 (both sum the same products of at most m + 1 kernel
+/// probabilities; they differ in order only). Returns how many had a non-zero answer.
+int random_predictions_match(const ShoeCell& cell, int trials, std::uint64_t seed, std::size_t m) {
+  PredictorOptions options = predictor_options(cell.scenario);
+  options.steps = m;
+  options.early_exit = false;
+  const bool by_robot = cell.scenario.impact_rule == models::ImpactRule::robot_speed;
+  const std::string impact =
+      by_robot ? "moving & !\"truncated\"" : "occupied & relspeed > 0.25 & !\"truncated\"";
+  const CollisionPredictor predictor(*cell.transitions, cell.robot, cell.plan, options);
+  const auto& grid = cell.abs->grid();
+  const int nv = grid.velocity_radius(), na = grid.accel_radius();
+  const Eigen::Vector2d base = cell.robot.geometry().base;
+  const double horizon = static_cast<double>(m + 2) * cell.scenario.dt;
+  SplitMix64 rng{seed};
+  auto in = [&](int lo, int hi) { return static_cast<int>(rng.between(0, hi - lo)) + lo; };
+  int nonzero = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    models::CellState s;
+    s.px = grid.position_cell(base.x() + 3.0 * (rng.uniform() - 0.5));
+    s.py = grid.position_cell(base.y() + 3.0 * (rng.uniform() - 0.5));
+    do {
+      s.vx = in(-nv, nv);
+      s.vy = in(-nv, nv);
+    } while (!grid.has_velocity(s.vx, s.vy));
+    s.ax = in(-na, na);
+    s.ay = in(-na, na);
+    double t0 = rng.uniform() * (cell.plan.duration() - horizon);
+    if (by_robot) {
+      // Under the robot-speed rule only a moving arm is bad: mostly start around the moves.
+      for (int tries = 0; tries < 20 && !cell.plan.segment_at(t0 + 0.5).moving; ++tries)
+        t0 = rng.uniform() * (cell.plan.duration() - horizon);
+    }
+    SCOPED_TRACE("cell (" + std::to_string(s.px) + "," + std::to_string(s.py) + "," +
+                 std::to_string(s.vx) + "," + std::to_string(s.vy) + "," + std::to_string(s.ax) +
+                 "," + std::to_string(s.ay) + ") t0 " + number_text(t0));
+    std::string error;
+    auto local = abstraction::build_local_dtmc(*cell.abs, {s.px, s.py, s.vx, s.vy, s.ax, s.ay}, m,
+                                               std::nullopt, error);
+    const auto fast = predictor.predict(s, t0);
+    if (!local) {
+      // The local DTMC refuses what the predictor cannot represent either.
+      EXPECT_NE(fast.status, PredictionStatus::ok) << error;
+      continue;
+    }
+    if (fast.status != PredictionStatus::ok) {
+      ADD_FAILURE() << "the predictor refuses a state the local DTMC takes: " << fast.decided_by;
+      continue;
+    }
+    auto env = models::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
+    if (!env) {
+      ADD_FAILURE() << error;
+      continue;
+    }
+    const auto general = testing::check_text(
+        "label \"impact\" = " + impact + "; P=? [ F<=" + std::to_string(m) + " \"impact\" ]",
+        local->dtmc, &*env);
+    EXPECT_TRUE(general.error.empty()) << general.error;
+    EXPECT_NEAR(fast.bad, general.value, 1e-12);
+    EXPECT_NEAR(fast.bad + fast.safe + fast.truncation, 1.0, 1e-12);
+    nonzero += general.value > 1e-6;
+  }
+  return nonzero;
+}
+
+TEST(Differential, CollisionPredictorEqualsTheGeneralPathFromRandomCellStates) {
+  {
+    ShoeCell paper(true);
+    for (const std::size_t m : {1u, 2u, 3u}) {
+      SCOPED_TRACE("paper's question, m = " + std::to_string(m) + ", seed " +
+                   std::to_string(100 + m));
+      EXPECT_GE(random_predictions_match(paper, 25, 100 + m, m), 2);
+    }
+  }
+  ShoeCell go(false);
+  SCOPED_TRACE("a GO's commitment, m = 2, seed 200");
+  EXPECT_GE(random_predictions_match(go, 8, 200, 2), 1);
+}
+
 }  // namespace
 }  // namespace hrisk::checker
 
@@ -423,6 +665,81 @@ TEST(Regression, DISABLED_SteadyStateOfAChainThatSurelyEndsInOneBsccIsOne) {
   // The certificate claims no error: then the value must be exact.
   if (r.error_bound) {
     EXPECT_LE(std::abs(r.value - 1.0), *r.error_bound);
+  }
+}
+
+}  // namespace
+}  // namespace hrisk::checker
+
+namespace hrisk::checker {
+namespace {
+
+// Found by Differential.GeneratedPropertiesHaveTheSameValueWhicheverSolver (seed 10758: the
+// random_dtmc of small_models() with max_states 40, the property
+// S=? [ filter(...) & ("a" => x > 4.5) ] + R=? [ S ] * 6, reduced to S=? [ true ]). From state 0
+// the chain stays in one transient component {0,2,3,5,6,8,16,17,18} for ~1e4 steps on average
+// (its exits are rare: 18 -> 6 with 0.0032, then 6 -> 11) and ends in the absorbing state 11
+// with probability 1, so S=? [ true ] is exactly 1 (as it is on every finite DTMC). With
+// UMFPACK (and automatic) it is 0.99999999972218068 with a certified error bound of 0: the
+// certificate excludes the exact value by 2.8e-10. Gauss-Seidel and Jacobi stop with "did not
+// reach the error bound 1e-10 within 1000000 iterations" (a located error, so not wrong, but
+// on 20 states). P=? [ F "goal" ] on such chains is exact: Prob1 settles the states first;
+// long_run_average has no such step for the probabilities of ending in each BSCC.
+TEST(Regression, DISABLED_SteadyStateCertificateHoldsTheValue) {
+  static const struct {
+    int from, to;
+    double p;
+  } rows[] = {{0, 17, 1},
+              {1, 2, 0.55821675403320792},
+              {1, 7, 0.00018329001692316422},
+              {1, 19, 0.44159995594986889},
+              {2, 5, 0.00055722394903198551},
+              {2, 8, 0.71569576324228801},
+              {2, 17, 0.28374701280868003},
+              {3, 2, 0.0014134451682932259},
+              {3, 3, 0.99858655483170677},
+              {4, 2, 0.0010988932767898034},
+              {4, 15, 0.9989011067232102},
+              {5, 2, 0.99954921829735988},
+              {5, 18, 0.00045078170264012396},
+              {6, 0, 0.092555611574505703},
+              {6, 11, 0.45840650982232417},
+              {6, 17, 0.44903787860317007},
+              {7, 0, 0.0025454136797273819},
+              {7, 12, 0.99745458632027262},
+              {8, 5, 0.17979379484541205},
+              {8, 8, 0.43841972863718309},
+              {8, 16, 0.38178647651740483},
+              {9, 9, 1},
+              {10, 10, 0.00016794366638436269},
+              {10, 13, 0.9998320563336156},
+              {11, 11, 1},
+              {12, 2, 0.99879854995737638},
+              {12, 18, 0.0012014500426236197},
+              {13, 13, 1},
+              {14, 2, 1},
+              {15, 15, 1},
+              {16, 5, 1},
+              {17, 3, 0.99214302044318947},
+              {17, 5, 0.0045753539432781109},
+              {17, 16, 0.003281625613532417},
+              {18, 5, 0.99678976534943331},
+              {18, 6, 0.0032102346505666901},
+              {19, 9, 0.29058711981392216},
+              {19, 11, 0.70941288018607784}};
+  models::DtmcBuilder b(20);
+  for (const auto& r : rows) b.add_transition(r.from, r.to, r.p);
+  b.set_initial_states({0});
+  const auto model = testing::build(std::move(b));
+  for (const auto method : {Method::automatic, Method::umfpack, Method::gauss_seidel}) {
+    SCOPED_TRACE("method " + std::to_string(static_cast<int>(method)));
+    CheckOptions o;
+    o.solver.method = method;
+    const auto r = testing::check_text("S=? [ true ]", model, nullptr, o);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    ASSERT_TRUE(r.error_bound);
+    EXPECT_LE(std::abs(r.value - 1.0), *r.error_bound + 1e-15)
+        << std::setprecision(17) << r.value << " " << r.method;
   }
 }
 

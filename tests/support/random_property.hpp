@@ -59,7 +59,12 @@ struct GeneratedProperty {
   bool nested_unbounded = false;
   bool time_varying = false;  ///< uses an atom of the signature
   bool steady_state = false;  ///< uses S or R [ S ] somewhere
-  bool bounded = false;       ///< body is P~p or P=? of a path with an upper step bound (or X)
+  /// Some operator (at the top or nested) is computed by a linear solve (unbounded until,
+  /// R [ F ], R [ S ], S).
+  bool unbounded = false;
+  /// The body is one query, P=?, R{...}=? or S=? [ ... ] (its first "=?" is the top one).
+  bool top_query = false;
+  bool bounded = false;  ///< body is P~p or P=? of a path with an upper step bound (or X)
   std::string text() const { return declarations + body + "\n"; }
 };
 
@@ -411,6 +416,12 @@ class PropertyGenerator {
   /// Sets `kind` to the query's kind and `unbounded` when its value comes from a linear solve.
   std::string operator_expr(int depth, bool top, bool comparison, PropertyKind& kind,
                             bool& unbounded) {
+    std::string s = operator_text(depth, top, comparison, kind, unbounded);
+    if (unbounded) out_.unbounded = true;
+    return s;
+  }
+  std::string operator_text(int depth, bool top, bool comparison, PropertyKind& kind,
+                            bool& unbounded) {
     const bool can_reward =
         opt_.rewards && !in_reward_item_ &&
         (!sig_.reward_structures.empty() || (!in_declaration_ && !reward_blocks_.empty()));
@@ -594,6 +605,7 @@ class PropertyGenerator {
         std::string s = operator_expr(depth, /*top=*/true, comparison, kind, unbounded);
         out_.kind = comparison ? PropertyKind::boolean : kind;
         out_.bounded = !unbounded && s[0] == 'P';
+        out_.top_query = !comparison;
         return s;
       }
       case 5: {  // a named property
