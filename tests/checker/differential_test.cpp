@@ -17,6 +17,7 @@
 #include <iomanip>
 #include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "checker/rewards.hpp"
 #include "checker/signature.hpp"
 #include "checker/until.hpp"
+#include "models/environment.hpp"
 #include "models/robot.hpp"
 #include "models/robot_environment.hpp"
 #include "models/scenario.hpp"
@@ -392,6 +394,45 @@ TEST(Differential, EveryGeneratedPropertyParsesChecksAndComputes) {
   for (int k : kinds) EXPECT_GT(k, 200);  // every kind well represented
   EXPECT_GT(nested, 200);
   EXPECT_GT(declared, 1500);
+}
+
+/// Time-varying atoms for the generator's tests: occupied, relspeed, dist, periodic in the step.
+class PeriodicEnvironment : public models::Environment {
+ public:
+  std::vector<models::AtomInfo> atoms() const override {
+    return {{"occupied", true}, {"relspeed", false}, {"dist", false}};
+  }
+  void evaluate(std::size_t atom, std::size_t step, std::span<double> values) const override {
+    for (std::size_t s = 0; s < values.size(); ++s)
+      values[s] = atom == 0   ? static_cast<double>((s + step) % 3 == 0)
+                  : atom == 1 ? 0.1 * static_cast<double>((7 * s + step) % 5)
+                              : 0.3 * static_cast<double>((s + 2 * step) % 4);
+  }
+};
+
+TEST(Differential, GeneratedPropertiesWithTimeVaryingAtomsParseCheckAndCompute) {
+  // 1000 properties over a signature with the atoms: they appear only where the language
+  // allows them (a top-level bounded P, a top-level C<=k or I=k).
+  const PeriodicEnvironment env;
+  int varying = 0;
+  for (std::uint64_t seed = 30000; seed < 31000; ++seed) {
+    SCOPED_TRACE(seed_text(seed));
+    const auto model = testing::random_dtmc(seed, small_models());
+    testing::PropertyGenerator gen(signature_of(model, &env));
+    const auto p = gen.generate(seed);
+    const std::string text = p.text();
+    try {
+      const auto r = testing::check_text(text, model, &env);
+      EXPECT_TRUE(r.error.empty()) << text << "\n" << r.error;
+      if (r.error.empty()) {
+        EXPECT_TRUE(in_range(p.kind, r, p.steady_state ? kSteadySlack : 0.0)) << text;
+      }
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "does not parse or check:\n" << text << "\n" << e.what();
+    }
+    varying += p.time_varying;
+  }
+  EXPECT_GT(varying, 40);  // ~6 %: the atoms have few places to go
 }
 
 /// A solver's value against UMFPACK's: within both certificates, plus what a nested unbounded
