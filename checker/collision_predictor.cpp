@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
+#include <new>
 #include <stdexcept>
+#include <string>
 
 #include "models/robot_environment.hpp"
 
@@ -188,13 +191,29 @@ std::size_t CollisionPredictor::table_bytes() const { return tables_->bytes(); }
 models::CellState cell_state_of(const models::CellTransitions& t, double x, double y, double vx,
                                 double vy, double ax, double ay) {
   const double dx = t.dx(), dv = t.dv(), da = t.da();
-  auto centred = [](double v, double d) { return static_cast<int>(std::floor(v / d + 0.5)); };
-  return {static_cast<int>(std::floor(x / dx)),
-          static_cast<int>(std::floor(y / dx)),
-          centred(vx, dv),
-          centred(vy, dv),
-          centred(ax, da),
-          centred(ay, da)};
+  // Saturating: static_cast of a double beyond int's range (or of NaN) is undefined.
+  auto cell = [](double c) {
+    constexpr double limit = 1 << 30;
+    if (c >= -limit && c <= limit) return static_cast<int>(c);
+    return c < 0 ? -(1 << 30) : (1 << 30);  // NaN compares false: +2^30
+  };
+  auto centred = [&](double v, double d) { return cell(std::floor(v / d + 0.5)); };
+  return {cell(std::floor(x / dx)), cell(std::floor(y / dx)), centred(vx, dv),
+          centred(vy, dv),          centred(ax, da),          centred(ay, da)};
+}
+
+const char* to_string(PredictionStatus status) {
+  switch (status) {
+    case PredictionStatus::ok: return "ok";
+    case PredictionStatus::not_finite: return "not finite";
+    case PredictionStatus::outside_velocity_range: return "outside the velocity range";
+    case PredictionStatus::outside_grid: return "outside the grid";
+    case PredictionStatus::beyond_plan: return "beyond the plan";
+    case PredictionStatus::bad_distribution: return "bad distribution";
+    case PredictionStatus::out_of_memory: return "out of memory";
+    case PredictionStatus::failed: return "failed";
+  }
+  return "unknown";
 }
 
 CollisionPredictor::CollisionPredictor(const models::CellTransitions& transitions,
@@ -221,8 +240,8 @@ CollisionPredictor::CollisionPredictor(const CollisionPredictor& other, Predicto
                   ? other.tables_
                   : std::make_shared<const Tables>(transitions_, static_cast<int>(options.steps))) {}
 
-Prediction CollisionPredictor::predict(const models::CellState& start, double t0) const {
-  return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, t0);
+Prediction CollisionPredictor::predict(const models::CellState& start, double t0) const noexcept {
+  return predict(start, models::RobotState{t0, 1, false});
 }
 
 namespace {
@@ -783,19 +802,104 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
   return out_;
 }
 
+/// A number for a message: 4 significant digits.
+std::string num(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+/// A HALT without a propagation: nothing is known, the bounds are [0, 1].
+Prediction cannot_predict(PredictionStatus status, std::string why) {
+  Prediction p;
+  p.status = status;
+  p.halt = true;
+  p.undecided = 1;
+  p.decided_by = std::move(why);
+  return p;
+}
+
 }  // namespace
 
 Prediction CollisionPredictor::predict(
-    const std::vector<std::pair<models::CellState, double>>& start, double t0) const {
+    const std::vector<std::pair<models::CellState, double>>& start, double t0) const noexcept {
   return predict(start, models::RobotState{t0, 1, false});
 }
 
 Prediction CollisionPredictor::predict(const models::CellState& start,
-                                       const models::RobotState& robot) const {
-  return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, robot);
+                                       const models::RobotState& robot) const noexcept {
+  try {
+    return predict(std::vector<std::pair<models::CellState, double>>{{start, 1.0}}, robot);
+  } catch (...) {  // the vector's allocation
+    return cannot_predict(PredictionStatus::out_of_memory, "out of memory");
+  }
+}
+
+Prediction CollisionPredictor::predict(const HumanState& h,
+                                       const models::RobotState& robot) const noexcept {
+  for (const double c : {h.x, h.y, h.vx, h.vy, h.ax, h.ay})
+    if (!std::isfinite(c))
+      return cannot_predict(PredictionStatus::not_finite,
+                            "a position, velocity or acceleration is not a finite number");
+  return predict(cell_state_of(transitions_, h.x, h.y, h.vx, h.vy, h.ax, h.ay), robot);
+}
+
+std::optional<Prediction> CollisionPredictor::unrepresentable(
+    const std::vector<std::pair<models::CellState, double>>& start,
+    const models::RobotState& robot) const {
+  using S = PredictionStatus;
+  if (!std::isfinite(robot.plan_time) || !std::isfinite(robot.rate))
+    return cannot_predict(S::not_finite, "the plan time or the robot's rate is not finite");
+  if (robot.plan_time < 0 || robot.plan_time > plan_.duration())
+    return cannot_predict(S::beyond_plan, "plan time " + num(robot.plan_time) +
+                                              " s outside the plan [0, " +
+                                              num(plan_.duration()) + "] s");
+  if (start.empty()) return cannot_predict(S::bad_distribution, "no start state");
+  const int radius = transitions_.velocity_radius();
+  // The propagation indexes positions in 16 bits; its successors move at most `radius` cells
+  // a step.
+  const long long reach = 32767 - static_cast<long long>(options_.steps + 1) * radius;
+  double total = 0;
+  for (const auto& [s, w] : start) {
+    if (!std::isfinite(w)) return cannot_predict(S::not_finite, "a weight is not finite");
+    if (w < 0) return cannot_predict(S::bad_distribution, "a negative weight");
+    total += w;
+    if (std::abs(s.vx) > radius || std::abs(s.vy) > radius) {
+      const double dv = transitions_.dv();
+      return cannot_predict(
+          S::outside_velocity_range,
+          "velocity (" + num(s.vx * dv) + ", " + num(s.vy * dv) +
+              ") m/s beyond the abstraction's range of ±" + num(radius * dv) +
+              " m/s per axis");
+    }
+    if (std::abs(static_cast<long long>(s.px)) > reach ||
+        std::abs(static_cast<long long>(s.py)) > reach)
+      return cannot_predict(S::outside_grid, "position cell (" + std::to_string(s.px) + ", " +
+                                                 std::to_string(s.py) +
+                                                 ") beyond the predictor's grid");
+  }
+  if (!(total > 0) || total > 1 + 1e-9)
+    return cannot_predict(S::bad_distribution,
+                          "weights summing to " + num(total) + ", not in (0, 1]");
+  return std::nullopt;
 }
 
 Prediction CollisionPredictor::predict(
+    const std::vector<std::pair<models::CellState, double>>& start,
+    const models::RobotState& robot) const noexcept {
+  try {
+    if (auto refused = unrepresentable(start, robot)) return std::move(*refused);
+    return propagate(start, robot);
+  } catch (const std::bad_alloc&) {
+    return cannot_predict(PredictionStatus::out_of_memory, "out of memory");
+  } catch (const std::exception& e) {
+    return cannot_predict(PredictionStatus::failed, e.what());
+  } catch (...) {
+    return cannot_predict(PredictionStatus::failed, "unknown exception");
+  }
+}
+
+Prediction CollisionPredictor::propagate(
     const std::vector<std::pair<models::CellState, double>>& start,
     const models::RobotState& robot) const {
   const models::RobotMotion motion = motion_from(robot);

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,6 +48,26 @@ struct PredictorOptions {
   double drop_fraction = 0;
 };
 
+/// Why a prediction could not be made. Anything but `ok` is a HALT with the bounds [0, 1]: the
+/// real-time path answers every state, the ones it cannot represent included.
+enum class PredictionStatus : std::uint8_t {
+  ok,
+  not_finite,              ///< a position, velocity, acceleration, weight or time is NaN or ±inf
+  outside_velocity_range,  ///< a velocity beyond the abstraction's grid (velocity_radius)
+  outside_grid,            ///< a position beyond the cells the propagation can index (±32767)
+  beyond_plan,             ///< a plan time before 0 or after the plan's end
+  bad_distribution,        ///< weights negative, all zero or summing to more than 1
+  out_of_memory,           ///< the propagation could not allocate its states
+  failed,                  ///< any other exception inside the propagation (a bug: reason says)
+};
+/// "ok", "not finite", "outside the velocity range", ...
+const char* to_string(PredictionStatus status);
+
+/// A person's continuous state: position (m), velocity (m/s), acceleration (m/s^2).
+struct HumanState {
+  double x = 0, y = 0, vx = 0, vy = 0, ax = 0, ay = 0;
+};
+
 /// One prediction. The impact probability lies in [bad, bad + truncation + undecided + dropped]:
 /// `truncation` is the abstraction's mass that left its bounds (never renormalised), and
 /// `undecided` the mass still in play when it stopped early (0 when it ran to the horizon).
@@ -57,6 +79,9 @@ struct Prediction {
   double dropped = 0;   ///< mass of states too light to expand (PredictorOptions::drop_fraction)
   bool refined = false;  ///< the pruned run was ambiguous: this is the exact one
   bool halt = false;
+  /// Not ok: no propagation ran; halt is true, undecided is 1 (the bounds [0, 1]) and
+  /// decided_by says why ("speed 9.1 m/s beyond the abstraction's 2.5 m/s", ...).
+  PredictionStatus status = PredictionStatus::ok;
   std::string decided_by;     ///< "threshold reached", "cannot reach threshold", "horizon"
   std::size_t steps_run = 0;  ///< steps propagated (0: decided on the current state)
   /// Distinct (step, P, V, class) states visited, plus the successors classified directly at
@@ -89,15 +114,23 @@ class CollisionPredictor {
   CollisionPredictor(const CollisionPredictor& other, PredictorOptions options);
 
   /// From one cell state, the robot running at plan time t0.
-  Prediction predict(const models::CellState& start, double t0) const;
+  ///
+  /// No predict() throws: a state, weight or time the predictor cannot represent, and any
+  /// failure inside (memory included), is a Prediction whose status says why and whose verdict
+  /// is HALT (the real-time path must answer every tick).
+  Prediction predict(const models::CellState& start, double t0) const noexcept;
   /// From a distribution over cell states (e.g. a measurement spread by noise).
   Prediction predict(const std::vector<std::pair<models::CellState, double>>& start,
-                     double t0) const;
+                     double t0) const noexcept;
   /// From the robot's actual state (braking, at rest or resuming: what a GO commits to
   /// starts from there).
-  Prediction predict(const models::CellState& start, const models::RobotState& robot) const;
+  Prediction predict(const models::CellState& start,
+                     const models::RobotState& robot) const noexcept;
   Prediction predict(const std::vector<std::pair<models::CellState, double>>& start,
-                     const models::RobotState& robot) const;
+                     const models::RobotState& robot) const noexcept;
+  /// From a continuous state (a tracker's estimate): checked for finiteness, then mapped to its
+  /// cell (cell_state_of).
+  Prediction predict(const HumanState& human, const models::RobotState& robot) const noexcept;
 
   /// For a person at p whose velocity is not known yet (a first sighting): whether, walking
   /// straight at up to max_speed from now, they could touch the robot during the horizon
@@ -113,6 +146,13 @@ class CollisionPredictor {
   struct Tables;  // an implementation detail of collision_predictor.cpp (named there only)
 
  private:
+  /// A HALT with its status when `start` or `robot` cannot be predicted, nullopt otherwise.
+  std::optional<Prediction> unrepresentable(
+      const std::vector<std::pair<models::CellState, double>>& start,
+      const models::RobotState& robot) const;
+  /// The propagation itself (may throw: predict() turns that into a status).
+  Prediction propagate(const std::vector<std::pair<models::CellState, double>>& start,
+                       const models::RobotState& robot) const;
   /// The robot's motion over the horizon that the question judges, from its state now.
   models::RobotMotion motion_from(const models::RobotState& robot) const;
   const models::CellTransitions& transitions_;
@@ -127,7 +167,8 @@ PredictorOptions predictor_options(const models::Scenario& scenario);
 
 /// The cell state of a continuous human state (p in m, v in m/s, a in m/s^2) on the grid of
 /// `transitions`: position cells [i dx, (i+1) dx), velocity and acceleration cells centred on
-/// integer multiples of transitions.dv() and transitions.da().
+/// integer multiples of transitions.dv() and transitions.da(). Saturating: a coordinate beyond
+/// ±2^30 cells (or NaN) maps to ±2^30, a cell outside every grid, which predict() reports.
 models::CellState cell_state_of(const models::CellTransitions& transitions, double x, double y,
                                 double vx, double vy, double ax = 0, double ay = 0);
 

@@ -72,7 +72,8 @@ int run_predict(const PredictCommand& o) {
   options.early_exit = !o.no_early_exit;
   checker::CollisionPredictor predictor(*cell->transitions, cell->robot, cell->plan, options);
   const auto t_start = std::chrono::steady_clock::now();
-  const auto p = predictor.predict(start, o.time);
+  const auto p = predictor.predict(checker::HumanState{s[0], s[1], s[2], s[3], s[4], s[5]},
+                                   models::RobotState{o.time, 1, false});
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_start).count();
 
@@ -93,6 +94,7 @@ int run_predict(const PredictCommand& o) {
   j["undecided"] = p.undecided;
   j["safe"] = p.safe;
   j["verdict"] = p.halt ? "HALT" : "GO";
+  j["status"] = checker::to_string(p.status);
   j["decided_by"] = p.decided_by;
   j["steps_run"] = p.steps_run;
   j["stopped_early"] = p.stopped_early;
@@ -100,6 +102,11 @@ int run_predict(const PredictCommand& o) {
   j["latency_us"] = us;
 
   // The general path: properties on the local DTMC, with the robot as the environment.
+  if (!o.props.empty() && p.status != checker::PredictionStatus::ok) {
+    std::cerr << "hrisk predict: error: the general path cannot start from this state either: "
+              << p.decided_by << "\n";
+    return 1;
+  }
   if (!o.props.empty()) {
     std::ifstream in(o.props);
     if (!in) {
@@ -165,7 +172,11 @@ int run_predict(const PredictCommand& o) {
   std::cout << fmt::format("  bad {}, truncation {}, undecided {}, safe {}\n", format_number(p.bad),
                            format_number(p.truncation), format_number(p.undecided),
                            format_number(p.safe));
-  std::cout << fmt::format("Verdict: {} (threshold {}: {}; {} of {} steps, {} states, {:.1f} us)\n",
+  if (p.status != checker::PredictionStatus::ok)
+    std::cout << fmt::format("Verdict: HALT (cannot predict: {}: {})\n", checker::to_string(p.status),
+                             p.decided_by);
+  else
+    std::cout << fmt::format("Verdict: {} (threshold {}: {}; {} of {} steps, {} states, {:.1f} us)\n",
                            p.halt ? "HALT" : "GO", sc.halt_threshold, p.decided_by, p.steps_run,
                            options.steps, p.states_touched, us);
   if (j.contains("properties")) {

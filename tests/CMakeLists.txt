@@ -21,6 +21,7 @@ add_subdirectory(lang)
 add_subdirectory(abstraction)
 add_subdirectory(cli)
 add_subdirectory(sim)
+add_subdirectory(api)
 
 # The installed package, used from outside the tree by examples/embedding.
 add_test(NAME embedding_example

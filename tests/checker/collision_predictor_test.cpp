@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "models/robot_environment.hpp"
 #include "tests/support/check_text.hpp"
@@ -185,6 +190,79 @@ TEST(CollisionPredictor, EqualsTheGeneralPathOnTheLocalDtmc) {
     auto fast = CollisionPredictor(kernel, cell.robot, cell.plan, options).predict(s0, t0);
     EXPECT_NEAR(fast.bad, general.value, 1e-14) << trial;
   }
+}
+
+}  // namespace
+}  // namespace hrisk::checker
+
+// The real-time path cannot throw: every state it cannot represent is a HALT with a status.
+namespace hrisk::checker {
+namespace {
+
+static_assert(noexcept(std::declval<const CollisionPredictor&>().predict(
+    std::declval<const models::CellState&>(), 0.0)));
+static_assert(noexcept(std::declval<const CollisionPredictor&>().predict(
+    std::declval<const HumanState&>(), std::declval<const models::RobotState&>())));
+
+void expect_cannot_predict(const Prediction& p, PredictionStatus status, const std::string& words) {
+  EXPECT_EQ(p.status, status) << to_string(p.status) << ": " << p.decided_by;
+  EXPECT_TRUE(p.halt);
+  EXPECT_EQ(p.bad, 0);
+  EXPECT_EQ(p.upper(), 1);  // nothing known: the bounds [0, 1]
+  EXPECT_NE(p.decided_by.find(words), std::string::npos) << p.decided_by;
+}
+
+TEST(CollisionPredictorStatus, StatesItCannotRepresentAreHaltsWithTheReason) {
+  Cell cell;
+  JitterKernel kernel(0.1, 10);  // |V| <= 10 cells of 0.1 / 0.33 m/s: 3.03 m/s per axis
+  CollisionPredictor predictor(kernel, cell.robot, cell.plan, {});
+  const models::RobotState at_start{1.0, 1, false};
+  using S = PredictionStatus;
+  // A tracker jump: 20 m/s. It used to throw out of the propagation's packing.
+  expect_cannot_predict(predictor.predict(HumanState{1, 1, 20, 0}, at_start),
+                        S::outside_velocity_range, "beyond the abstraction's range of ±3.03");
+  expect_cannot_predict(predictor.predict(models::CellState{0, 0, 11, 0, 0, 0}, 1.0),
+                        S::outside_velocity_range, "velocity (3.3");
+  expect_cannot_predict(predictor.predict(HumanState{1e9, 1, 0, 0}, at_start), S::outside_grid,
+                        "beyond the predictor's grid");
+  expect_cannot_predict(predictor.predict(HumanState{1, 1, std::nan(""), 0}, at_start),
+                        S::not_finite, "not a finite number");
+  expect_cannot_predict(
+      predictor.predict(HumanState{1, 1, 0, 0, 0, std::numeric_limits<double>::infinity()},
+                        at_start),
+      S::not_finite, "not a finite number");
+  const HumanState still{3, 3, 0, 0};
+  expect_cannot_predict(predictor.predict(still, models::RobotState{-1, 1, false}), S::beyond_plan,
+                        "outside the plan");
+  expect_cannot_predict(predictor.predict(still, models::RobotState{1e12, 1, false}),
+                        S::beyond_plan, "outside the plan");
+  expect_cannot_predict(predictor.predict(still, models::RobotState{std::nan(""), 1, false}),
+                        S::not_finite, "plan time");
+  const auto cs = cell_state_of(kernel, 3, 3, 0, 0);
+  expect_cannot_predict(predictor.predict({{cs, 0.7}, {cs, 0.7}}, 1.0), S::bad_distribution,
+                        "summing to 1.4");
+  expect_cannot_predict(predictor.predict({{cs, -0.5}, {cs, 1.0}}, 1.0), S::bad_distribution,
+                        "negative");
+  expect_cannot_predict(predictor.predict({{cs, std::nan("")}}, 1.0), S::not_finite, "weight");
+  expect_cannot_predict(predictor.predict(std::vector<std::pair<models::CellState, double>>{}, 1.0),
+                        S::bad_distribution, "no start state");
+  // The edges of what it can represent are still predicted.
+  const auto edge = predictor.predict(models::CellState{30, 30, 10, -10, 0, 0}, 1.0);
+  EXPECT_EQ(edge.status, S::ok);
+  EXPECT_EQ(predictor.predict(still, models::RobotState{cell.plan.duration(), 1, false}).status,
+            S::ok);
+  EXPECT_STREQ(to_string(S::outside_velocity_range), "outside the velocity range");
+}
+
+TEST(CollisionPredictorStatus, CellStateOfSaturatesInsteadOfOverflowing) {
+  JitterKernel kernel(0.1, 10);
+  const auto s = cell_state_of(kernel, 1e300, -1e300, std::nan(""), 1e20, -1e20, 0);
+  EXPECT_EQ(s.px, 1 << 30);
+  EXPECT_EQ(s.py, -(1 << 30));
+  EXPECT_EQ(s.vx, 1 << 30);
+  EXPECT_EQ(s.vy, 1 << 30);
+  EXPECT_EQ(s.ax, -(1 << 30));
+  EXPECT_EQ(s.ay, 0);
 }
 
 }  // namespace

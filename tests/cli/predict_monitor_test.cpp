@@ -135,6 +135,29 @@ TEST_F(Cell, PredictRejectsBadStatesAndMismatchedFiles) {
       << mismatch.out;
 }
 
+// A state the predictor cannot represent (20 m/s) is a HALT with its status, not an abort.
+TEST_F(Cell, PredictBeyondTheVelocityRangeIsAHaltWithTheReason) {
+  auto r = sh(hrisk("predict --state 1,1,20,0 --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["verdict"], "HALT");
+  EXPECT_EQ(j["status"], "outside the velocity range");
+  EXPECT_NE(j["decided_by"].get<std::string>().find("velocity (20, 0) m/s beyond"),
+            std::string::npos)
+      << j.dump();
+  EXPECT_EQ(j["probability"], nlohmann::json::array({0.0, 1.0}));
+  auto text = sh(hrisk("predict --state 1,1,20,0"));
+  EXPECT_NE(text.out.find("Verdict: HALT (cannot predict: outside the velocity range"),
+            std::string::npos)
+      << text.out;
+  auto general = sh(hrisk("predict --state 1,1,20,0 --props " + std::string(HRISK_SOURCE_DIR) +
+                          "/examples/collision.pctl"));
+  EXPECT_EQ(general.exit_code, 1);
+  EXPECT_NE(general.out.find("the general path cannot start from this state either"),
+            std::string::npos)
+      << general.out;
+}
+
 TEST_F(Cell, MonitorGoesOnceItKnowsTheVelocityOfAPersonFarAway) {
   auto d = monitor("t,id,x,y\n" + standing(0.3, 2.8, 5));
   ASSERT_EQ(d.size(), 5u);
