@@ -3,20 +3,19 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <numeric>
 #include <set>
 #include <stdexcept>
-#include <thread>
 
 #include "abstraction/detail/sha256.hpp"
+#include "models/parallel_for.hpp"
 
 namespace hrisk::abstraction {
 
@@ -211,39 +210,23 @@ double cell_probability_fast(const FastPdf& g1, const FastPdf& g2, double c, dou
                                (ay + 0.5) * da, tol, error);
 }
 
-// Runs f(i) for i in [0, n) on `threads` threads; a progress bar on stderr if asked.
-template <class F>
-void parallel_for(std::size_t n, unsigned threads, bool progress, const char* what, F&& f) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex print;
+// Runs f(i) for i in [0, n) on `threads` threads (models::parallel_for: a worker's exception
+// reaches the caller); a progress bar on stderr if asked.
+void parallel_for(std::size_t n, unsigned threads, bool progress, const char* what,
+                  const std::function<void(std::size_t)>& f) {
   int shown = -1;
-  auto show = [&](std::size_t d) {
-    const int pct = n ? static_cast<int>(100 * d / n) : 100;
-    std::lock_guard<std::mutex> lock(print);
+  auto show = [&](std::size_t d, std::size_t total) {
+    const int pct = total ? static_cast<int>(100 * d / total) : 100;
     if (pct == shown) return;
     shown = pct;
     const int w = 40, fill = pct * w / 100;
     std::fprintf(stderr, "\r%s [%.*s%*s] %3d%% (%zu/%zu)", what, fill,
-                 "========================================", w - fill, "", pct, d, n);
+                 "========================================", w - fill, "", pct, d, total);
     std::fflush(stderr);
   };
-  auto work = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      f(i);
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (progress) show(d);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  models::parallel_for(n, threads, f, progress ? models::Progress(show) : models::Progress());
   if (progress) {
-    show(n);
+    show(n, n);
     std::fprintf(stderr, "\n");
   }
 }

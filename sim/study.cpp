@@ -16,35 +16,11 @@
 
 #include <fmt/format.h>
 
+#include "models/parallel_for.hpp"
 #include "models/task_program.hpp"
 #include "sim/policies.hpp"
 
 namespace hrisk::sim {
-
-void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& f) {
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    for (std::size_t i; !failed && (i = next++) < n;) {
-      try {
-        f(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 std::string PolicySetting::family() const {
   switch (kind) {
@@ -217,7 +193,7 @@ StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
   day.steps = r.steps;
   const std::size_t n_settings = r.settings.size(), total = plans.size() * n_settings;
   r.runs.resize(total);
-  parallel_for(total, options.threads, [&](std::size_t i) {
+  models::parallel_for(total, options.threads, [&](std::size_t i) {
     const std::size_t d = i % r.days, p = (i / r.days) % n_settings, s = i / (r.days * n_settings);
     DayOptions run_day = day;
     std::size_t reported = 0;

@@ -20,11 +20,6 @@
 
 namespace hrisk::sim {
 
-/// Runs f(i) for i in [0, n) on `threads` threads (0: hardware_concurrency), each taking the
-/// next index. The first exception thrown by f is rethrown here after every thread has stopped
-/// (the other threads take no new index once one has failed).
-void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& f);
-
 /// A policy family and its knob.
 enum class PolicyKind { none, proximity, iso_ssm, iso_ssm_measured, predictor };
 

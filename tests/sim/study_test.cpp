@@ -9,11 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "models/parallel_for.hpp"
 #include "sim/policies.hpp"
 #include "tests/sim/sim_test_support.hpp"
 
 namespace hrisk::sim {
 namespace {
+
+using models::parallel_for;
 
 TEST(ParallelFor, VisitsEveryIndexOnceAndPassesTheWorkersExceptionToTheCaller) {
   std::vector<std::atomic<int>> seen(1000);
@@ -33,6 +36,18 @@ TEST(ParallelFor, VisitsEveryIndexOnceAndPassesTheWorkersExceptionToTheCaller) {
     EXPECT_STREQ(e.what(), "five");
   }
   parallel_for(0, 2, [](std::size_t) { ADD_FAILURE(); });
+}
+
+TEST(ParallelFor, ReportsProgressOncePerItemInOrderOfCompletion) {
+  std::vector<std::size_t> done;
+  parallel_for(
+      50, 3, [](std::size_t) {},
+      [&](std::size_t d, std::size_t total) {
+        EXPECT_EQ(total, 50u);
+        done.push_back(d);
+      });
+  ASSERT_EQ(done.size(), 50u);
+  for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i], i + 1);
 }
 
 TEST(PolicySettings, InTheStudysOrderWithTheirLabels) {
