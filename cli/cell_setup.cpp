@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -36,9 +38,15 @@ std::unique_ptr<CellSetup> load_cell(const std::string& scenario_path,
         abstraction_path, grid.dx(), grid.dt(), scenario_path, s.dx, s.dt, s.dx, s.dt);
     return nullptr;
   }
-  auto setup = std::unique_ptr<CellSetup>(
-      new CellSetup{s, std::move(*abs.abstraction), nullptr, s.planar_robot(),
-                    models::realize(s.program, seed, plan_duration), nullptr});
+  std::optional<models::Plan> plan;
+  try {
+    plan = models::realize(s.program, seed, plan_duration);
+  } catch (const std::length_error& e) {
+    std::cerr << scenario_path << ": error: " << e.what() << "\n";
+    return nullptr;
+  }
+  auto setup = std::unique_ptr<CellSetup>(new CellSetup{
+      s, std::move(*abs.abstraction), nullptr, s.planar_robot(), std::move(*plan), nullptr});
   setup->transitions = std::make_unique<abstraction::KernelTransitions>(
       setup->abstraction, static_cast<int>(s.steps()));
   setup->predictor = std::make_unique<checker::CollisionPredictor>(

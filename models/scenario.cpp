@@ -508,6 +508,42 @@ std::optional<std::size_t> read_choice(Reader& r, const YAML::Node& map, const s
   return std::nullopt;
 }
 
+/// Sizes that parse but are absurd against each other: what memory or time follows from them
+/// (cells of the grid, the occupancy of an inflated link, the sweep's samples) is bounded here,
+/// where they enter, with the field that sets them.
+void check_sizes(Reader& r, const YAML::Node& root, const Scenario& s) {
+  const auto& ws = s.workspace;
+  const double across = std::max(ws.x_max - ws.x_min, ws.y_max - ws.y_min);
+  const double far = std::max({std::abs(ws.x_min), std::abs(ws.x_max), std::abs(ws.y_min),
+                               std::abs(ws.y_max)});
+  // The predictor packs position cells in 16 bits (±32767) and its successors move from there.
+  constexpr double kMaxCells = 16384;
+  if (far / s.dx > kMaxCells)
+    r.error(root["grid"]["dx"].Mark(),
+            "the workspace reaches " + number_text(far) + " m from the origin, " +
+                number_text(std::ceil(far / s.dx)) + " cells of dx = " + number_text(s.dx) +
+                " m; at most " + number_text(kMaxCells) +
+                " cells per axis from the origin are supported (raise dx or move the origin)");
+  if (s.human_radius > across)
+    r.error(root["human"]["radius"].Mark(),
+            "'human.radius' of " + number_text(s.human_radius) +
+                " m is larger than the workspace (" + number_text(across) + " m across)");
+  if (s.robot.link_width > across)
+    r.error(root["robot"]["link_width"].Mark(),
+            "'robot.link_width' of " + number_text(s.robot.link_width) +
+                " m is larger than the workspace (" + number_text(across) + " m across)");
+  if (s.robot.rho_max > 2 * across)
+    r.error(root["robot"]["reach"].Mark(),
+            "'robot.reach' of " + number_text(s.robot.rho_max) +
+                " m is more than twice the workspace (" + number_text(across) + " m across)");
+  // The swept occupancy samples each step every `tolerance` of the link's travel.
+  if (s.sweep_tolerance > 0 && s.sweep_tolerance < 0.01 * s.dx)
+    r.error(root["occupancy"]["sweep_tolerance"].Mark(),
+            "'occupancy.sweep_tolerance' of " + number_text(s.sweep_tolerance) +
+                " m is below dx / 100 = " + number_text(0.01 * s.dx) +
+                " m (the sweep would sample the link's path that finely)");
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
   if (!r.mapping(root, "",
                  {"name", "workspace", "grid", "stop_time", "stop_time_tolerance",
@@ -590,6 +626,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                                               ", " + number_text(s.robot.base.y()) +
                                               ") lies outside the workspace");
   if (auto task = r.child(root, "task", "")) read_task(r, *task, s, robot_ok);
+  if (!r.failed()) check_sizes(r, root, s);
   // The horizon sizes the predictor's tables and every prediction: bound it where it enters.
   if (!r.failed() && s.steps() > kMaxHorizonSteps)
     r.error(root["stop_time"].Mark(),

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iterator>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 namespace hrisk::models {
 
@@ -202,6 +204,27 @@ Plan realize(const TaskProgram& program, std::uint64_t seed, double min_duration
       plan.segments_.push_back(seg);
     }
     ++plan.cycles_;
+    // Every cycle lasts at least as long as the first's moves and shortest dwells: bound the
+    // segments before realising them (a cycle of 1e-9 s over a working day is 10^13).
+    if (plan.cycles_ == 1 && t > 0 && t < min_duration) {
+      double shortest = 0;
+      for (const auto& seg : plan.segments_)
+        shortest += program.phases[seg.phase].kind == Phase::Kind::move
+                        ? seg.duration
+                        : program.phases[seg.phase].min_duration;
+      const double segments =
+          shortest > 0 ? std::ceil(min_duration / shortest) * static_cast<double>(program.phases.size())
+                       : std::numeric_limits<double>::infinity();
+      if (segments > kMaxPlanSegments) {
+        char text[256];
+        std::snprintf(text, sizeof text,
+                      "the task's cycle can last as little as %g s: %g s of plan would take up "
+                      "to %.3g segments, more than the %.0e supported (slow the task or shorten "
+                      "the run)",
+                      shortest, min_duration, segments, kMaxPlanSegments);
+        throw std::length_error(text);
+      }
+    }
   } while (t < min_duration && t > 0);
   return plan;
 }

@@ -133,8 +133,12 @@ class Plan {
   std::size_t cycles_ = 0;
 };
 
+/// The most segments realize() builds (~200 bytes each).
+inline constexpr double kMaxPlanSegments = 1e7;
+
 /// Realises whole cycles of `program` until they last at least `min_duration` (at least one
-/// cycle). Dwell durations come from a seeded std::mt19937_64 (53-bit uniforms, the same on
+/// cycle); std::length_error, before building them, when that would take more than
+/// kMaxPlanSegments segments. Dwell durations come from a seeded std::mt19937_64 (53-bit uniforms, the same on
 /// every platform): the same seed gives the same plan.
 Plan realize(const TaskProgram& program, std::uint64_t seed, double min_duration = 0);
 

@@ -401,6 +401,38 @@ TEST(Scenario, BrakeLatencyQuestionAndImpactRule) {
   EXPECT_EQ(rel.scenario->impact_threshold(), 0.2);
 }
 
+// Values that parse but are absurd against each other, bounded where they enter: a person the
+// size of a continent used to give GO with P = [0, 0] (the inflated link wrapped around int).
+TEST(ScenarioErrors, SizesThatCannotBeRepresented) {
+  EXPECT_EQ(errors(edited("radius: 0.3", "radius: 1e9")),
+            "cell.yaml:9:11: error: 'human.radius' of 1e+09 m is larger than the workspace (4 m "
+            "across)\n"
+            "    radius: 1e9\n"
+            "            ^\n");
+  EXPECT_EQ(errors(edited("link_width: 0.1", "link_width: 50")),
+            "cell.yaml:15:15: error: 'robot.link_width' of 50 m is larger than the workspace (4 m "
+            "across)\n"
+            "    link_width: 50\n"
+            "                ^\n");
+  EXPECT_EQ(errors(edited("reach: [0.2, 1.2]", "reach: [0.2, 1e6]")),
+            "cell.yaml:16:10: error: 'robot.reach' of 1e+06 m is more than twice the workspace (4 "
+            "m across)\n"
+            "    reach: [0.2, 1e6]\n"
+            "           ^\n");
+  EXPECT_EQ(errors(edited("dx: 0.05", "dx: 1e-6")),
+            "cell.yaml:5:7: error: the workspace reaches 4 m from the origin, 4e+06 cells of dx = "
+            "1e-06 m; at most 16384 cells per axis from the origin are supported (raise dx or "
+            "move the origin)\n"
+            "    dx: 1e-6\n"
+            "        ^\n");
+  EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1.0\noccupancy: {swept: true, "
+                                             "sweep_tolerance: 1e-300}\n")),
+            "cell.yaml:8:43: error: 'occupancy.sweep_tolerance' of 1e-300 m is below dx / 100 = "
+            "0.0005 m (the sweep would sample the link's path that finely)\n"
+            "  occupancy: {swept: true, sweep_tolerance: 1e-300}\n"
+            "                                            ^\n");
+}
+
 TEST(ScenarioErrors, BrakeLatencyQuestionAndImpactRule) {
   EXPECT_EQ(errors(edited("stop_time: 1.0\n", "stop_time: 1.0\ndecision_latency: -0.1\n")),
             "cell.yaml:8:19: error: 'decision_latency' must not be negative, got -0.1\n"

@@ -2,6 +2,8 @@
 // fast share of the bundled cell.
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -121,6 +123,23 @@ TEST(Plan, RealisesCyclesWithSeededDwells) {
     }
   }
   EXPECT_EQ(realize(program, 1, 0).cycles(), 1u);
+}
+
+// A cycle of 1e-9 s over a working day would be 10^13 segments: refused before building them.
+TEST(Plan, RefusesToRealiseMoreSegmentsThanItCanHold) {
+  TaskProgram program = two_stations();
+  for (auto& phase : program.phases) phase.min_duration = phase.max_duration = 1e-9;
+  program.limits.theta = {1e12, 1e12};
+  program.limits.rho = {1e12, 1e12};
+  try {
+    (void)realize(program, 1, 8 * 3600);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::length_error& e) {
+    EXPECT_NE(std::string(e.what()).find("segments, more than the 1e+07 supported"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW((void)realize(two_stations(), 1, 8 * 3600));  // ~3000 cycles
 }
 
 TEST(Plan, PoseVelocityAndPhases) {
