@@ -36,6 +36,11 @@ PropertyList parse_properties(std::string_view text, const Dtmc& model,
   if (!parsed.file) return out;
   std::vector<properties::Diagnostic> const_diags;
   auto overrides = lang::parse_const_overrides(constants, const_diags);
+  if (!properties::has_errors(const_diags)) {
+    // A value for a constant the file does not declare is a typo, not something to ignore.
+    auto unknown = lang::check_const_names(*parsed.file, overrides, file_name);
+    const_diags.insert(const_diags.end(), unknown.begin(), unknown.end());
+  }
   add(const_diags, properties::Source{"--const", std::string(constants)});
   if (!out.errors.empty()) return out;
   auto checked =

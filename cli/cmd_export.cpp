@@ -6,6 +6,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/model_input.hpp"
+#include "models/storm_drn.hpp"
 
 namespace hrisk::cli {
 
@@ -21,16 +22,25 @@ struct ExportOptions {
 int run_export(const ExportOptions& o) {
   auto model = load_model(o.model);
   if (!model) return 1;
-  std::string stem = o.name.empty() ? std::filesystem::path(o.model.path).stem().string() : o.name;
-  if (auto err = models::save_prism_explicit(*model, o.to, stem)) {
-    std::cerr << "hrisk export: error: " << *err << "\n";
-    return 1;
-  }
   std::vector<std::string> files;
-  for (const char* ext : {".tra", ".lab", ".sta"}) {
-    auto p = std::filesystem::path(o.to) / (stem + ext);
-    if (std::string(ext) == ".sta" && model->variables().empty()) continue;
-    files.push_back(p.string());
+  if (std::filesystem::path(o.to).extension() == ".drn") {
+    if (auto err = models::save_storm_drn(*model, o.to)) {
+      std::cerr << "hrisk export: error: " << *err << "\n";
+      return 1;
+    }
+    files.push_back(o.to);
+  } else {
+    std::string stem =
+        o.name.empty() ? std::filesystem::path(o.model.path).stem().string() : o.name;
+    if (auto err = models::save_prism_explicit(*model, o.to, stem)) {
+      std::cerr << "hrisk export: error: " << *err << "\n";
+      return 1;
+    }
+    for (const char* ext : {".tra", ".lab", ".sta"}) {
+      auto p = std::filesystem::path(o.to) / (stem + ext);
+      if (std::string(ext) == ".sta" && model->variables().empty()) continue;
+      files.push_back(p.string());
+    }
   }
   if (o.json) {
     nlohmann::ordered_json j;
@@ -51,7 +61,7 @@ void register_export(CLI::App& app, int& exit_code) {
       app.add_subcommand("export", "Write a DTMC as PRISM explicit files (.tra, .lab, .sta)");
   auto o = std::make_shared<ExportOptions>();
   add_model_options(*cmd, o->model);
-  cmd->add_option("--to", o->to, "output directory (created if missing)")->required();
+  cmd->add_option("--to", o->to, "output directory (created if missing), or a file ending in .drn for Storm's DRN")->required();
   cmd->add_option("--name", o->name, "file stem (default: MODEL's)");
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->callback([o, &exit_code] { exit_code = run_export(*o); });

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli/cli_options.hpp"
+#include "models/storm_drn.hpp"
 
 namespace hrisk::cli {
 
@@ -14,7 +15,7 @@ void add_model_options(CLI::App& cmd, ModelOptions& options) {
   cmd.add_option("MODEL", options.path,
                  "PRISM explicit model: model.tra (model.lab, model.sta and the reward files "
                  "model.srew/model.trew, or model1.srew, model2.srew, ..., beside it are read "
-                 "too)")
+                 "too), or Storm's model.drn")
       ->required();
   cmd.add_option("--lab", options.lab, "labels file (default: MODEL's .lab sibling, if any)");
   cmd.add_option("--sta", options.sta,
@@ -38,6 +39,27 @@ void add_model_options(CLI::App& cmd, ModelOptions& options) {
 std::optional<models::Dtmc> load_model(const ModelOptions& options,
                                        std::vector<models::FileIssue>* warnings) {
   std::filesystem::path tra = options.path;
+  models::BuildOptions build;
+  build.sum_duplicates = options.sum_duplicates;
+  build.row_sum_tolerance = options.row_tolerance;
+  if (tra.extension() == ".drn") {
+    // Storm's DRN holds the labels and rewards itself: the PRISM side files do not apply.
+    if (!options.lab.empty() || !options.sta.empty() || !options.state_rewards.empty() ||
+        !options.trans_rewards.empty()) {
+      std::cerr << options.path
+                << ": error: a DRN model holds its labels and rewards; --lab, --sta, "
+                   "--state-rewards and --trans-rewards apply to PRISM's .tra only\n";
+      return std::nullopt;
+    }
+    auto result = models::load_storm_drn(tra, build);
+    for (const auto& issue : result.issues) {
+      if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
+        warnings->push_back(issue);
+      else
+        std::cerr << models::format(issue) << "\n";
+    }
+    return std::move(result.model);
+  }
   if (!tra.has_extension() && !std::filesystem::exists(tra)) tra += ".tra";
   auto paths = models::sibling_paths(tra);
   if (!options.lab.empty()) paths.lab = options.lab;
@@ -46,9 +68,6 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
     paths.state_rewards.assign(options.state_rewards.begin(), options.state_rewards.end());
     paths.transition_rewards.assign(options.trans_rewards.begin(), options.trans_rewards.end());
   }
-  models::BuildOptions build;
-  build.sum_duplicates = options.sum_duplicates;
-  build.row_sum_tolerance = options.row_tolerance;
   auto result = models::load_prism_explicit(paths, build);
   for (const auto& issue : result.issues) {
     if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)

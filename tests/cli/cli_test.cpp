@@ -90,6 +90,49 @@ TEST(Cli, ExportRoundTrips) {
   EXPECT_EQ(a.model->labels(), b.model->labels());
 }
 
+// Storm's DRN is read wherever a model is read (info, check, export) and written by export.
+TEST(Cli, ReadsAndWritesDrnWhereverAModelIsRead) {
+  hrisk::testing::TempDir dir;
+  const std::string drn = (dir.path() / "die.drn").string();
+  auto w = hrisk("export " + kExamples + "die.tra --to " + drn);
+  ASSERT_EQ(w.exit_code, 0) << w.out;
+  auto info = hrisk("info " + drn);
+  EXPECT_EQ(info.exit_code, 0) << info.out;
+  EXPECT_NE(info.out.find("13"), std::string::npos) << info.out;  // states
+  // DRN keeps the labels, not the state variables: properties over labels.
+  const auto props = dir.write("labels.pctl", "P=? [ F \"six\" ]\nP=? [ F<=3 \"done\" ]\n"
+                                              "P>=0.5 [ !\"six\" U \"done\" ]\n");
+  auto tra = hrisk("check " + kExamples + "die.tra --props " + props.string());
+  auto check = hrisk("check " + drn + " --props " + props.string());
+  ASSERT_EQ(check.exit_code, 0) << check.out;
+  // The same results (the timings differ).
+  auto results = [](const std::string& out) {
+    std::string r;
+    for (std::size_t at = out.find("Result: "); at != std::string::npos;
+         at = out.find("Result: ", at + 1))
+      r += out.substr(at, out.find(" (", at) - at) + "\n";
+    return r;
+  };
+  EXPECT_EQ(results(check.out), "Result: 0.16666666666666666\nResult: 0.75\nResult: true\n")
+      << check.out;
+  EXPECT_EQ(results(check.out), results(tra.out));
+  auto back = hrisk("export " + drn + " --to " + dir.path().string() + " --name again");
+  ASSERT_EQ(back.exit_code, 0) << back.out;
+  auto a = hrisk::models::load_prism_explicit(hrisk::models::sibling_paths(kExamples + "die.tra"));
+  auto b =
+      hrisk::models::load_prism_explicit(hrisk::models::sibling_paths(dir.path() / "again.tra"));
+  ASSERT_TRUE(a.model && b.model);
+  EXPECT_TRUE(a.model->transitions().isApprox(b.model->transitions(), 0.0));
+  auto side = hrisk("info " + drn + " --lab " + kExamples + "die.lab");
+  EXPECT_EQ(side.exit_code, 1);
+  EXPECT_NE(side.out.find("a DRN model holds its labels and rewards"), std::string::npos)
+      << side.out;
+  std::ofstream(dir.path() / "bad.drn") << "@type: DTMC\n@nr_states\nmany\n";
+  auto bad = hrisk("info " + (dir.path() / "bad.drn").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("bad.drn:3:"), std::string::npos) << bad.out;
+}
+
 TEST(Cli, CheckPrintsEveryPropertyAndItsResult) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples + "die.pctl");
   EXPECT_EQ(r.exit_code, 0) << r.out;

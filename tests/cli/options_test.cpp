@@ -7,10 +7,13 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli/cli_options.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -300,6 +303,42 @@ TEST(Options, FitRefusesHistogramsOfTooManyBins) {
   EXPECT_NE(support.out.find("about 2e+05 bins per pdf"), std::string::npos) << support.out;
   EXPECT_NE(support.out.find("or a narrower --support"), std::string::npos) << support.out;
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// The reproducers: a track with one sample far away (it used to abort with bad_alloc at
+// x = 1e9 and hang at 1e6) is a located error; a tracker glitch of 2.5e9 m/s inside a track is
+// an outlier the fit's quantile support ignores (the same model as without it), in well under
+// the 60 s the helper allows.
+TEST(Options, FitOnSamplesFarAwayIsAnErrorOrAnIgnoredOutlierNeverACrash) {
+  hrisk::testing::TempDir dir;
+  std::ifstream in(kExamples + "trajectories.csv");
+  std::stringstream data;
+  data << in.rdbuf();
+  for (const char* x : {"1e9", "1e6"}) {
+    const auto one = dir.write("one.csv", data.str() + "0,9999," + x + ",1.0\n");
+    const Outcome r = hrisk("fit " + one.string() + " --out " + (dir.path() / "m.json").string());
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("one.csv:2442: error: track 9999 has a single sample; a velocity needs "
+                         "at least two"),
+              std::string::npos)
+        << r.out;
+  }
+  const auto glitch = dir.write(
+      "glitch.csv", data.str() + "0,9999,1.0,1.0\n0.4,9999,1e9,1.0\n0.8,9999,1e9,1.0\n");
+  const std::string a = (dir.path() / "a.json").string(), b = (dir.path() / "b.json").string();
+  ASSERT_EQ(hrisk("fit " + glitch.string() + " --out " + a).exit_code, 0);
+  ASSERT_EQ(hrisk("fit " + kExamples + "trajectories.csv --out " + b).exit_code, 0);
+  auto read = [](const std::string& path) {
+    std::ifstream f(path);
+    return nlohmann::json::parse(f);
+  };
+  auto ja = read(a), jb = read(b);
+  // The fitted model is the same; only the provenance (generator, inputs) differs.
+  for (const char* key : {"generator", "inputs"}) {
+    ja.erase(key);
+    jb.erase(key);
+  }
+  EXPECT_EQ(ja, jb);
 }
 
 TEST(Options, SimulateTrajectoriesRefusesMoreSamplesThanTheLimit) {
