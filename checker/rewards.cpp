@@ -235,23 +235,61 @@ SolvedValues long_run_average(const TransitionMatrix& P, const std::vector<doubl
     if (members.size() > 1 && (stationary_method.empty() || method == "power"))
       stationary_method = method;
     certified = certified && (members.size() == 1);
-    double average = 0;
-    for (std::size_t i = 0; i < members.size(); ++i)
-      average += pi[i] * per_state[static_cast<std::size_t>(members[i])];
+    // A convex combination: rounding in pi (summing to 1 +- a few ulps) must not take it out of
+    // its members' range (S=? [ true ] of 1 + 2e-16).
+    double average = 0, least = std::numeric_limits<double>::infinity(), most = -least;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      const double v = per_state[static_cast<std::size_t>(members[i])];
+      average += pi[i] * v;
+      least = std::min(least, v);
+      most = std::max(most, v);
+    }
+    average = std::clamp(average, least, most);
     for (int s : members) {
       out.values[static_cast<std::size_t>(s)] = average;
       in_bottom[static_cast<std::size_t>(s)] = true;
     }
   }
+  // Every path ends in a bottom component with probability 1, so a transient state that can
+  // reach bottom components of one value only has that value exactly: the graph settles it,
+  // as Prob1 settles until (solving it would leave 1 - 1e-10 for S=? [ true ] after a
+  // transient of 10^4 steps). One backward sweep tags each state with the single value that
+  // reaches it, or as mixed; only the mixed ones are solved.
+  std::vector<bool> settled = in_bottom, mixed(n, false);
+  {
+    const detail::Predecessors pred(P);
+    std::vector<int> queue;
+    for (std::size_t s = 0; s < n; ++s)
+      if (in_bottom[s]) queue.push_back(static_cast<int>(s));
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const auto t = static_cast<std::size_t>(queue[head]);
+      for (int k = pred.offsets[t]; k < pred.offsets[t + 1]; ++k) {
+        const auto s = static_cast<std::size_t>(pred.sources[static_cast<std::size_t>(k)]);
+        if (in_bottom[s] || mixed[s]) continue;
+        if (!settled[s]) {  // first reached: t's value (or mixed, if t is mixed)
+          settled[s] = true;
+          mixed[s] = mixed[t];
+          out.values[s] = out.values[t];
+          queue.push_back(static_cast<int>(s));
+        } else if (mixed[t] || out.values[s] != out.values[t]) {
+          mixed[s] = true;  // a second value reaches it: once more, to pass it on
+          queue.push_back(static_cast<int>(s));
+        }
+      }
+    }
+  }
   LinearSystem system{&P, {}, std::vector<int>(n, -1), {}};
   for (std::size_t s = 0; s < n; ++s) {
-    if (in_bottom[s]) continue;
+    if (settled[s] && !mixed[s]) continue;
     system.local[s] = static_cast<int>(system.states.size());
     system.states.push_back(static_cast<int>(s));
+  }
+  for (const int s : system.states) {
     double b = 0;
-    for (int k = outer[s]; k < outer[s + 1]; ++k)
-      if (in_bottom[static_cast<std::size_t>(inner[k])])
-        b += value[k] * out.values[static_cast<std::size_t>(inner[k])];
+    for (int k = outer[s]; k < outer[s + 1]; ++k) {
+      const auto t = static_cast<std::size_t>(inner[k]);
+      if (system.local[t] < 0) b += value[k] * out.values[t];
+    }
     system.b.push_back(b);
   }
   out.method = stationary_method.empty() ? "bscc" : "bscc(" + stationary_method + ")";

@@ -333,8 +333,7 @@ std::optional<Result> try_check(const std::string& text, const models::Dtmc& mod
 }
 
 /// Whether `value` is in the range its kind promises.
-/// `slack`: 0, or the rounding allowed for steady-state values (see
-/// Regression.DISABLED_SteadyStateOfAChainThatSurelyEndsInOneBsccIsOne).
+/// `slack`: the rounding allowed for steady-state values (kSteadySlack).
 ::testing::AssertionResult in_range(PropertyKind kind, const Result& r, double slack = 0) {
   const double v = r.value;
   const double lo = r.range ? r.range->first : v, hi = r.range ? r.range->second : v;
@@ -359,9 +358,10 @@ std::optional<Result> try_check(const std::string& text, const models::Dtmc& mod
   return ::testing::AssertionSuccess();
 }
 
-// Steady-state probabilities may come out a few hundred ulps above 1 (a finding, see the
-// regression test below): 1e-12 allows that and nothing a real error would give.
-constexpr double kSteadySlack = 1e-12;
+// Steady-state probabilities came out a few hundred ulps above 1 (Regression.
+// SteadyStateOfAChainThatSurelyEndsInOneBsccIsOne); since the graph settles the transient
+// states that reach bottom components of one value, none may.
+constexpr double kSteadySlack = 0;
 
 testing::RandomModelOptions small_models() {
   testing::RandomModelOptions options;
@@ -487,7 +487,7 @@ TEST(Differential, GeneratedPropertiesHaveTheSameValueWhicheverSolver) {
           r->error.find("did not reach the error bound") != std::string::npos) {
         // An ill-conditioned system (expected times to leave of ~1e5 steps and more) that a
         // forced iterative method cannot certify to 1e-10 in its budget: an error, not a
-        // wrong value. Counted (see Regression.DISABLED_SteadyStateCertificateHoldsTheValue).
+        // wrong value. Counted (see Regression.SteadyStateCertificateHoldsTheValue).
         ++unconverged;
         continue;
       }
@@ -692,7 +692,7 @@ namespace {
 // exact here because Prob1 finds the state first. Disabled until long_run_average settles the
 // states that surely reach one BSCC by the graph (or the closed form divides by the row's
 // off-diagonal sum instead of 1 - diagonal).
-TEST(Regression, DISABLED_SteadyStateOfAChainThatSurelyEndsInOneBsccIsOne) {
+TEST(Regression, SteadyStateOfAChainThatSurelyEndsInOneBsccIsOne) {
   models::DtmcBuilder b(2);
   b.add_transition(0, 0, 1.0);
   b.add_transition(1, 0, 0.00075139464567391089);
@@ -726,7 +726,7 @@ namespace {
 // reach the error bound 1e-10 within 1000000 iterations" (a located error, so not wrong, but
 // on 20 states). P=? [ F "goal" ] on such chains is exact: Prob1 settles the states first;
 // long_run_average has no such step for the probabilities of ending in each BSCC.
-TEST(Regression, DISABLED_SteadyStateCertificateHoldsTheValue) {
+TEST(Regression, SteadyStateCertificateHoldsTheValue) {
   static const struct {
     int from, to;
     double p;
