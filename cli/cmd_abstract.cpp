@@ -8,6 +8,7 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/grid.hpp"
@@ -33,7 +34,44 @@ struct AbstractArgs {
   double memory_limit = 0;                       // bytes; 0: MemAvailable
   std::string dv_factor = "1", da_factor = "1";  // parsed here, for exact messages
   std::string out;
+  bool json = false;
 };
+
+/// The build's report for --json (docs/json-output.md, "hrisk abstract").
+nlohmann::ordered_json abstract_json(const AbstractArgs& a, const abstraction::Grid& grid,
+                                     const abstraction::BuildEstimate& est,
+                                     const abstraction::BuildStats& st) {
+  nlohmann::ordered_json j;
+  j["model"] = a.model;
+  j["abstraction"] = a.out;
+  j["pdf"] = a.pdf;
+  j["grid"] = {{"dx_m", grid.dx()},
+               {"dt_s", grid.dt()},
+               {"dv_m_s", grid.dv()},
+               {"da_m_s2", grid.da()},
+               {"dv_factor", grid.dv_factor()},
+               {"da_factor", grid.da_factor()},
+               {"max_speed_m_s", grid.spec().max_speed},
+               {"max_accel_m_s2", (grid.accel_radius() + 0.5) * grid.da()},
+               {"velocity_cells", grid.num_velocities()},
+               {"accel_cells", grid.num_accels()}};
+  j["estimate"] = {
+      {"kernels", est.kernels}, {"successors", est.successors}, {"peak_bytes", est.peak_bytes}};
+  j["kernels"] = st.kernels;
+  j["successors"] = st.successors;
+  j["successors_per_kernel"] = st.kernels ? double(st.successors) / st.kernels : 0.0;
+  j["bytes"] = st.bytes;
+  j["truncation"] = {{"max", st.max_truncation},
+                     {"speed", st.mass_speed},
+                     {"accel", st.mass_accel},
+                     {"cut", st.mass_cut},
+                     {"cut_threshold", a.cut}};
+  j["max_integration_error"] = st.max_integration_error;
+  j["heading_error"] = st.heading_error;
+  j["reflection_symmetric"] = st.reflection_symmetric;
+  j["time_s"] = st.seconds;
+  return j;
+}
 
 // A grid factor: an integer from 1 to kMaxGridFactor.
 std::optional<int> parse_factor(const std::string& name, const std::string& text,
@@ -122,6 +160,7 @@ int run_abstract(const AbstractArgs& a) {
     return 1;
   }
   std::cerr << "wrote " << a.out << "\n";
+  if (a.json) std::cout << abstract_json(a, *grid, est, st).dump(2) << "\n";
   return 0;
 }
 
@@ -161,6 +200,7 @@ void register_abstract(CLI::App& app, int& exit_code) {
                   "Acceleration cells K dx/dt^2 wide (integer >= 1; 1: the paper's aligned grid)")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output abstraction file (.hra)")->required();
+  cmd->add_flag("--json", args->json, "also print the build's report as one JSON document");
   cmd->callback([args, &exit_code] { exit_code = run_abstract(*args); });
 }
 

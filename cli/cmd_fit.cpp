@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "abstraction/kinematics.hpp"
 #include "abstraction/load_trajectories.hpp"
@@ -56,6 +57,7 @@ struct FitArgs {
   std::size_t plot_pdfs = 4;
   double max_bins = 1e5;
   std::string command_line;
+  bool json = false;
 };
 
 /// Histogram bins per pdf, estimated before the fit allocates them: the support over the
@@ -123,6 +125,66 @@ Outcome held_out_outcome(const MotionModelFit& f) {
     if (wins == 2) ++o.pdf_wins;
   }
   return o;
+}
+
+using Json = nlohmann::ordered_json;
+
+/// A fit metric for --json: null where the text prints '-' (not finite, e.g. no held-out data).
+Json metric_json(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+Json metrics_json(const FitMetrics& m) {
+  return {{"ks", metric_json(m.ks)},
+          {"ks_binned", metric_json(m.ks_binned)},
+          {"kl", metric_json(m.kl)},
+          {"heldout_loglik", metric_json(m.heldout_loglik)}};
+}
+
+/// The fit summary for --json (docs/json-output.md, "hrisk fit"): what the text prints.
+Json fit_json(const FitArgs& a, const TrajectorySet& set, const MotionModelFit& f,
+              std::size_t pooled, const Outcome& out) {
+  Json j;
+  j["model"] = a.out;
+  auto& inputs = j["inputs"] = Json::array();
+  for (const LoadedFile& in : set.files)
+    inputs.push_back({{"path", in.path},
+                      {"format", in.format == TrajectoryFormat::csv ? "csv" : "ethucy"},
+                      {"sha256", in.sha256},
+                      {"rows", in.rows},
+                      {"tracks", in.tracks}});
+  j["tracks"] = set.tracks.size();
+  j["dt_s"] = set.dt;
+  j["resampled"] = a.resample_dt.has_value();
+  j["transitions"] = f.transitions;
+  j["standing_samples"] = f.standing_samples;
+  j["outside_support"] = f.outside_support;
+  j["support_m_s2"] = {f.lower, f.upper};
+  j["bins"] = {{"speed_edges_m_s", f.edges.speed},
+               {"standing_speed_m_s", f.standing_speed},
+               {"a_par_edges_m_s2", f.edges.a_par},
+               {"a_perp_edges_m_s2", f.edges.a_perp},
+               {"min_samples", f.min_samples},
+               {"histogram_width_m_s2", f.histogram_width},
+               {"holdout", f.holdout}};
+  auto& pdfs = j["pdfs"] = Json::array();
+  for (const PdfFit& p : f.pdfs) {
+    Json pj{{"id", p.id}, {"samples", p.samples}, {"train", p.train}, {"test", p.test}};
+    for (int c = 0; c < 2; ++c) {
+      const ComponentFit& cf = c == 0 ? p.a_par : p.a_perp;
+      pj[c == 0 ? "a_par" : "a_perp"] = {{"gaussian", metrics_json(cf.gaussian_metrics)},
+                                         {"kernels", metrics_json(cf.kernels_metrics)},
+                                         {"selected", cf.kernels_selected ? "kernels" : "gaussian"},
+                                         {"selection", cf.selection}};
+    }
+    pdfs.push_back(std::move(pj));
+  }
+  j["cells"] = f.cells.size();
+  j["pooled_cells"] = pooled;
+  j["held_out"] = {{"components", out.components},
+                   {"kernel_wins", out.kernel_wins},
+                   {"pdfs", out.pdfs},
+                   {"pdf_wins", out.pdf_wins}};
+  j["plot"] = a.plot.empty() ? Json(nullptr) : Json(a.plot);
+  return j;
 }
 
 int run_fit(const FitArgs& a) {
@@ -207,27 +269,30 @@ int run_fit(const FitArgs& a) {
   model.generator = "hrisk 0.1.0: " + a.command_line;
   const MotionModelFit& f = model.fit;
 
-  std::cout << fmt::format(
-      "{} tracks from {} file(s), dt = {} s{}; {} transitions ({} standing), {} with |U| "
-      "outside the support [{:.4f}, {:.4f}] m/s^2 dropped\n",
-      set.tracks.size(), set.files.size(), set.dt, a.resample_dt ? " (resampled)" : "",
-      f.transitions, f.standing_samples, f.outside_support, f.lower, f.upper);
-  std::cout << fmt::format(
-      "bins: speed edges [{:g}] m/s above standing < {} m/s; a_par edges [{:g}], a_perp edges "
-      "[{:g}] m/s^2; min {} samples; histogram width {:.4f} m/s^2; {}% of tracks held out\n\n",
-      fmt::join(f.edges.speed, ", "), f.standing_speed, fmt::join(f.edges.a_par, ", "),
-      fmt::join(f.edges.a_perp, ", "), f.min_samples, f.histogram_width, 100 * f.holdout);
-  print_table(f, std::cout);
+  if (!a.json) {
+    std::cout << fmt::format(
+        "{} tracks from {} file(s), dt = {} s{}; {} transitions ({} standing), {} with |U| "
+        "outside the support [{:.4f}, {:.4f}] m/s^2 dropped\n",
+        set.tracks.size(), set.files.size(), set.dt, a.resample_dt ? " (resampled)" : "",
+        f.transitions, f.standing_samples, f.outside_support, f.lower, f.upper);
+    std::cout << fmt::format(
+        "bins: speed edges [{:g}] m/s above standing < {} m/s; a_par edges [{:g}], a_perp edges "
+        "[{:g}] m/s^2; min {} samples; histogram width {:.4f} m/s^2; {}% of tracks held out\n\n",
+        fmt::join(f.edges.speed, ", "), f.standing_speed, fmt::join(f.edges.a_par, ", "),
+        fmt::join(f.edges.a_perp, ", "), f.min_samples, f.histogram_width, 100 * f.holdout);
+    print_table(f, std::cout);
+  }
   std::size_t pooled = 0;
   for (const CellAssignment& c : f.cells)
     if (f.pdfs[c.pdf].id != cell_id(c.bin)) ++pooled;
   const Outcome out = held_out_outcome(f);
-  std::cout << fmt::format(
-      "\nKS: sup |F_n - F| over the training samples (KSbin: at the histogram edges only); KL: "
-      "D(data pmf || fit), nats; LLho: mean held-out log-likelihood. Smaller KS/KL, larger LLho "
-      "is better.\n{} of {} cells fall back to a pool. Held-out log-likelihood: 3 kernels "
-      "better in {} of {} components, in both components of {} of {} pdfs.\n",
-      pooled, f.cells.size(), out.kernel_wins, out.components, out.pdf_wins, out.pdfs);
+  if (!a.json)
+    std::cout << fmt::format(
+        "\nKS: sup |F_n - F| over the training samples (KSbin: at the histogram edges only); KL: "
+        "D(data pmf || fit), nats; LLho: mean held-out log-likelihood. Smaller KS/KL, larger LLho "
+        "is better.\n{} of {} cells fall back to a pool. Held-out log-likelihood: 3 kernels "
+        "better in {} of {} components, in both components of {} of {} pdfs.\n",
+        pooled, f.cells.size(), out.kernel_wins, out.components, out.pdf_wins, out.pdfs);
 
   {
     std::ofstream os(a.out, std::ios::binary);
@@ -241,7 +306,7 @@ int run_fit(const FitArgs& a) {
       return 1;
     }
   }
-  std::cout << "wrote " << a.out << "\n";
+  if (!a.json) std::cout << "wrote " << a.out << "\n";
 
   if (!a.plot.empty()) {
     const std::string script = find_script("plot_fit.py");
@@ -258,8 +323,9 @@ int run_fit(const FitArgs& a) {
           rc);
       return 1;
     }
-    std::cout << "wrote " << a.plot << "\n";
+    if (!a.json) std::cout << "wrote " << a.plot << "\n";
   }
+  if (a.json) std::cout << fit_json(a, set, f, pooled, out).dump(2) << "\n";
   return 0;
 }
 
@@ -331,6 +397,9 @@ void register_fit(CLI::App& app, int& exit_code) {
                   "--hist-width), estimated before the fit")
       ->check(real_in(1, 1e9))
       ->capture_default_str();
+  cmd->add_flag(
+      "--json", args->json,
+      "print the fit summary as one JSON document instead of the table (docs/json-output.md)");
   cmd->callback([args, &exit_code] {
     std::ostringstream cl;
     cl << "fit";

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/grid.hpp"
@@ -44,7 +45,50 @@ struct ValidateArgs {
   std::string plot;
   std::string csv;
   double max_states = 2e7;
+  bool json = false;
 };
+
+using Json = nlohmann::ordered_json;
+
+/// A Monte Carlo estimate for --json: the probability, its 99 % interval, samples and time.
+Json mc_json(const abstraction::MonteCarloProbability& mc) {
+  return {{"probability", mc.probability},
+          {"ci99", {mc.interval.low, mc.interval.high}},
+          {"samples", mc.samples},
+          {"time_s", mc.seconds}};
+}
+
+/// The one-step comparison for --json (every row, not only the first 15 the text shows).
+Json one_step_json(const abstraction::Grid& g, const abstraction::OneStepComparison& one) {
+  const auto& c = one.state;
+  Json j;
+  j["cell"] = {c.px, c.py, c.vx, c.vy, c.ax, c.ay};
+  j["centre"] = {g.position_centre(c.px), g.position_centre(c.py), g.velocity_centre(c.vx),
+                 g.velocity_centre(c.vy), g.accel_centre(c.ax),    g.accel_centre(c.ay)};
+  j["samples"] = one.samples;
+  j["z"] = one.z;
+  auto& rows = j["rows"] = Json::array();
+  for (const auto& r : one.rows)
+    rows.push_back(
+        {{"dp", {r.dpx, r.dpy}},
+         {"v", {r.vx, r.vy}},
+         {"a", {r.ax, r.ay}},
+         {"dtmc", r.dtmc},
+         {"mc", r.mc},
+         {"mc_ci99", {r.mc_interval.low, r.mc_interval.high}},
+         {"abs_error", std::abs(r.dtmc - r.mc)},
+         {"outside_interval", r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high}});
+  j["successors"] = one.rows.size();
+  j["max_abs_error"] = one.max_abs_error;
+  j["outside_interval"] = one.outside_interval;
+  j["expected_outside_interval"] = 0.01 * static_cast<double>(one.rows.size());
+  j["dtmc_truncation"] = one.dtmc_truncation;
+  j["mc_truncation"] = one.mc_truncation;
+  j["inconsistent"] = one.inconsistent;
+  j["dtmc_time_s"] = one.dtmc_seconds;
+  j["mc_time_s"] = one.mc_seconds;
+  return j;
+}
 
 constexpr std::size_t kMaxSamples = 1'000'000'000;   // Monte Carlo: about 10 min a step
 constexpr double kMinDx = 1e-4, kMaxDx = 100;        // m, as hrisk abstract --dx
@@ -135,12 +179,26 @@ int run_validate(const ValidateArgs& a) {
     std::cerr << abs_load.error << "\n";
     return 1;
   }
-  std::cout << fmt::format(
-      "loaded {} ({} kernels, {} successors) in {:.2f} ms\n", a.abstraction,
-      abs_load.abstraction->num_kernels(), abs_load.abstraction->num_successors(),
-      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count());
+  const double load_ms =
+      1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_load).count();
+  if (!a.json)
+    std::cout << fmt::format("loaded {} ({} kernels, {} successors) in {:.2f} ms\n", a.abstraction,
+                             abs_load.abstraction->num_kernels(),
+                             abs_load.abstraction->num_successors(), load_ms);
   const abstraction::Abstraction& abs = *abs_load.abstraction;
   const abstraction::Grid& g = abs.grid();
+  Json doc;
+  doc["abstraction"] = {{"file", a.abstraction},
+                        {"kernels", abs.num_kernels()},
+                        {"successors", abs.num_successors()},
+                        {"load_time_ms", load_ms}};
+  doc["model"] = a.model;
+  doc["pdf"] = a.pdf;
+  doc["grid"] = {{"dx_m", g.dx()},
+                 {"dt_s", g.dt()},
+                 {"dv_factor", g.dv_factor()},
+                 {"da_factor", g.da_factor()}};
+  doc["seed"] = a.seed;
   const abstraction::MotionModelLoad loaded = abstraction::load_motion_model(a.model);
   if (!loaded.model) {
     std::cerr << loaded.error << "\n";
@@ -210,6 +268,7 @@ int run_validate(const ValidateArgs& a) {
     return 1;
   }
   const abstraction::Box region{rg[0], rg[1], rg[2], rg[3]};
+  doc["state"] = st;
   models::HumanState start;
   start.p = {st[0], st[1]};
   start.v = {st[2], st[3]};
@@ -229,54 +288,71 @@ int run_validate(const ValidateArgs& a) {
 
   // 1. One step from the cell centre.
   const auto one = abstraction::compare_one_step(abs, model, cell, a.samples, a.seed);
-  std::cout << fmt::format(
-      "one step from cell P=({}, {}) V=({}, {}) A=({}, {}) [centre x={:.4g} y={:.4g} vx={:.4g} "
-      "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s{}, {} samples, 99% Wilson "
-      "intervals\n",
-      cell.px, cell.py, cell.vx, cell.vy, cell.ax, cell.ay, g.position_centre(cell.px),
-      g.position_centre(cell.py), g.velocity_centre(cell.vx), g.velocity_centre(cell.vy),
-      g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(),
-      g.aligned() ? ""
-                  : fmt::format(", dv = {} dx/dt, da = {} dx/dt^2", g.dv_factor(), g.da_factor()),
-      a.samples);
-  // On the aligned grid P' - P = V' = V + A': only A' is shown.
-  const bool full = !g.aligned();
-  std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", "dp x", "dp y", "v'x", "v'y") : "")
-            << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
-                           "DTMC", "MC", "MC low", "MC high", "|diff|");
-  const std::size_t show = std::min<std::size_t>(one.rows.size(), 15);
-  for (std::size_t i = 0; i < show; ++i) {
-    const auto& r = one.rows[i];
-    std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
-              << fmt::format("{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n",
-                             r.ax, r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
-                             std::abs(r.dtmc - r.mc),
-                             r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
+  doc["one_step"] = one_step_json(g, one);
+  if (!a.json) {
+    std::cout << fmt::format(
+        "one step from cell P=({}, {}) V=({}, {}) A=({}, {}) [centre x={:.4g} y={:.4g} vx={:.4g} "
+        "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s{}, {} samples, 99% Wilson "
+        "intervals\n",
+        cell.px, cell.py, cell.vx, cell.vy, cell.ax, cell.ay, g.position_centre(cell.px),
+        g.position_centre(cell.py), g.velocity_centre(cell.vx), g.velocity_centre(cell.vy),
+        g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(),
+        g.aligned() ? ""
+                    : fmt::format(", dv = {} dx/dt, da = {} dx/dt^2", g.dv_factor(), g.da_factor()),
+        a.samples);
+    // On the aligned grid P' - P = V' = V + A': only A' is shown.
+    const bool full = !g.aligned();
+    std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", "dp x", "dp y", "v'x", "v'y") : "")
+              << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
+                             "DTMC", "MC", "MC low", "MC high", "|diff|");
+    const std::size_t show = std::min<std::size_t>(one.rows.size(), 15);
+    for (std::size_t i = 0; i < show; ++i) {
+      const auto& r = one.rows[i];
+      std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
+                << fmt::format(
+                       "{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n", r.ax,
+                       r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
+                       std::abs(r.dtmc - r.mc),
+                       r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
+    }
+    if (show < one.rows.size())
+      std::cout << fmt::format("  ... {} more rows\n", one.rows.size() - show);
+    std::cout << fmt::format(
+        "successors {}: max |DTMC - MC| = {:.3g}; {} of {} DTMC values outside the MC interval "
+        "(about {:.1f} expected by chance); epsilon {:.3g} (MC beyond the bounds: {:.3g}); "
+        "{} samples off their acceleration's cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
+        one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
+        0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
+        one.dtmc_seconds, one.mc_seconds);
   }
-  if (show < one.rows.size())
-    std::cout << fmt::format("  ... {} more rows\n", one.rows.size() - show);
-  std::cout << fmt::format(
-      "successors {}: max |DTMC - MC| = {:.3g}; {} of {} DTMC values outside the MC interval "
-      "(about {:.1f} expected by chance); epsilon {:.3g} (MC beyond the bounds: {:.3g}); "
-      "{} samples off their acceleration's cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
-      one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
-      0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
-      one.dtmc_seconds, one.mc_seconds);
 
   // 2. m steps: P(F<=m region) from the cell centre.
   const auto dtmc = abstraction::region_probability(abs, cell, a.steps, region);
   const models::HumanState centre = abstraction::cell_centre_state(g, cell, start.heading);
   const auto mc =
       abstraction::region_probability_mc(model, centre, a.steps, region, a.samples, a.seed + 1);
-  std::cout << fmt::format(
-      "\nP(F<={} region [{}, {}) x [{}, {})) from the cell centre:\n  DTMC [{:.6g}, {:.6g}] "
-      "({} states, {:.3g} s{})\n  MC    {:.6g} in [{:.6g}, {:.6g}] (99%, {} samples, {:.3g} s)\n"
-      "  |DTMC - MC| = {:.3g}; MC time / DTMC time = {:.3g}\n",
-      a.steps, region.x_min, region.x_max, region.y_min, region.y_max, dtmc.probability,
-      dtmc.probability + dtmc.truncation, dtmc.states, dtmc.seconds,
-      dtmc.unexpanded > 0 ? fmt::format(", {:.3g} unexpanded", dtmc.unexpanded) : "",
-      mc.probability, mc.interval.low, mc.interval.high, a.samples, mc.seconds,
-      std::abs(dtmc.probability - mc.probability), mc.seconds / std::max(dtmc.seconds, 1e-9));
+  doc["region"] = {{"steps", a.steps},
+                   {"box_m", {region.x_min, region.x_max, region.y_min, region.y_max}},
+                   {"dtmc",
+                    {{"probability", dtmc.probability},
+                     {"upper", dtmc.probability + dtmc.truncation},
+                     {"unexpanded", dtmc.unexpanded},
+                     {"states", dtmc.states},
+                     {"time_s", dtmc.seconds}}},
+                   {"mc", mc_json(mc)},
+                   {"abs_error", std::abs(dtmc.probability - mc.probability)},
+                   {"time_ratio", mc.seconds / std::max(dtmc.seconds, 1e-9)}};
+  if (!a.json)
+    std::cout << fmt::format(
+        "\nP(F<={} region [{}, {}) x [{}, {})) from the cell centre:\n  DTMC [{:.6g}, {:.6g}] "
+        "({} states, {:.3g} s{})\n  MC    {:.6g} in [{:.6g}, {:.6g}] (99%, {} samples, {:.3g} "
+        "s)\n  |DTMC - MC| = {:.3g}; MC time / DTMC time = {:.3g}\n",
+        a.steps, region.x_min, region.x_max, region.y_min, region.y_max, dtmc.probability,
+        dtmc.probability + dtmc.truncation, dtmc.states, dtmc.seconds,
+        dtmc.unexpanded > 0 ? fmt::format(", {:.3g} unexpanded", dtmc.unexpanded) : "",
+        mc.probability, mc.interval.low, mc.interval.high, a.samples, mc.seconds,
+        std::abs(dtmc.probability - mc.probability), mc.seconds / std::max(dtmc.seconds, 1e-9));
+  doc["grid_study"] = nullptr;
 
   // 3. The grid study.
   if (!a.sweep.empty()) {
@@ -287,22 +363,38 @@ int run_validate(const ValidateArgs& a) {
     ko.progress = true;
     const auto rows = abstraction::grid_study(params, g.dt(), g.spec().max_speed, dxs, start,
                                               a.steps, region, ko, g.dv_factor(), g.da_factor());
-    std::cout << fmt::format(
-        "\ngrid study: P(F<={} region) from x={} y={} vx={} vy={}; MC from the exact state: "
-        "{:.6g} in [{:.6g}, {:.6g}] ({} samples, {:.3g} s)\n",
-        a.steps, st[0], st[1], st[2], st[3], mc0.probability, mc0.interval.low, mc0.interval.high,
-        a.samples, mc0.seconds);
-    std::cout << fmt::format("{:>8} {:>12} {:>12} {:>10} {:>9} {:>9} {:>9} {:>8}\n", "dx", "DTMC",
-                             "DTMC+eps", "|D-MC|", "kernels", "build s", "DTMC s", "states");
+    if (!a.json) {
+      std::cout << fmt::format(
+          "\ngrid study: P(F<={} region) from x={} y={} vx={} vy={}; MC from the exact state: "
+          "{:.6g} in [{:.6g}, {:.6g}] ({} samples, {:.3g} s)\n",
+          a.steps, st[0], st[1], st[2], st[3], mc0.probability, mc0.interval.low, mc0.interval.high,
+          a.samples, mc0.seconds);
+      std::cout << fmt::format("{:>8} {:>12} {:>12} {:>10} {:>9} {:>9} {:>9} {:>8}\n", "dx", "DTMC",
+                               "DTMC+eps", "|D-MC|", "kernels", "build s", "DTMC s", "states");
+    }
+    Json& study = doc["grid_study"] = {{"mc", mc_json(mc0)}, {"rows", Json::array()}};
     std::ostringstream csv;
     csv << "dx,dtmc,dtmc_upper,mc,mc_low,mc_high,kernels,build_seconds,dtmc_seconds,mc_seconds,"
            "states\n";
     for (const auto& r : rows) {
-      std::cout << fmt::format(
-          "{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n", r.dx,
-          r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
-          std::abs(r.dtmc.probability - mc0.probability), r.kernels, r.build_seconds,
-          r.dtmc.seconds, r.dtmc.states);
+      study["rows"].push_back(
+          {{"dx_m", r.dx},
+           {"cell",
+            {r.initial.px, r.initial.py, r.initial.vx, r.initial.vy, r.initial.ax, r.initial.ay}},
+           {"dtmc", r.dtmc.probability},
+           {"dtmc_upper", r.dtmc.probability + r.dtmc.truncation},
+           {"unexpanded", r.dtmc.unexpanded},
+           {"abs_error", std::abs(r.dtmc.probability - mc0.probability)},
+           {"kernels", r.kernels},
+           {"states", r.dtmc.states},
+           {"build_time_s", r.build_seconds},
+           {"dtmc_time_s", r.dtmc.seconds}});
+      if (!a.json)
+        std::cout << fmt::format(
+            "{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n", r.dx,
+            r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
+            std::abs(r.dtmc.probability - mc0.probability), r.kernels, r.build_seconds,
+            r.dtmc.seconds, r.dtmc.states);
       csv << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{}\n", r.dx,
                          r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
                          mc0.probability, mc0.interval.low, mc0.interval.high, r.kernels,
@@ -332,9 +424,10 @@ int run_validate(const ValidateArgs& a) {
             "error: the plot script failed (exit {}); it needs Python 3 with matplotlib\n", rc);
         return 1;
       }
-      std::cout << "wrote " << a.plot << "\n";
+      if (!a.json) std::cout << "wrote " << a.plot << "\n";
     }
   }
+  if (a.json) std::cout << doc.dump(2) << "\n";
   return 0;
 }
 
@@ -373,6 +466,7 @@ void register_validate(CLI::App& app, int& exit_code) {
                   "than this, estimated before it runs")
       ->check(real_in(1, 1e15))
       ->capture_default_str();
+  cmd->add_flag("--json", args->json, "print one JSON document (docs/json-output.md)");
   cmd->callback([args, &exit_code] { exit_code = run_validate(*args); });
 }
 
