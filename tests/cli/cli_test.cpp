@@ -1,34 +1,19 @@
 // The hrisk executable end to end: output, exit codes, and error text on bad input.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
 
 #include "models/prism_explicit.hpp"
+#include "tests/cli/run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out;  // stdout and stderr, interleaved
-};
-
-Run hrisk(const std::string& args) {
-  std::string cmd = std::string(HRISK_BINARY) + " " + args + " 2>&1";
-  Run r{0, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using hrisk::testing::hrisk;
+using hrisk::testing::Run;
 
 const std::string kExamples = std::string(HRISK_SOURCE_DIR) + "/examples/";
 
@@ -257,14 +242,9 @@ TEST(Cli, ReadmeValidateLineWorksAsWritten) {
   auto version = hrisk("--version");  // the binary is there and runs
   ASSERT_EQ(version.exit_code, 0) << version.out;
   for (const std::string& args : {abstract, validate}) {
-    const std::string cmd =
-        "cd '" + dir.path().string() + "' && " + HRISK_BINARY + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 4096> buf{};
-    while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << args << "\n" << out;
+    const auto [exit_code, out] =
+        hrisk::testing::sh("cd '" + dir.path().string() + "' && " + HRISK_BINARY + " " + args);
+    EXPECT_TRUE(exit_code == 0) << args << "\n" << out;
     if (args == validate) {
       EXPECT_NE(out.find("P(F<=3 region [0.8, 1.2) x [-0.2, 0.2)) from the cell centre"),
                 std::string::npos)

@@ -3,9 +3,6 @@
 // work that follows from several options is estimated first and refused with the limit.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -16,28 +13,16 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_options.hpp"
+#include "tests/cli/run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct Outcome {
-  int exit_code;
-  std::string out;  // stdout and stderr, interleaved
-};
+using Outcome = hrisk::testing::Run;
 
 // Every run is bounded by timeout(1): a regression that hangs fails (exit 124) instead of
 // stalling the suite. The binary must exist: a missing one is a failure, never a skip.
-Outcome hrisk(const std::string& args) {
-  EXPECT_TRUE(std::filesystem::exists(HRISK_BINARY)) << HRISK_BINARY << " was not built";
-  const std::string cmd = "timeout 60 " + std::string(HRISK_BINARY) + " " + args + " 2>&1";
-  Outcome r{0, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Outcome hrisk(const std::string& args) { return hrisk::testing::hrisk(args, 60); }
 
 const std::string kExamples = std::string(HRISK_SOURCE_DIR) + "/examples/";
 const std::string kHelp = "Run with --help for more information.\n";
@@ -217,12 +202,18 @@ TEST(Options, EveryNumericOptionHasARange) {
 /// A 20 cm abstraction (built in a fraction of a second) for the estimates of hrisk validate.
 class Coarse : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // Built once, by the first test; a failure fails every test (gtest reports the tests of a
+  // failed SetUpTestSuite as skipped, which ctest counts as passed).
+  void SetUp() override {
+    static const std::string error = build();
+    ASSERT_EQ(error, "");
+  }
+  static std::string build() {
     dir_ = new hrisk::testing::TempDir;
     hra_ = (dir_->path() / "coarse.hra").string();
     const Outcome r =
         hrisk("abstract " + kExamples + "motion-model-0.33.json --dx 0.2 --dt 0.33 --out " + hra_);
-    ASSERT_EQ(r.exit_code, 0) << r.out;
+    return r.exit_code == 0 ? "" : "hrisk abstract failed: " + r.out;
   }
   static void TearDownTestSuite() { delete dir_; }
   static std::string validate(const std::string& args) {

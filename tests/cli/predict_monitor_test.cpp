@@ -2,38 +2,29 @@
 // output, the general path agreeing with the fast path, and the monitor's fail-safe rules.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
 
-struct Run {
-  int exit_code;
-  std::string out;
-};
-
-Run sh(const std::string& cmd) {
-  Run r{0, {}};
-  FILE* pipe = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using hrisk::testing::sh;
 
 /// One 10 cm abstraction and a matching copy of the shoe cell for the whole suite.
 class Cell : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
+  // Built once, by the first test; a failure fails every test (gtest reports the tests of a
+  // failed SetUpTestSuite as skipped, which ctest counts as passed).
+  void SetUp() override {
+    static const std::string error = build();
+    ASSERT_EQ(error, "");
+  }
+  static std::string build() {
     dir_ = new hrisk::testing::TempDir;
     const std::string src = HRISK_SOURCE_DIR;
     std::ifstream in(src + "/examples/shoe-cell.yaml");
@@ -41,13 +32,13 @@ class Cell : public ::testing::Test {
     ss << in.rdbuf();
     std::string yaml = ss.str();
     const auto pos = yaml.find("dx: 0.05");
-    ASSERT_NE(pos, std::string::npos);
+    if (pos == std::string::npos) return "examples/shoe-cell.yaml has no 'dx: 0.05'";
     yaml.replace(pos, 8, "dx: 0.10");
     scenario_ = dir_->write("cell.yaml", yaml).string();
     abstraction_ = (dir_->path() / "cell.hra").string();
-    auto r = sh(std::string(HRISK_BINARY) + " abstract " + src +
+    auto r = sh(hrisk::testing::hrisk_binary() + " abstract " + src +
                 "/examples/motion-model.json --dx 0.10 --dt 0.33 --out " + abstraction_);
-    ASSERT_EQ(r.exit_code, 0) << r.out;
+    return r.exit_code == 0 ? "" : "hrisk abstract failed: " + r.out;
   }
   static void TearDownTestSuite() { delete dir_; }
 

@@ -1,10 +1,8 @@
 // PRISM reward files (.srew, .trew): what PRISM exported (tests/checker/data/prism-rewards),
-// every error path with its full text, the exporter, and the CLI's reward options.
+// every error path with its full text, and the exporter (the CLI's reward options: tests/cli).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -312,64 +310,6 @@ TEST(PrismRewards, PrismDataRoundTripsThroughDrn) {
     EXPECT_EQ(drn.model->rewards()[k].state, die.model->rewards()[k].state);
     EXPECT_EQ(drn.model->rewards()[k].transition, die.model->rewards()[k].transition);
   }
-}
-
-// The CLI's options, end to end (the hrisk binary is built with the tests).
-struct Run {
-  int exit_code;
-  std::string out;
-};
-
-Run hrisk(const std::string& args) {
-  std::string cmd = std::string(HRISK_BINARY) + " " + args + " 2>&1";
-  Run r{0, {}};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), pipe)) r.out.append(buf.data(), n);
-  int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-TEST(PrismRewards, CliReadsSiblingsOrTheGivenFiles) {
-  if (!std::filesystem::exists(HRISK_BINARY)) GTEST_SKIP() << HRISK_BINARY << " is not built";
-  const auto die = kData / "die";
-  if (!std::filesystem::exists(die)) GTEST_SKIP() << die << " is absent";
-  auto siblings = hrisk("info " + (die / "die.tra").string());
-  EXPECT_EQ(siblings.exit_code, 0) << siblings.out;
-  EXPECT_NE(siblings.out.find("Rewards:        2\n"
-                              "  \"coin_flips\"         7 states, 0 transitions with a non-zero "
-                              "reward\n"
-                              "  \"steps\"              0 states, 14 transitions with a non-zero "
-                              "reward\n"),
-            std::string::npos)
-      << siblings.out;
-  // Given files replace the siblings; repeated options make structures 1, 2, ...
-  auto given =
-      hrisk("info " + (die / "die.tra").string() + " --state-rewards " +
-            (die / "die2.srew").string() + " --trans-rewards " + (die / "die2.trew").string() +
-            " --state-rewards " + (die / "die1.srew").string() + " --json");
-  ASSERT_EQ(given.exit_code, 0) << given.out;
-  EXPECT_NE(given.out.find(R"("rewards": [
-    {
-      "name": "steps",
-      "state_rewards": 0,
-      "transition_rewards": 14
-    },
-    {
-      "name": "coin_flips",
-      "state_rewards": 7,
-      "transition_rewards": 0
-    }
-  ])"),
-            std::string::npos)
-      << given.out;
-  auto wrong = hrisk("info " + (die / "die.tra").string() + " --trans-rewards " +
-                     (die / "die1.srew").string());
-  EXPECT_EQ(wrong.exit_code, 1);
-  EXPECT_EQ(wrong.out, (die / "die1.srew").string() +
-                           ":2: error: this is a state rewards file (its header says '# State "
-                           "rewards'), expected transition rewards\n");
 }
 
 }  // namespace

@@ -1,6 +1,4 @@
 // `hrisk simulate` end to end on a coarse abstraction: outputs, reproducibility, errors.
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/cli/run.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hrisk::sim {
@@ -19,12 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read(const fs::path& p) { return ::hrisk::testing::read_file(p); }
 
 /// The CSV without the columns that measure time (latencies, run time).
 std::string without_timings(const std::string& csv) {
@@ -47,8 +41,8 @@ std::string without_timings(const std::string& csv) {
 class SimulateCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(HRISK_BINARY)) GTEST_SKIP() << "hrisk not built at " HRISK_BINARY;
-    if (hrisk("simulate --help") != 0) GTEST_SKIP() << "hrisk simulate is not registered";
+    ASSERT_TRUE(fs::exists(HRISK_BINARY)) << "hrisk not built at " HRISK_BINARY;
+    ASSERT_EQ(hrisk("simulate --help"), 0) << "hrisk simulate is not registered: " << err_;
     // The bundled cell on a 10 cm grid, so that the abstraction builds in a moment.
     std::string cell = read(HRISK_SOURCE_DIR "/examples/shoe-cell.yaml");
     const auto at = cell.find("dx: 0.05");
@@ -63,13 +57,10 @@ class SimulateCommand : public ::testing::Test {
         << err_;
   }
   int hrisk(const std::string& args) {
-    const std::string cmd = std::string(HRISK_BINARY) + " " + args + " > " +
-                            (dir_.path() / "stdout").string() + " 2> " +
-                            (dir_.path() / "stderr").string();
-    const int status = std::system(cmd.c_str());
-    err_ = read(dir_.path() / "stderr");
-    out_ = read(dir_.path() / "stdout");
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const auto r = ::hrisk::testing::hrisk_apart(args, dir_.path());
+    err_ = r.err;
+    out_ = r.out;
+    return r.exit_code;
   }
   std::string simulate(const std::string& out, const std::string& extra = "", int days = 2) {
     return "simulate --scenario " + scenario_ + " --abstraction " + abstraction_ +

@@ -1,16 +1,18 @@
-// `hrisk fit` and `hrisk simulate-trajectories` end to end: exit codes and messages. (Here
-// rather than in tests/cli because they exercise this library's files and examples.)
-#include <sys/wait.h>
+// `hrisk fit` and `hrisk simulate-trajectories` end to end: exit codes and messages.
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+#include <vector>
 
 #include "abstraction/motion_model_file.hpp"
+#include "tests/cli/run.hpp"
 
 namespace hrisk::abstraction {
 namespace {
@@ -20,7 +22,7 @@ namespace fs = std::filesystem;
 class FitCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!fs::exists(HRISK_BINARY)) GTEST_SKIP() << "hrisk not built at " HRISK_BINARY;
+    ASSERT_TRUE(fs::exists(HRISK_BINARY)) << "hrisk not built at " HRISK_BINARY;
     dir_ = fs::temp_directory_path() / ("hrisk_fit_test_" + std::to_string(getpid()));
     fs::create_directories(dir_);
   }
@@ -34,24 +36,18 @@ class FitCommand : public ::testing::Test {
     std::ofstream(path(name), std::ios::binary) << text;
   }
 
-  static std::string read(const std::string& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
+  static std::string read(const std::string& p) { return ::hrisk::testing::read_file(p); }
 
-  // Runs hrisk with `args` (shell words); returns the exit code, stderr in err_.
+  // Runs hrisk with `args` (shell words); returns the exit code, stderr in err_, stdout in out_.
   int hrisk(const std::string& args) {
-    const std::string cmd =
-        std::string(HRISK_BINARY) + " " + args + " > " + path("stdout") + " 2> " + path("stderr");
-    const int status = std::system(cmd.c_str());
-    err_ = read(path("stderr"));
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    const auto r = ::hrisk::testing::hrisk_apart(args, dir_);
+    err_ = r.err;
+    out_ = r.out;
+    return r.exit_code;
   }
 
   fs::path dir_;
-  std::string err_;
+  std::string err_, out_;
 };
 
 TEST_F(FitCommand, BadTrajectoryFileExitsNonZeroWithFileAndLine) {
@@ -112,6 +108,48 @@ TEST_F(FitCommand, PlotWritesAnImage) {
   const std::string png = read(path("fig.png"));
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+// docs/json-output.md, "hrisk fit": the summary on stdout, the model file written beside it.
+TEST_F(FitCommand, JsonSummaryBesideTheModelFile) {
+  const std::string model = HRISK_SOURCE_DIR "/examples/motion-model.json";
+  ASSERT_EQ(hrisk("simulate-trajectories --model " + model +
+                  " --tracks 60 --steps 40 --seed 3 --out " + path("a.csv")),
+            0)
+      << err_;
+  ASSERT_EQ(
+      hrisk("fit " + path("a.csv") + " --min-samples 100 --out " + path("m.json") + " --json"), 0)
+      << err_;
+  const auto j = nlohmann::ordered_json::parse(out_);  // no table, no 'wrote' line
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys, (std::vector<std::string>{"model", "inputs", "tracks", "dt_s", "resampled",
+                                            "transitions", "standing_samples", "outside_support",
+                                            "support_m_s2", "bins", "pdfs", "cells", "pooled_cells",
+                                            "held_out", "plot"}));
+  EXPECT_EQ(j["model"], path("m.json"));
+  const MotionModelLoad m = load_motion_model(path("m.json"));
+  ASSERT_TRUE(m.model) << m.error;
+  EXPECT_EQ(j["transitions"].get<std::size_t>(), m.model->fit.transitions);
+  EXPECT_EQ(j["transitions"].get<std::size_t>() + j["outside_support"].get<std::size_t>(),
+            60u * 38u);
+  EXPECT_EQ(j["tracks"], 60);
+  EXPECT_DOUBLE_EQ(j["dt_s"].get<double>(), 0.4);
+  EXPECT_EQ(j["resampled"], false);
+  ASSERT_EQ(j["inputs"].size(), 1u);
+  EXPECT_EQ(j["inputs"][0]["format"], "csv");
+  EXPECT_EQ(j["inputs"][0]["sha256"], m.model->inputs[0].sha256);
+  ASSERT_EQ(j["pdfs"].size(), m.model->fit.pdfs.size());
+  const auto& p = j["pdfs"][0];
+  EXPECT_EQ(p["id"], m.model->fit.pdfs[0].id);
+  for (const char* c : {"a_par", "a_perp"}) {
+    EXPECT_TRUE(p[c]["gaussian"].contains("ks")) << c;
+    EXPECT_TRUE(p[c]["kernels"].contains("heldout_loglik")) << c;
+    EXPECT_TRUE(p[c]["selected"] == "kernels" || p[c]["selected"] == "gaussian") << c;
+  }
+  EXPECT_EQ(j["cells"].get<std::size_t>(), m.model->fit.cells.size());
+  EXPECT_LE(j["held_out"]["kernel_wins"].get<int>(), j["held_out"]["components"].get<int>());
+  EXPECT_TRUE(j["plot"].is_null());
 }
 
 }  // namespace
