@@ -13,6 +13,7 @@ add_library(hrisk_abstraction
   write_trajectories.cpp
   grid.cpp kernel.cpp abstraction_file.cpp local_dtmc.cpp validate.cpp
   kernel_transitions.cpp
+  from_motion_model.cpp
 )
 target_include_directories(hrisk_abstraction PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_abstraction

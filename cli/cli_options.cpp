@@ -4,10 +4,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
+
+#include "models/system_memory.hpp"
 
 namespace hrisk::cli {
 
@@ -99,15 +100,7 @@ CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi, std::string why) {
 
 CLI::Validator seed() { return integer_in(0, std::numeric_limits<std::uint64_t>::max()); }
 
-double available_memory() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  double kb;
-  std::string unit;
-  while (in >> key >> kb >> unit)
-    if (key == "MemAvailable:") return kb * 1024;
-  return 0;
-}
+double available_memory() { return models::available_memory(); }
 
 std::string bytes_text(double b) {
   if (b >= 1024.0 * 1024 * 1024) return fmt::format("{:.2f} GiB", b / (1024.0 * 1024 * 1024));

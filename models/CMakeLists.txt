@@ -14,6 +14,7 @@ add_library(hrisk_models
   scenario.cpp
   robot_environment.cpp
   parallel_for.cpp
+  system_memory.cpp
 )
 target_include_directories(hrisk_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_models PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)

@@ -1,3 +1,3 @@
 hrisk_test(api_test
-  SOURCES monitor_test.cpp facade_test.cpp
+  SOURCES monitor_test.cpp facade_test.cpp cell_test.cpp
   LIBS hrisk_api hrisk_checker hrisk_models)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs hrisk from BUILD_DIR into a temporary prefix, builds examples/embedding against the
-# installed package only, and runs it on the bundled die. Proves the package works from outside.
+# installed package only, and runs it on the bundled die; then examples/predictor, the predictor
+# API, on the bundled cell. Proves the package works from outside.
 set -euo pipefail
 build_dir=$1
 source_dir=$2
@@ -19,5 +20,22 @@ out=$("$work/build/check_die" "$source_dir/examples/die.tra" 'P=? [ F "six" ]; P
 echo "$out"
 expected=$'P=? [ F "six" ] = 0.166667\nP>=0.125 [ F<=3 "six" ] = true'
 [ "$out" = "$expected" ] || { echo "unexpected output; expected:"; echo "$expected"; exit 1; }
+# The predictor API (api/cell.hpp) from the installed package, run from the project root with
+# no arguments: the bundled cell, its abstraction built from the motion model.
+cmake -S "$source_dir/examples/predictor" -B "$work/build-predictor" -G Ninja \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure-predictor.log" \
+  || { cat "$work/configure-predictor.log"; exit 1; }
+cmake --build "$work/build-predictor" > "$work/build-predictor.log" \
+  || { cat "$work/build-predictor.log"; exit 1; }
+decision=$(cd "$source_dir" && "$work/build-predictor/predict_person")
+echo "$decision"
+case "$decision" in
+  "HALT P(impact) in ["*"]: person 0: impact probability may reach 0.05") ;;
+  *) echo "unexpected decision from examples/predictor"; exit 1 ;;
+esac
+far=$(cd "$source_dir" && "$work/build-predictor/predict_person" examples/shoe-cell.yaml \
+  examples/motion-model-0.33.json 0.3 2.8 0 0 0)
+echo "$far"
+case "$far" in "GO P(impact) in ["*) ;; *) echo "expected GO far from the arm"; exit 1 ;; esac
 # pkg-config sees the package too.
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags hrisk | grep -q "include/hrisk"

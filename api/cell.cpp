@@ -1,0 +1,142 @@
+// Loading a robot cell and deciding for the people in it (api/cell.hpp).
+#include "api/cell.hpp"
+
+#include <cmath>
+#include <exception>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "abstraction/abstraction_file.hpp"
+#include "abstraction/from_motion_model.hpp"
+#include "abstraction/motion_model_file.hpp"
+
+namespace hrisk {
+
+Cell::Cell(models::Scenario s, abstraction::Abstraction a, models::Plan p)
+    : scenario(std::move(s)),
+      abstraction(std::move(a)),
+      robot(scenario.planar_robot()),
+      plan(std::move(p)) {
+  transitions = std::make_unique<abstraction::KernelTransitions>(
+      abstraction, static_cast<int>(scenario.steps()));
+  predictor = std::make_unique<checker::CollisionPredictor>(*transitions, robot, plan,
+                                                            predictor_options());
+}
+
+checker::PredictorOptions Cell::predictor_options() const {
+  return checker::predictor_options(scenario);
+}
+
+Decision Cell::decide(const std::vector<checker::HumanState>& people,
+                      double plan_time) const noexcept {
+  Decision d;
+  try {
+    const models::RobotState state{plan_time, 1, false};
+    d.people.reserve(people.size());
+    for (std::size_t i = 0; i < people.size(); ++i) {
+      const auto& h = people[i];
+      checker::Prediction p;
+      if (std::isfinite(h.x) && std::isfinite(h.y) && !scenario.workspace.contains(h.x, h.y)) {
+        p.halt = true;
+        p.undecided = 1;
+        p.status = checker::PredictionStatus::outside_grid;
+        p.decided_by = fmt::format("outside the workspace at ({}, {})", h.x, h.y);
+      } else {
+        p = predictor->predict(h, state);
+      }
+      d.lower = std::max(d.lower, p.bad);
+      d.upper = std::max(d.upper, p.upper());
+      if (p.halt && !d.halt) {
+        d.halt = true;
+        d.reason = fmt::format(
+            "person {}: {}", i,
+            p.status == checker::PredictionStatus::ok
+                ? fmt::format("impact probability may reach {}", scenario.halt_threshold)
+                : p.decided_by);
+      }
+      d.people.push_back(std::move(p));
+    }
+  } catch (const std::exception& e) {  // memory for the list: fail safe
+    d = Decision{};
+    d.halt = true;
+    d.upper = 1;
+    d.reason = fmt::format("cannot decide: {}", e.what());
+  }
+  return d;
+}
+
+namespace {
+
+std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& s,
+                                                        const std::filesystem::path& scenario_path,
+                                                        const std::filesystem::path& path,
+                                                        const CellOptions& options,
+                                                        LoadedCell& out) {
+  if (path.extension() == ".json") {
+    const auto model = abstraction::load_motion_model(path.string());
+    if (!model.model) {
+      out.errors.push_back(model.error);
+      return std::nullopt;
+    }
+    abstraction::AbstractionRequest request;
+    request.dx = s.dx;
+    request.dt = s.dt;
+    request.memory_limit = options.memory_limit;
+    request.threads = options.threads;
+    auto built = abstraction::build_abstraction(*model.model, path.string(), request);
+    for (auto& w : built.warnings) out.warnings.push_back(path.string() + ": warning: " + w);
+    if (!built.abstraction) {
+      out.errors.push_back(path.string() + ": error: " + built.error);
+      return std::nullopt;
+    }
+    return std::move(built.abstraction);
+  }
+  auto loaded = abstraction::load_abstraction(path.string());
+  if (!loaded.abstraction) {
+    out.errors.push_back(loaded.error);
+    return std::nullopt;
+  }
+  const auto& grid = loaded.abstraction->grid();
+  auto differs = [](double a, double b) {
+    return std::abs(a - b) > 1e-9 * std::max(1.0, std::abs(b));
+  };
+  if (differs(grid.dx(), s.dx) || differs(grid.dt(), s.dt)) {
+    out.errors.push_back(fmt::format(
+        "{}: error: the abstraction was built for dx = {} m, dt = {} s, but the scenario {} asks "
+        "for dx = {} m, dt = {} s (rebuild it with hrisk abstract --dx {} --dt {})",
+        path.string(), grid.dx(), grid.dt(), scenario_path.string(), s.dx, s.dt, s.dx, s.dt));
+    return std::nullopt;
+  }
+  return std::move(loaded.abstraction);
+}
+
+}  // namespace
+
+LoadedCell load_cell(const std::filesystem::path& scenario_path,
+                     const std::filesystem::path& abstraction_path, const CellOptions& options) {
+  LoadedCell out;
+  try {
+    auto loaded = models::load_scenario(scenario_path);
+    for (const auto& issue : loaded.issues) out.errors.push_back(models::format(issue));
+    if (!loaded.scenario) return out;
+    auto abs = abstraction_for(*loaded.scenario, scenario_path, abstraction_path, options, out);
+    if (!abs) return out;
+    models::Plan plan;
+    try {
+      plan = models::realize(loaded.scenario->program, options.seed, options.plan_duration);
+    } catch (const std::length_error& e) {
+      out.errors.push_back(scenario_path.string() + ": error: " + e.what());
+      return out;
+    }
+    out.cell = std::make_unique<Cell>(std::move(*loaded.scenario), std::move(*abs), std::move(plan));
+  } catch (const std::exception& e) {
+    out.cell.reset();
+    out.errors.push_back(fmt::format("cannot load the cell: {}", e.what()));
+  }
+  return out;
+}
+
+}  // namespace hrisk

@@ -1,0 +1,79 @@
+#pragma once
+// The predictor as a library: load a robot cell (a scenario and its abstraction), ask for a
+// HALT/GO decision for the people the tracker sees, or run the monitor over a sample stream.
+// Errors come back as data; no call prints, exits or throws.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "abstraction/kernel.hpp"
+#include "abstraction/kernel_transitions.hpp"
+#include "api/monitor.hpp"
+#include "checker/collision_predictor.hpp"
+#include "models/scenario.hpp"
+#include "models/task_program.hpp"
+
+namespace hrisk {
+
+struct CellOptions {
+  std::uint64_t seed = 1;          ///< the plan's random dwell times
+  double plan_duration = 8 * 3600;  ///< s of plan realised (at least)
+  /// When the abstraction is given as a motion model (.json): bytes its build may take
+  /// (0: the memory available), and its threads (0: the hardware's).
+  double memory_limit = 0;
+  unsigned threads = 0;
+};
+
+/// The decision for the people seen at one instant: HALT when any of them may be hit with at
+/// least the scenario's halt probability, or cannot be predicted (see reason).
+struct Decision {
+  bool halt = false;
+  std::string reason;        ///< why it halts (the first person's reason); empty for GO
+  double lower = 0, upper = 0;  ///< impact probability bounds, the largest over the people
+  std::vector<checker::Prediction> people;  ///< one per person, in order
+};
+
+/// A robot cell ready for prediction: the scenario, the abstraction and its on-the-fly view,
+/// the robot's realised plan, and the collision predictor over them. Not movable (the pieces
+/// refer to each other); decide() and predictor() may be used from several threads at once.
+struct Cell {
+  models::Scenario scenario;
+  abstraction::Abstraction abstraction;
+  std::unique_ptr<abstraction::KernelTransitions> transitions;
+  models::PlanarRobot robot;
+  models::Plan plan;
+  std::unique_ptr<checker::CollisionPredictor> predictor;
+
+  Cell(models::Scenario s, abstraction::Abstraction a, models::Plan p);
+  Cell(const Cell&) = delete;
+  Cell& operator=(const Cell&) = delete;
+
+  /// The predictor's options from the scenario.
+  checker::PredictorOptions predictor_options() const;
+  /// The decision for `people` (tracker estimates) with the robot at plan time `plan_time`,
+  /// running its plan. Fail-safe: a person outside the workspace or one the predictor cannot
+  /// represent is a HALT with the reason; nobody seen is GO.
+  Decision decide(const std::vector<checker::HumanState>& people, double plan_time) const noexcept;
+  /// A monitor over this cell (it keeps a reference: the cell must outlive it).
+  Monitor monitor(MonitorOptions options = {}) const { return Monitor(*predictor, scenario, options); }
+};
+
+/// A loaded cell, or the reasons it could not be loaded (`file:line:col: error: ...`).
+struct LoadedCell {
+  std::unique_ptr<Cell> cell;
+  std::vector<std::string> errors;
+  std::vector<std::string> warnings;
+  explicit operator bool() const { return cell != nullptr; }
+};
+
+/// Loads a scenario (.yaml) and its abstraction: an abstraction file (.hra, `hrisk abstract`)
+/// or a motion model (.json, `hrisk fit`) whose abstraction is then built on the scenario's
+/// grid (dx, dt; 0.7 s and 2 MB for the bundled cell at 5 cm). Checks that they fit (same dx
+/// and dt), realises the plan and builds the predictor.
+LoadedCell load_cell(const std::filesystem::path& scenario,
+                     const std::filesystem::path& abstraction, const CellOptions& options = {});
+
+}  // namespace hrisk

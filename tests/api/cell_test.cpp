@@ -1,0 +1,117 @@
+// The predictor as a library (api/cell.hpp): the bundled cell loaded in-process, decisions as
+// data, errors as data, and concurrent predictions.
+#include "api/cell.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/support/temp_dir.hpp"
+
+namespace hrisk {
+namespace {
+
+const std::string kExamples = std::string(HRISK_SOURCE_DIR) + "/examples/";
+
+/// The bundled shoe cell at 5 cm, its abstraction built from the motion model (0.7 s).
+const Cell& shoe_cell() {
+  static const LoadedCell loaded =
+      load_cell(kExamples + "shoe-cell.yaml", kExamples + "motion-model-0.33.json");
+  EXPECT_TRUE(loaded) << (loaded.errors.empty() ? "" : loaded.errors.front());
+  return *loaded.cell;
+}
+
+TEST(CellApi, FarAwayIsGoOnTheFastArmIsHaltAndEveryPersonCounts) {
+  const Cell& cell = shoe_cell();
+  const checker::HumanState far{0.3, 2.8, 0, 0};
+  const auto go = cell.decide({far}, 0);
+  EXPECT_FALSE(go.halt) << go.reason;
+  EXPECT_TRUE(go.reason.empty());
+  ASSERT_EQ(go.people.size(), 1u);
+  EXPECT_LT(go.upper, 0.05);
+  // On the arc the link sweeps while the fast move runs (plan seed 1: t = 3.5 s), as
+  // tests/cli/predict_monitor_test.cpp's predict does.
+  const checker::HumanState near{1.29, 2.21, 0, 0};
+  const auto halt = cell.decide({far, near}, 3.5);
+  EXPECT_TRUE(halt.halt);
+  EXPECT_EQ(halt.reason, "person 1: impact probability may reach 0.05");
+  EXPECT_GT(halt.lower, 0.5);
+  EXPECT_EQ(halt.people.size(), 2u);
+  EXPECT_FALSE(cell.decide({}, 3.5).halt);  // nobody seen
+}
+
+TEST(CellApi, WhatItCannotPredictIsAHaltWithTheReason) {
+  const Cell& cell = shoe_cell();
+  const auto outside = cell.decide({{50, 50, 0, 0}}, 1);
+  EXPECT_TRUE(outside.halt);
+  EXPECT_EQ(outside.reason, "person 0: outside the workspace at (50, 50)");
+  const auto jump = cell.decide({{1, 1, 20, 0}}, 1);
+  EXPECT_TRUE(jump.halt);
+  EXPECT_NE(jump.reason.find("beyond the abstraction's range"), std::string::npos) << jump.reason;
+  EXPECT_EQ(jump.upper, 1);
+  const auto nan = cell.decide({{1, 1, std::nan(""), 0}}, 1);
+  EXPECT_TRUE(nan.halt);
+  EXPECT_NE(nan.reason.find("not a finite number"), std::string::npos) << nan.reason;
+  const auto late = cell.decide({{0.3, 2.8, 0, 0}}, 1e9);
+  EXPECT_TRUE(late.halt);
+  EXPECT_NE(late.reason.find("outside the plan"), std::string::npos) << late.reason;
+}
+
+TEST(CellApi, ConcurrentDecisionsEqualSequentialOnes) {
+  const Cell& cell = shoe_cell();
+  std::vector<checker::HumanState> people;
+  for (int i = 0; i < 40; ++i) people.push_back({0.2 + 0.07 * i, 0.5 + 0.05 * i, 0.3, -0.2});
+  std::vector<double> expected;
+  for (const auto& p : people) expected.push_back(cell.decide({p}, 3.0).upper);
+  std::vector<double> got(people.size());
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (std::size_t i = static_cast<std::size_t>(t); i < people.size(); i += 4)
+        got[i] = cell.decide({people[i]}, 3.0).upper;
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(got, expected);
+}
+
+TEST(CellApi, TheMonitorRunsOverTheCell) {
+  const Cell& cell = shoe_cell();
+  Monitor m = cell.monitor();
+  std::size_t n = 0;
+  std::vector<TickDecision> d;
+  for (const char* line : {"0,1,0.3,2.8", "0.33,1,0.3,2.8", "0.66,1,0.3,2.8"})
+    for (auto& x : m.feed(line, ++n)) d.push_back(std::move(x));
+  if (auto last = m.finish()) d.push_back(std::move(*last));
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_TRUE(d[0].halt);  // velocity not known yet
+  EXPECT_FALSE(d[2].halt) << d[2].reason;
+}
+
+TEST(CellApi, ErrorsComeBackAsData) {
+  hrisk::testing::TempDir dir;
+  const auto missing = load_cell(dir.path() / "none.yaml", kExamples + "motion-model-0.33.json");
+  EXPECT_FALSE(missing);
+  ASSERT_EQ(missing.errors.size(), 1u);
+  EXPECT_NE(missing.errors[0].find("cannot open the file"), std::string::npos) << missing.errors[0];
+  const auto bad_model = load_cell(kExamples + "shoe-cell.yaml", dir.write("m.json", "{"));
+  EXPECT_FALSE(bad_model);
+  ASSERT_FALSE(bad_model.errors.empty());
+  EXPECT_NE(bad_model.errors[0].find("m.json"), std::string::npos) << bad_model.errors[0];
+  const auto bad_hra = load_cell(kExamples + "shoe-cell.yaml", dir.write("x.hra", "nonsense"));
+  EXPECT_FALSE(bad_hra);
+  ASSERT_FALSE(bad_hra.errors.empty());
+  EXPECT_NE(bad_hra.errors[0].find("x.hra"), std::string::npos) << bad_hra.errors[0];
+  // Built from a model fitted at another dt: a warning, not an error.
+  const auto other_dt = load_cell(kExamples + "shoe-cell.yaml", kExamples + "motion-model.json");
+  EXPECT_TRUE(other_dt);
+  ASSERT_EQ(other_dt.warnings.size(), 1u);
+  EXPECT_NE(other_dt.warnings[0].find("was fitted at dt = 0.4 s"), std::string::npos)
+      << other_dt.warnings[0];
+}
+
+}  // namespace
+}  // namespace hrisk
