@@ -1,10 +1,11 @@
 # Installation: libraries, public headers (never the detail/ ones, never Boost), a CMake package
 # with namespaced targets hrisk::models, hrisk::properties, hrisk::lang, hrisk::checker,
-# hrisk::abstraction, hrisk::api, a version file, and a pkg-config file.
+# hrisk::abstraction, hrisk::api, hrisk::sim (the working-day study), a version file, and a
+# pkg-config file.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(HRISK_LIBRARIES hrisk_properties hrisk_lang hrisk_models hrisk_checker hrisk_api)
+set(HRISK_LIBRARIES hrisk_properties hrisk_lang hrisk_models hrisk_checker hrisk_api hrisk_sim)
 if(TARGET hrisk_abstraction)
   list(APPEND HRISK_LIBRARIES hrisk_abstraction)
 endif()
@@ -21,7 +22,7 @@ install(TARGETS ${HRISK_LIBRARIES} hrisk_umfpack EXPORT hriskTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS hrisk RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-foreach(dir models properties lang checker abstraction api)
+foreach(dir models properties lang checker abstraction api sim)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrisk/${dir}
           FILES_MATCHING PATTERN "*.hpp"

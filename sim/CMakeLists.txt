@@ -9,7 +9,7 @@ add_library(hrisk_sim
 )
 target_include_directories(hrisk_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:include>)
+  $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_sim
   PUBLIC hrisk_checker hrisk_abstraction hrisk_models
   PRIVATE fmt::fmt $<BUILD_INTERFACE:hrisk_warnings>)

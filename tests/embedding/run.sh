@@ -37,5 +37,10 @@ far=$(cd "$source_dir" && "$work/build-predictor/predict_person" examples/shoe-c
   examples/motion-model-0.33.json 0.3 2.8 0 0 0)
 echo "$far"
 case "$far" in "GO P(impact) in ["*) ;; *) echo "expected GO far from the arm"; exit 1 ;; esac
-# pkg-config sees the package too.
+# pkg-config sees the package too, and its flags link the predictor example without CMake.
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags hrisk | grep -q "include/hrisk"
+# shellcheck disable=SC2046  # the flags are words
+c++ -std=c++20 -O1 "$source_dir/examples/predictor/main.cpp" -o "$work/predict_person_pc" \
+  $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs --static hrisk)
+[ "$(cd "$source_dir" && "$work/predict_person_pc")" = "$decision" ] \
+  || { echo "the pkg-config build decides differently"; exit 1; }
