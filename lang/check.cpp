@@ -612,17 +612,11 @@ std::optional<Resolved> Checker::unary(const Expr& e, const Unary& n, const Cont
   return r;
 }
 
-const char* op_symbol(BinaryOp op) {
-  static constexpr const char* symbols[] = {"<=>", "=>", "|",  "&", "=", "!=", "<",
-                                            "<=",  ">",  ">=", "+", "-", "*",  "/"};
-  return symbols[static_cast<int>(op)];
-}
-
 std::optional<Resolved> Checker::binary(const Expr& e, const Binary& n, const Context& ctx) {
   auto lhs = resolve(*n.lhs, ctx);
   auto rhs = resolve(*n.rhs, ctx);
   if (!lhs || !rhs) return std::nullopt;
-  const std::string sym = op_symbol(n.op);
+  const std::string sym = spelling(n.op);
   Type type = Type::boolean;
   switch (n.op) {
     case BinaryOp::iff:

@@ -6,6 +6,40 @@
 
 namespace hrisk::properties {
 
+const char* spelling(BinaryOp op) {
+  switch (op) {
+    case BinaryOp::iff:
+      return "<=>";
+    case BinaryOp::implies:
+      return "=>";
+    case BinaryOp::logical_or:
+      return "|";
+    case BinaryOp::logical_and:
+      return "&";
+    case BinaryOp::eq:
+      return "=";
+    case BinaryOp::ne:
+      return "!=";
+    case BinaryOp::lt:
+      return "<";
+    case BinaryOp::le:
+      return "<=";
+    case BinaryOp::gt:
+      return ">";
+    case BinaryOp::ge:
+      return ">=";
+    case BinaryOp::add:
+      return "+";
+    case BinaryOp::sub:
+      return "-";
+    case BinaryOp::mul:
+      return "*";
+    case BinaryOp::div:
+      return "/";
+  }
+  return "?";
+}
+
 namespace {
 
 // Binding strength, higher binds tighter; mirrors the grammar in lang/grammar.cpp and the
@@ -50,40 +84,6 @@ int level(BinaryOp op) {
       return mul_level;
   }
   return primary_level;
-}
-
-const char* symbol(BinaryOp op) {
-  switch (op) {
-    case BinaryOp::iff:
-      return "<=>";
-    case BinaryOp::implies:
-      return "=>";
-    case BinaryOp::logical_or:
-      return "|";
-    case BinaryOp::logical_and:
-      return "&";
-    case BinaryOp::eq:
-      return "=";
-    case BinaryOp::ne:
-      return "!=";
-    case BinaryOp::lt:
-      return "<";
-    case BinaryOp::le:
-      return "<=";
-    case BinaryOp::gt:
-      return ">";
-    case BinaryOp::ge:
-      return ">=";
-    case BinaryOp::add:
-      return "+";
-    case BinaryOp::sub:
-      return "-";
-    case BinaryOp::mul:
-      return "*";
-    case BinaryOp::div:
-      return "/";
-  }
-  return "?";
 }
 
 int level(const Expr& e) {
@@ -234,7 +234,7 @@ struct ExprPrinter {
     const bool right_assoc = n.op == BinaryOp::implies;
     std::string lhs = print_at(*n.lhs, right_assoc ? l + 1 : l);
     std::string rhs = print_at(*n.rhs, right_assoc ? l : l + 1);
-    return lhs + " " + symbol(n.op) + " " + rhs;
+    return lhs + " " + spelling(n.op) + " " + rhs;
   }
   std::string operator()(const Call& n) const {
     std::string s = function_name(n.function);

@@ -6,6 +6,9 @@
 
 namespace hrisk::properties {
 
+/// How a binary operator is written in the property language (`<=>`, `&`, `<=`, `+`, …).
+const char* spelling(BinaryOp op);
+
 /// Prints an expression in the property language, with the fewest parentheses that keep the
 /// tree (parse(print(e)) == e, spans aside).
 std::string print(const Expr& expr);
