@@ -23,16 +23,12 @@
 #include <vector>
 
 #include "checker/check.hpp"
+#include "hrisk/version.hpp"  // hrisk::version_major, _minor, _patch, version_string
 #include "models/dtmc.hpp"
 #include "models/environment.hpp"
 #include "properties/ast.hpp"
 
 namespace hrisk {
-
-/// The version of the library (the API is stable within a major version).
-inline constexpr int version_major = 0;
-inline constexpr int version_minor = 1;
-inline constexpr int version_patch = 0;
 
 using Dtmc = models::Dtmc;
 using Result = checker::Result;

@@ -24,6 +24,7 @@
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
+#include "hrisk/version.hpp"
 
 namespace hrisk::cli {
 
@@ -266,7 +267,7 @@ int run_fit(const FitArgs& a) {
     return 1;
   }
   model.inputs = set.files;
-  model.generator = "hrisk 0.1.0: " + a.command_line;
+  model.generator = fmt::format("hrisk {}: {}", hrisk::version_string, a.command_line);
   const MotionModelFit& f = model.fit;
 
   if (!a.json) {

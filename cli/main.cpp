@@ -2,15 +2,17 @@
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.hpp"
+#include "hrisk/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"hrisk: a probabilistic model checker for human-robot collision risk"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "hrisk 0.1.0");
+  app.set_version_flag("--version", std::string("hrisk ") + hrisk::version_string);
   int exit_code = 0;
   hrisk::cli::register_info(app, exit_code);
   hrisk::cli::register_export(app, exit_code);

@@ -28,6 +28,8 @@ foreach(dir models properties lang checker abstraction api sim)
           FILES_MATCHING PATTERN "*.hpp"
           PATTERN "detail" EXCLUDE)
 endforeach()
+install(FILES ${PROJECT_BINARY_DIR}/generated/hrisk/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrisk/hrisk)
 
 install(EXPORT hriskTargets NAMESPACE hrisk:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hrisk)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hriskConfig.cmake.in
