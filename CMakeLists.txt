@@ -13,6 +13,22 @@ option(BUILD_SHARED_LIBS "Build shared libraries instead of static ones" OFF)
 option(HRISK_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(HRISK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(HRISK_BUILD_BENCH "Build the Google Benchmark cases" ON)
+# Sanitizers for every target, as -fsanitize takes them ("address,undefined", "thread"); empty:
+# none. scripts/sanitize.sh builds build-san and build-tsan with them (docs/reliability.md).
+set(HRISK_SANITIZE "" CACHE STRING "Sanitizers for every target (-fsanitize=...); empty: none")
+# The libFuzzer harnesses in fuzz/ (clang only; scripts/fuzz.sh).
+option(HRISK_FUZZ "Build the libFuzzer harnesses (fuzz/, clang only)" OFF)
+if(HRISK_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "HRISK_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                      "configure with CC=clang CXX=clang++")
+endif()
+if(HRISK_SANITIZE)
+  add_compile_options(-fsanitize=${HRISK_SANITIZE} -fno-omit-frame-pointer)
+  if(HRISK_SANITIZE MATCHES "undefined")
+    add_compile_options(-fno-sanitize-recover=undefined)
+  endif()
+  add_link_options(-fsanitize=${HRISK_SANITIZE})
+endif()
 
 # Installed shared libraries find each other (and the hrisk executable finds them) relative to
 # where they are installed, wherever the prefix is.
@@ -52,6 +68,9 @@ add_subdirectory(abstraction)
 add_subdirectory(api)
 add_subdirectory(sim)
 add_subdirectory(cli)
+if(HRISK_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(cmake/install.cmake)
 

@@ -295,8 +295,10 @@ StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, doubl
   // radius a group can have (deviation ≤ tolerance/2).
   double y_min = base.y(), y_max = base.y();
   for (const auto& t : tips) y_min = std::min(y_min, t.y()), y_max = std::max(y_max, t.y());
-  const auto [row0, row1] =
+  // Not a structured binding: the lambda below captures row0 (clang before 16 cannot).
+  const std::pair<int, int> row_range =
       capsule_row_range({0, y_min}, {0, y_max}, radius0 + tolerance + 1e-9, dx);
+  const int row0 = row_range.first, row1 = row_range.second;
   std::vector<std::vector<CellInterval>> occ_rows(static_cast<std::size_t>(row1 - row0 + 1)),
       mov_rows(occ_rows.size());
   auto add = [&](std::vector<std::vector<CellInterval>>& rows, std::span<const Eigen::Vector2d> pts,

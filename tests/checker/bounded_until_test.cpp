@@ -218,14 +218,16 @@ TEST(BoundedUntil, ParallelStaticSetsAreBitIdenticalToTheSerialIteration) {
   ASSERT_GT(P.nonZeros(), 300000);
   const auto phi = random_sets(n, 1, 0.9, 5)[0];
   const auto psi = random_sets(n, 1, 0.01, 6)[0];
-  for (auto [lower, upper] : {std::pair<std::size_t, std::size_t>{0, 0},
-                              {0, 1},
-                              {0, 25},
-                              {0, 100},
-                              {3, 3},
-                              {1, 2},
-                              {4, 30},
-                              {7, 40}}) {
+  // Not structured bindings: the lambda below captures the bounds (clang before 16 cannot).
+  for (auto bounds : {std::pair<std::size_t, std::size_t>{0, 0},
+                      {0, 1},
+                      {0, 25},
+                      {0, 100},
+                      {3, 3},
+                      {1, 2},
+                      {4, 30},
+                      {7, 40}}) {
+    const std::size_t lower = bounds.first, upper = bounds.second;
     const auto expected = serial_reference(P, phi, psi, lower, upper);
     for_thread_counts([&](int threads) {
       EXPECT_EQ(bounded_until(P, phi, psi, lower, upper), expected)
@@ -244,8 +246,9 @@ TEST(BoundedUntil, ParallelTimeVaryingSetsAreBitIdenticalToTheSerialIteration) {
   // A phi and psi per step for steps 0 .. k-3: the last sets repeat up to k.
   const auto phi = StepSets::per_step(random_sets(n, k - 2, 0.85, 7));
   const auto psi = StepSets::per_step(random_sets(n, k - 2, 0.02, 8));
-  for (auto [lower, upper] :
+  for (auto bounds :
        {std::pair<std::size_t, std::size_t>{0, 1}, {0, 2}, {0, k}, {2, 2}, {5, k}, {0, k + 7}}) {
+    const std::size_t lower = bounds.first, upper = bounds.second;
     const auto expected = serial_reference(P, phi, psi, lower, upper);
     for_thread_counts([&](int threads) {
       EXPECT_EQ(bounded_until(P, phi, psi, lower, upper), expected)

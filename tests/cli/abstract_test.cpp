@@ -204,7 +204,8 @@ TEST_F(AbstractCommand, ValidateJsonHoldsBothComparisonsTheirErrorsAndTimings) {
                            "cell", "centre", "samples", "z", "rows", "successors", "max_abs_error",
                            "outside_interval", "expected_outside_interval", "dtmc_truncation",
                            "mc_truncation", "inconsistent", "dtmc_time_s", "mc_time_s"}));
-  EXPECT_EQ(one["cell"], nlohmann::json::parse("[0, 0, 2, 0, 0, 0]"));  // V=(2, 0) at 0.2/0.4
+  // V=(2, 0) at 0.2/0.4; ordered_json: clang 14 finds json == ordered_json ambiguous.
+  EXPECT_EQ(one["cell"], nlohmann::ordered_json::parse("[0, 0, 2, 0, 0, 0]"));
   EXPECT_EQ(one["samples"], 2000);
   ASSERT_EQ(one["rows"].size(), one["successors"].get<std::size_t>());
   double max_error = 0;
@@ -223,7 +224,7 @@ TEST_F(AbstractCommand, ValidateJsonHoldsBothComparisonsTheirErrorsAndTimings) {
   EXPECT_EQ(keys(region),
             (std::vector<std::string>{"steps", "box_m", "dtmc", "mc", "abs_error", "time_ratio"}));
   EXPECT_EQ(region["steps"], 2);
-  EXPECT_EQ(region["box_m"], nlohmann::json::parse("[0.8, 1.2, -0.2, 0.2]"));
+  EXPECT_EQ(region["box_m"], nlohmann::ordered_json::parse("[0.8, 1.2, -0.2, 0.2]"));
   EXPECT_LE(region["dtmc"]["probability"].get<double>(), region["dtmc"]["upper"].get<double>());
   EXPECT_EQ(region["mc"]["samples"], 2000);
   EXPECT_LE(region["mc"]["ci99"][0].get<double>(), region["mc"]["probability"].get<double>());

@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# Runs the libFuzzer harnesses of fuzz/ (docs/reliability.md), one after the other.
+#
+#   scripts/fuzz.sh [SECONDS] [HARNESS...]     default: 60 s each, every harness
+#
+# Builds (or reuses) build-san (clang, ASan+UBSan, HRISK_FUZZ=ON). Each harness runs with its
+# dictionary (fuzz/dict/HARNESS.dict), its seeds (gathered at run time from examples/, the
+# tests' data, ../shared/reference/ when present, and fuzz/seeds/HARNESS/) and a working corpus
+# build-san/fuzz-corpus/HARNESS that grows from run to run. A finding (crash, sanitizer report,
+# timeout > 5 s, memory > 2 GB, leak) is saved under build-san/fuzz-findings/HARNESS/; the
+# script prints per harness the CPU time, executions, coverage and findings, and exits
+# non-zero if there was any. NICE (default 0) lowers the fuzzers' priority, JOBS the build's
+# parallelism, NO_BUILD=1 runs the harnesses as they are; FUZZ_ARGS adds libFuzzer options.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+src=$PWD
+shared=$src/../shared/reference
+
+ALL="prism_tra prism_lab prism_sta prism_rewards storm_drn property const scenario motion_model abstraction"
+seconds=60
+if [ $# -gt 0 ] && [[ $1 =~ ^[0-9]+$ ]]; then
+  seconds=$1
+  shift
+fi
+harnesses=${*:-$ALL}
+for h in $harnesses; do
+  [[ " $ALL " == *" $h "* ]] || { echo "unknown harness '$h' (one of: $ALL)" >&2; exit 2; }
+done
+
+# The seeds of each harness: files (globs) no larger than 64 KB, so that mutation stays fast.
+seed_globs() {
+  case $1 in
+    prism_tra) echo "examples/*.tra tests/checker/data/*/*/*.tra $shared/*/*.tra" ;;
+    prism_lab) echo "examples/*.lab tests/checker/data/*/*/*.lab $shared/*/*.lab" ;;
+    prism_sta) echo "examples/*.sta tests/checker/data/*/*/*.sta $shared/*/*.sta" ;;
+    prism_rewards) echo "tests/checker/data/*/*/*.srew tests/checker/data/*/*/*.trew" ;;
+    storm_drn) echo "" ;;
+    property) echo "examples/*.pctl tests/lang/diagnostics/*.pctl tests/checker/data/*/*/*.props $shared/*/*.pctl" ;;
+    const) echo "" ;;
+    scenario) echo "examples/*.yaml" ;;
+    motion_model) echo "" ;;
+    abstraction) echo "tests/abstraction/data/*.hra" ;;
+  esac
+}
+
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1}
+UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export ASAN_OPTIONS UBSAN_OPTIONS
+
+targets=""
+for h in $harnesses; do targets="$targets fuzz_$h"; done
+if [ -z "${NO_BUILD:-}" ]; then
+  echo "== building$targets in build-san"
+  mkdir -p build-san
+  scripts/sanitize.sh --build-only $targets > build-san/fuzz-build.log 2>&1 ||
+    { cat build-san/fuzz-build.log; exit 1; }
+fi
+
+failed=0
+summary=()
+for h in $harnesses; do
+  seeds=build-san/fuzz-seeds/$h corpus=build-san/fuzz-corpus/$h findings=build-san/fuzz-findings/$h
+  rm -rf "$seeds"
+  mkdir -p "$seeds" "$corpus" "$findings"
+  shopt -s nullglob
+  for f in $(seed_globs "$h"); do
+    [ -f "$f" ] && [ "$(stat -c %s "$f")" -le 65536 ] && cp "$f" "$seeds/$(echo "${f#"$src"/}" | tr / _)"
+  done
+  shopt -u nullglob
+  if [ "$h" = motion_model ]; then
+    # The example models are ~120 KB pretty-printed: seed with them minified, and with a cut
+    # to one conditioning cell (and the standing pdf), which is small enough to mutate fast.
+    python3 - "$seeds" examples/motion-model*.json << 'PY'
+import json, sys, os
+out = sys.argv[1]
+for path in sys.argv[2:]:
+    m = json.load(open(path))
+    base = os.path.basename(path)[:-5]
+    json.dump(m, open(f"{out}/{base}.min.json", "w"), separators=(",", ":"))
+    keep = {m["cells"][0]["pdf"], m["standing"]["pdf"]}
+    m["bins"] = {k: [] for k in m["bins"]}
+    m["cells"] = [dict(m["cells"][0], bin=[0, 0, 0])]
+    m["pdfs"] = [p for p in m["pdfs"] if p["id"] in keep]
+    m["inputs"] = m["inputs"][:1]
+    json.dump(m, open(f"{out}/{base}.one-cell.json", "w"), separators=(",", ":"))
+PY
+  fi
+  dirs=("$corpus" "$seeds")
+  [ -d "fuzz/seeds/$h" ] && dirs+=("fuzz/seeds/$h")
+  before=$(ls "$findings" | wc -l)
+  log=build-san/fuzz-$h.log
+  TIMEFORMAT='%R %U %S'
+  set +e
+  { time nice -n "${NICE:-0}" "build-san/fuzz/fuzz_$h" -max_total_time="$seconds" \
+      -rss_limit_mb=2048 -timeout=5 -dict="fuzz/dict/$h.dict" -artifact_prefix="$findings/" \
+      -print_final_stats=1 ${FUZZ_ARGS:-} "${dirs[@]}" > "$log" 2>&1; } 2> "$log.time"
+  rc=$?
+  set -e
+  read -r real user sys < "$log.time"
+  stat=$(grep -E '^#[0-9]+' "$log" | grep -E 'cov: ' | tail -n 1 || true)
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  cov=$(echo "$stat" | sed -n 's/.*cov: \([0-9]*\).*/\1/p')
+  ft=$(echo "$stat" | sed -n 's/.*ft: \([0-9]*\).*/\1/p')
+  corp=$(echo "$stat" | sed -n 's/.*corp: \([0-9]*\/[0-9a-zA-Z]*\).*/\1/p')
+  found=$(($(ls "$findings" | wc -l) - before))
+  cpu=$(echo "$user $sys" | awk '{printf "%.0f", $1 + $2}')
+  line=$(printf '%-14s %6ss wall %6ss cpu  execs %-10s cov %-6s ft %-7s corpus %-10s findings %s' \
+    "$h" "${real%.*}" "$cpu" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$found")
+  echo "$line"
+  summary+=("$line")
+  if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
+    failed=1
+    echo "   rc $rc; log $log; findings in $findings:" >&2
+    grep -E 'ERROR|runtime error|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -n 20 >&2 || true
+  fi
+done
+echo "== summary ($seconds s per harness)"
+printf '%s\n' "${summary[@]}"
+exit $failed
