@@ -111,6 +111,7 @@ LoadResult load_storm_drn(const std::filesystem::path& path, const BuildOptions&
   Lines lines(file.text(), "//");
   std::string_view line;
   std::optional<std::size_t> n;
+  std::size_t n_line = 0;
   bool model_section = false;
   // Header: @type, @parameters, @reward_models, @nr_states, @nr_choices, ... until @model.
   // Blank lines are skipped, so an empty section is followed directly by the next `@`.
@@ -165,6 +166,7 @@ LoadResult load_storm_drn(const std::filesystem::path& path, const BuildOptions&
         return result;
       }
       n = value;
+      n_line = lines.number();
     } else if (line == "@model") {
       model_section = true;
       break;
@@ -183,6 +185,14 @@ LoadResult load_storm_drn(const std::filesystem::path& path, const BuildOptions&
   }
   if (!n) {
     r.error(lines.number(), "@nr_states must come before @model");
+    return result;
+  }
+  // Each state has its own line `state i` (8 bytes at least): a count that the rest of the
+  // file cannot hold is refused before anything is allocated for it.
+  if (*n > lines.rest().size() / 8 + 1) {
+    r.error(n_line, "@nr_states is " + std::to_string(*n) + ", but the " +
+                        std::to_string(lines.rest().size()) +
+                        " bytes after @model cannot list that many states (truncated file?)");
     return result;
   }
   DtmcBuilder builder(*n);
