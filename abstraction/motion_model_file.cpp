@@ -340,7 +340,7 @@ MotionModelLoad parse_motion_model(const std::string& name, const std::string& t
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     r.error = fmt::format("{}: error: not valid JSON: {}", name, e.what());
     return r;
   }
