@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "models/cell_transitions.hpp"
+
 namespace hrisk::abstraction {
 
 /// What a grid is made from: the position cell size, the time step and the bounds.
@@ -95,10 +97,8 @@ class Grid {
   std::size_t num_v_ = 0;
 };
 
-/// A cell state of the abstraction: position, velocity and acceleration cell indices.
-struct CellState {
-  int px = 0, py = 0, vx = 0, vy = 0, ax = 0, ay = 0;
-  friend bool operator==(const CellState&, const CellState&) = default;
-};
+/// A cell state of the abstraction: position, velocity and acceleration cell indices (the one
+/// type, models::CellState, which the collision predictor takes too).
+using models::CellState;
 
 }  // namespace hrisk::abstraction

@@ -374,10 +374,9 @@ bool reflection_symmetric(const models::HumanMotionParameters& p, double tol) {
 }
 
 std::uint32_t Abstraction::pdf_of(int vx, int vy, int ax, int ay) const {
-  const double v2 = static_cast<double>(vx) * vx + static_cast<double>(vy) * vy;
-  const double norm = std::sqrt(v2);
+  if (models::standing_cell(vx, vy, grid_.dv(), rule_.standing_speed)) return rule_.standing_pdf;
+  const double norm = models::cell_speed(vx, vy, 1.0);  // |V| in cells
   const double speed = norm * grid_.dv();
-  if (v2 == 0 || speed < rule_.standing_speed) return rule_.standing_pdf;
   // R(V)^T A da with integer products, so that rotated classes give identical values.
   const double k = grid_.da() / norm;
   const double a_par = (static_cast<double>(vx) * ax + static_cast<double>(vy) * ay) * k;
@@ -575,9 +574,9 @@ BuildEstimate Abstraction::estimate(const Grid& g, const models::HumanMotionPara
       for (int y = 0; y <= nv; ++y) {
         if (!((x > 0 || y == 0) && g.has_velocity(x, y))) continue;
         ++v0_count;
-        const double speed = std::hypot(x, y) * g.dv();
         std::size_t k = 1;
-        if (!(x == 0 && y == 0) && speed >= rule.standing_speed) {
+        if (!models::standing_cell(x, y, g.dv(), rule.standing_speed)) {
+          const double speed = models::cell_speed(x, y, g.dv());
           const auto s = std::upper_bound(rule.speed_edges.begin(), rule.speed_edges.end(), speed) -
                          rule.speed_edges.begin();
           k = per_speed[s];
@@ -631,9 +630,8 @@ Abstraction Abstraction::build(const Grid& grid, const models::HumanMotionParame
     std::vector<bool> used(npdf, false);
     for (int ax = -na; ax <= na; ++ax)
       for (int ay = -na; ay <= na; ++ay) used[a.pdf_of(x, y, ax, ay)] = true;
-    const bool standing =
-        a.pdf_of(x, y, 0, 0) == a.rule_.standing_pdf &&
-        ((x == 0 && y == 0) || std::hypot(x, y) * grid.dv() < a.rule_.standing_speed);
+    const bool standing = a.pdf_of(x, y, 0, 0) == a.rule_.standing_pdf &&
+                          models::standing_cell(x, y, grid.dv(), a.rule_.standing_speed);
     for (std::uint32_t p = 0; p < npdf; ++p)
       if (used[p]) jobs.push_back({x, y, p, standing});
   }

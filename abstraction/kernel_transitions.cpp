@@ -72,8 +72,7 @@ models::CellOffsetBox KernelTransitions::reachable(int vx, int vy, std::uint32_t
     const int reach = r * grid.max_step_cells();
     return {-reach, -reach, reach, reach};
   }
-  const CellBox box = regions_.within_pdf(vx, vy, cls, r);
-  return {box.x0, box.y0, box.x1, box.y1};
+  return regions_.within_pdf(vx, vy, cls, r);
 }
 
 std::size_t KernelTransitions::memory_bytes() const {

@@ -8,19 +8,6 @@
 
 namespace hrisk::abstraction {
 
-namespace {
-
-struct CellHash {
-  std::size_t operator()(const CellState& s) const {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (int v : {s.px, s.py, s.vx, s.vy, s.ax, s.ay})
-      h = (h ^ static_cast<std::uint32_t>(v)) * 0x100000001b3ULL;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-
-}  // namespace
-
 std::optional<LocalDtmc> build_local_dtmc(const Abstraction& a, const CellState& init,
                                           std::size_t horizon, const std::optional<Box>& region,
                                           std::string& error) {
@@ -33,7 +20,7 @@ std::optional<LocalDtmc> build_local_dtmc(const Abstraction& a, const CellState&
     return std::nullopt;
   }
   LocalDtmc out;
-  std::unordered_map<CellState, std::uint32_t, CellHash> index;
+  std::unordered_map<CellState, std::uint32_t, models::CellStateHash> index;
   std::vector<CellState>& states = out.states;
   std::vector<std::uint32_t>& depth = out.depth;
   struct Edge {

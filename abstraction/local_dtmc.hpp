@@ -41,12 +41,9 @@ std::optional<LocalDtmc> build_local_dtmc(const Abstraction& abstraction, const 
                                           std::size_t horizon, const std::optional<Box>& region,
                                           std::string& error);
 
-/// Offsets of position cells, inclusive: P + [x0, x1] x [y0, y1].
-struct CellBox {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool contains(int dx, int dy) const { return dx >= x0 && dx <= x1 && dy >= y0 && dy <= y1; }
-  friend bool operator==(const CellBox&, const CellBox&) = default;
-};
+/// Offsets of position cells, inclusive: P + [x0, x1] x [y0, y1] (the one type,
+/// models::CellOffsetBox, which CellTransitions::reachable returns).
+using CellBox = models::CellOffsetBox;
 
 /// The reachable regions of the collision predictor (issue 6): for every class (V, pdf) and
 /// remaining-step count r, the bounding box of the position-cell offsets reachable within r

@@ -18,18 +18,8 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-struct CellHash {
-  std::size_t operator()(const CellState& s) const {
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (int v : {s.px, s.py, s.vx, s.vy, s.ax, s.ay})
-      h = (h ^ static_cast<std::uint32_t>(v)) * 0x100000001b3ULL;
-    return static_cast<std::size_t>(h ^ (h >> 29));
-  }
-};
-
 bool standing_cell(const Abstraction& a, const CellState& s) {
-  const double v2 = double(s.vx) * s.vx + double(s.vy) * s.vy;
-  return v2 == 0 || std::sqrt(v2) * a.grid().dv() < a.rule().standing_speed;
+  return models::standing_cell(s.vx, s.vy, a.grid().dv(), a.rule().standing_speed);
 }
 
 }  // namespace
@@ -132,9 +122,9 @@ RegionProbability region_probability(const Abstraction& a, const CellState& init
   const Grid& g = a.grid();
   const int kv = g.dv_factor();
   RegionProbability out;
-  std::unordered_map<CellState, double, CellHash> cur, next;
+  std::unordered_map<CellState, double, models::CellStateHash> cur, next;
   cur[init] = 1.0;
-  std::unordered_map<CellState, char, CellHash> seen;
+  std::unordered_map<CellState, char, models::CellStateHash> seen;
   for (std::size_t t = 0;; ++t) {
     // Absorb what is in the region at step t.
     for (auto it = cur.begin(); it != cur.end();) {

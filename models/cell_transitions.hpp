@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 
@@ -11,6 +13,30 @@ struct CellState {
   int px = 0, py = 0, vx = 0, vy = 0, ax = 0, ay = 0;
   friend bool operator==(const CellState&, const CellState&) = default;
 };
+
+/// A hash of cell states for unordered containers (FNV-1a over the six indices).
+struct CellStateHash {
+  std::size_t operator()(const CellState& s) const {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (int v : {s.px, s.py, s.vx, s.vy, s.ax, s.ay})
+      h = (h ^ static_cast<std::uint32_t>(v)) * 0x100000001b3ULL;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+/// The speed of velocity cell V, |V| dv (m/s). The square root of the exact integer sum
+/// V_x^2 + V_y^2 is correctly rounded (std::hypot is not always: one ulp off for ~0.6% of
+/// cells), so every user classes a cell alike.
+inline double cell_speed(int vx, int vy, double dv) {
+  return std::sqrt(static_cast<double>(vx) * vx + static_cast<double>(vy) * vy) * dv;
+}
+
+/// The one "standing still" rule on cells: V = 0, or |V| dv below the motion model's standing
+/// speed (its "standing" class, whose heading is undefined; HumanMotionModel::is_standing is
+/// the same rule on a continuous speed).
+inline bool standing_cell(int vx, int vy, double dv, double standing_speed) {
+  return (vx == 0 && vy == 0) || cell_speed(vx, vy, dv) < standing_speed;
+}
 
 /// One successor of a cell class: from (P, V, A) it leads to (P + dp, V', A') with the class
 /// `next_class` and the probability. On the paper's aligned grids (dv = dx/dt, da = dx/dt^2)
@@ -27,6 +53,8 @@ struct CellSuccessor {
 /// Inclusive position-cell offsets [x0, x1] x [y0, y1].
 struct CellOffsetBox {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool contains(int dx, int dy) const { return dx >= x0 && dx <= x1 && dy >= y0 && dy <= y1; }
+  friend bool operator==(const CellOffsetBox&, const CellOffsetBox&) = default;
 };
 
 /// The on-the-fly DTMC view of a translation-invariant cell abstraction: what the checker's
