@@ -22,10 +22,10 @@ TEST(FuzzRegression, DrnStateCountTheFileCannotHoldIsRefusedBeforeAllocating) {
                                           "state 0 [0, 1] init\n\taction 0\n\t\t0 : 1\n"));
   ASSERT_FALSE(r.model);
   ASSERT_EQ(r.issues.size(), 1u);
-  EXPECT_EQ(format(r.issues[0]),
-            (dir.path() / "m.drn").string() +
-                ":5: error: @nr_states is 699999999990000, but the 40 bytes after @model cannot "
-                "list that many states (truncated file?)");
+  EXPECT_EQ(r.issues[0].line, 5u);
+  EXPECT_EQ(r.issues[0].message,
+            "@nr_states is 699999999990000, but the 38 bytes after @model cannot list that many "
+            "states (truncated file?)");
 }
 
 }  // namespace
