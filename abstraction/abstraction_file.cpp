@@ -1,11 +1,5 @@
 #include "abstraction/abstraction_file.hpp"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +9,8 @@
 #include <utility>
 
 #include <fmt/format.h>
+
+#include "models/detail/mapped_file.hpp"
 
 namespace hrisk::abstraction {
 
@@ -289,32 +285,19 @@ AbstractionLoad parse_abstraction(const std::string& name, std::string_view byte
 }
 
 AbstractionLoad load_abstraction(const std::string& path) {
-  AbstractionLoad out;
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  struct stat st {};
-  if (fd < 0 || ::fstat(fd, &st) != 0) {
-    out.error =
-        fmt::format("{}: error: cannot open the abstraction file: {}", path, std::strerror(errno));
-    if (fd >= 0) ::close(fd);
-    return out;
-  }
-  const std::size_t size = static_cast<std::size_t>(st.st_size);
-  if (size == 0) {
-    ::close(fd);
-    return parse(path, {}, nullptr);
-  }
   // Mapped, pre-faulted and used in place: here touching fresh memory costs far more than
   // reading the page cache (a 5 cm file loads in about a millisecond instead of tens).
-  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-  ::close(fd);
-  if (p == MAP_FAILED) {
-    out.error =
-        fmt::format("{}: error: cannot map the abstraction file: {}", path, std::strerror(errno));
+  auto file = std::make_shared<models::detail::MappedFile>();
+  if (file->open(path, models::detail::MappedFile::Access::in_place)) {
+    AbstractionLoad out;
+    out.error = fmt::format("{}: error: cannot open the abstraction file: {}", path,
+                            std::strerror(file->error_number()));
     return out;
   }
-  std::shared_ptr<const void> owner(
-      p, [size](const void* q) { ::munmap(const_cast<void*>(q), size); });
-  return parse(path, {static_cast<const char*>(p), size}, owner);
+  // What could not be mapped (a pipe) was read into a buffer: its tables are copied.
+  const std::string_view bytes = file->text();
+  const bool in_place = file->mapped();
+  return parse(path, bytes, in_place ? std::shared_ptr<const void>(std::move(file)) : nullptr);
 }
 
 std::optional<std::string> check_motion_model(const Abstraction& a,

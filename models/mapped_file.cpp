@@ -21,26 +21,36 @@ void MappedFile::close() {
   std::string().swap(buffer_);
 }
 
-std::optional<std::string> MappedFile::open(const std::filesystem::path& path) {
+std::optional<std::string> MappedFile::open(const std::filesystem::path& path, Access access) {
   close();
+  error_number_ = 0;
   std::error_code ec;
   auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) return "cannot open: no such file";
-  if (std::filesystem::is_directory(status)) return "is a directory, expected a file";
+  if (ec || !std::filesystem::exists(status)) {
+    error_number_ = ec ? ec.value() : ENOENT;
+    return "cannot open: no such file";
+  }
+  if (std::filesystem::is_directory(status)) {
+    error_number_ = EISDIR;
+    return "is a directory, expected a file";
+  }
   int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) return std::string("cannot open: ") + std::strerror(errno);
+  if (fd < 0) {
+    error_number_ = errno;
+    return std::string("cannot open: ") + std::strerror(error_number_);
+  }
   struct stat st {};
   if (fstat(fd, &st) != 0) {
-    const int err = errno;
+    error_number_ = errno;
     ::close(fd);
-    return std::string("cannot read: ") + std::strerror(err);
+    return std::string("cannot read: ") + std::strerror(error_number_);
   }
   if (S_ISREG(st.st_mode) && st.st_size > 0) {
     const auto size = static_cast<std::size_t>(st.st_size);
-    void* p = mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+    const int flags = access == Access::in_place ? MAP_PRIVATE | MAP_POPULATE : MAP_PRIVATE;
+    void* p = mmap(nullptr, size, PROT_READ, flags, fd, 0);
     if (p != MAP_FAILED) {
-      // Sequential: the kernel reads ahead further and drops pages behind sooner.
-      madvise(p, size, MADV_SEQUENTIAL);
+      if (access == Access::sequential) madvise(p, size, MADV_SEQUENTIAL);
       ::close(fd);
       data_ = static_cast<const char*>(p);
       size_ = size;
@@ -59,10 +69,10 @@ std::optional<std::string> MappedFile::open(const std::filesystem::path& path) {
     if (got == 0) break;
     if (got < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
+      error_number_ = errno;
       ::close(fd);
       std::string().swap(buffer_);
-      return std::string("cannot read: ") + std::strerror(err);
+      return std::string("cannot read: ") + std::strerror(error_number_);
     }
     used += static_cast<std::size_t>(got);
   }
