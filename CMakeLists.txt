@@ -60,6 +60,7 @@ find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(cmake/FindUmfpack.cmake)
 
+add_subdirectory(diagnostics)
 add_subdirectory(properties)
 add_subdirectory(lang)
 add_subdirectory(models)

@@ -82,7 +82,7 @@ class Parser {
   bool full() const { return errors_.size() >= kMaxErrors; }
 
   void error(std::size_t line, std::string message) {
-    if (!full()) errors_.push_back({file_.name, line, std::move(message)});
+    if (!full()) errors_.push_back(input_error(file_.name, line, std::move(message)));
   }
 
   // Parses field `index` (1-based, for messages) named `what` as a finite double.
@@ -177,7 +177,7 @@ double most_common_step(const ParsedFile& f) {
 void make_tracks(const ParsedFile& f, double step, double seconds_per_unit,
                  std::vector<InputError>& errors, TrajectorySet& set) {
   auto error = [&](std::size_t line, std::string m) {
-    if (errors.size() < kMaxErrors) errors.push_back({f.name, line, std::move(m)});
+    if (errors.size() < kMaxErrors) errors.push_back(input_error(f.name, line, std::move(m)));
   };
   const char* unit = f.format == TrajectoryFormat::csv ? "t=" : "frame ";
   for (const auto& [id, rows] : f.tracks) {
@@ -233,10 +233,11 @@ void make_tracks(const ParsedFile& f, double step, double seconds_per_unit,
 
 }  // namespace
 
-std::string format_error(const InputError& e) {
-  if (e.line == 0) return fmt::format("{}: error: {}", e.file, e.message);
-  return fmt::format("{}:{}: error: {}", e.file, e.line, e.message);
+InputError input_error(std::string file, std::size_t line, std::string message) {
+  return {.message = std::move(message), .file = std::move(file), .line = line};
 }
+
+std::string format_error(const InputError& e) { return headline(e); }
 
 const char* format_name(TrajectoryFormat f) {
   switch (f) {
@@ -272,18 +273,18 @@ void load_one(const std::string& name, const std::string& text, const LoadOption
     seconds_per_unit = dt / step;
   } else if (options.dt) {
     if (std::abs(*options.dt - step) > 1e-3 * step)
-      result.errors.push_back(
-          {name, 0,
-           fmt::format("--dt {} s does not match the data's time step {} s (use --resample to "
-                       "change the step)",
-                       *options.dt, step)});
+      result.errors.push_back(input_error(
+          name, 0,
+          fmt::format("--dt {} s does not match the data's time step {} s (use --resample to "
+                      "change the step)",
+                      *options.dt, step)));
     dt = *options.dt;
   }
   if (result.set.dt > 0.0 && std::abs(result.set.dt - dt) > 1e-6 * dt) {
-    result.errors.push_back(
-        {name, 0,
-         fmt::format("time step {} s differs from the {} s of the files before it", dt,
-                     result.set.dt)});
+    result.errors.push_back(input_error(
+        name, 0,
+        fmt::format("time step {} s differs from the {} s of the files before it", dt,
+                    result.set.dt)));
     return;
   }
   result.set.dt = dt;
@@ -303,13 +304,13 @@ LoadResult load_trajectories_text(const std::string& name, const std::string& te
 LoadResult load_trajectories(const std::vector<std::string>& paths, const LoadOptions& options) {
   LoadResult result;
   if (options.dt && !(*options.dt > 0.0 && std::isfinite(*options.dt))) {
-    result.errors.push_back({"--dt", 0, "the sampling time must be > 0"});
+    result.errors.push_back(input_error("--dt", 0, "the sampling time must be > 0"));
     return result;
   }
   for (const std::string& path : paths) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-      result.errors.push_back({path, 0, "cannot open the file"});
+      result.errors.push_back(input_error(path, 0, "cannot open the file"));
       continue;
     }
     std::ostringstream ss;

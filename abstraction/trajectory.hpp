@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics/diagnostic.hpp"
+
 namespace hrisk::abstraction {
 
 /// One observed position of a tracked person.
@@ -22,14 +24,12 @@ struct Track {
   std::vector<TrackSample> samples;
 };
 
-/// A user-input problem, located by file and line (line 0: the whole file).
-struct InputError {
-  std::string file;
-  std::size_t line = 0;
-  std::string message;
-};
+/// A user-input problem, located by file and line (line 0: the whole file): the project's one
+/// diagnostic type.
+using InputError = hrisk::Diagnostic;
+InputError input_error(std::string file, std::size_t line, std::string message);
 
-/// `file:line: error: message` (or `file: error: message` when line is 0).
+/// `file:line: error: message` (or `file: error: message` when line is 0), on one line.
 std::string format_error(const InputError& e);
 
 }  // namespace hrisk::abstraction

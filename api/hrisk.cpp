@@ -15,8 +15,8 @@ LoadedDtmc load_dtmc(const std::filesystem::path& path) {
                     : models::load_prism_explicit(models::sibling_paths(path));
   LoadedDtmc out;
   for (const auto& issue : loaded.issues)
-    (issue.severity == models::FileIssue::Severity::error ? out.errors : out.warnings)
-        .push_back(models::format(issue));
+    (issue.severity == Severity::error ? out.errors : out.warnings).push_back(headline(issue));
+  out.diagnostics = std::move(loaded.issues);
   if (loaded.model) out.dtmc = std::make_shared<const Dtmc>(std::move(*loaded.model));
   return out;
 }
@@ -26,10 +26,21 @@ PropertyList parse_properties(std::string_view text, const Dtmc& model,
                               std::string_view file_name) {
   PropertyList out;
   properties::Source source{std::string(file_name), std::string(text)};
-  auto add = [&](const std::vector<properties::Diagnostic>& diags, const properties::Source& src) {
-    for (const auto& d : diags)
-      if (d.severity == properties::Severity::error)
-        out.errors.push_back(properties::format(d, src));
+  // Errors, located, each with the notes that follow it.
+  auto add = [&](const std::vector<Diagnostic>& diags, const Source& src) {
+    bool in_error = false;
+    for (const auto& d : diags) {
+      if (d.severity == Severity::error) {
+        out.diagnostics.push_back(locate(d, src));
+        in_error = true;
+      } else if (d.severity == Severity::note && in_error) {
+        out.diagnostics.back().notes.push_back(locate(d, src));
+      } else {
+        in_error = false;
+      }
+    }
+    out.errors.clear();
+    for (const auto& d : out.diagnostics) out.errors.push_back(format(d));
   };
   auto parsed = lang::parse(text);
   add(parsed.diagnostics, source);

@@ -10,8 +10,9 @@
 ///     hrisk::Result r = hrisk::check(*model.dtmc, props.properties.front());
 ///     std::cout << r.value << "\n";  // 0.16666666666666666
 ///
-/// Errors are data: every function returns its diagnostics as formatted text (file, line and
-/// column, as a compiler prints them); none throws on bad input. There is no global state:
+/// Errors are data: every function returns its diagnostics (diagnostics/diagnostic.hpp:
+/// severity, message, file, line, column, source line, notes, suggestion) and, for
+/// convenience, the same formatted as a compiler prints them; none throws on bad input. There is no global state:
 /// checks on one immutable model may run concurrently from several threads.
 ///
 /// Only the standard library and Eigen are visible through this header.
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "checker/check.hpp"
+#include "diagnostics/diagnostic.hpp"
 #include "hrisk/version.hpp"  // hrisk::version_major, _minor, _patch, version_string
 #include "models/dtmc.hpp"
 #include "models/environment.hpp"
@@ -38,7 +40,8 @@ using Environment = models::Environment;
 /// A loaded model, or the reasons it could not be loaded.
 struct LoadedDtmc {
   std::shared_ptr<const Dtmc> dtmc;   // null on error
-  std::vector<std::string> errors;    // `file:line: error: …`
+  std::vector<Diagnostic> diagnostics;  // every error and warning, as data
+  std::vector<std::string> errors;    // `file:line: error: …` (formatted, one per error)
   std::vector<std::string> warnings;  // e.g. fixed deadlocks
   explicit operator bool() const { return dtmc != nullptr; }
 };
@@ -58,7 +61,10 @@ struct Property {
 /// The properties of a file, or its diagnostics.
 struct PropertyList {
   std::vector<Property> properties;
-  std::vector<std::string> errors;  // formatted with caret lines, one entry per diagnostic
+  /// Every error, located (file, line, column, source line), with its notes attached
+  /// ("previous property named ... is here").
+  std::vector<Diagnostic> diagnostics;
+  std::vector<std::string> errors;  // the same formatted with caret lines and notes, one each
   explicit operator bool() const { return errors.empty(); }
 };
 

@@ -51,11 +51,11 @@ int run_info(const ModelOptions& options, bool json) {
            {"state_rewards", nonzero(r.state)},
            {"transition_rewards", nonzero(r.transition)}});
     auto& w = j["warnings"] = nlohmann::ordered_json::array();
-    for (const auto& issue : warnings) w.push_back(models::format(issue));
+    for (const auto& issue : warnings) w.push_back(models::headline(issue));
     std::cout << j.dump(2) << "\n";
     return 0;
   }
-  for (const auto& issue : warnings) std::cerr << models::format(issue) << "\n";
+  for (const auto& issue : warnings) std::cerr << models::format(issue);
   std::cout << fmt::format("Model:          {}\n", options.path);
   std::cout << fmt::format("States:         {}\n", model->num_states());
   std::cout << fmt::format("Transitions:    {}\n", model->num_transitions());

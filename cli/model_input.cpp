@@ -56,7 +56,7 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
       if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
         warnings->push_back(issue);
       else
-        std::cerr << models::format(issue) << "\n";
+        std::cerr << models::format(issue);
     }
     return std::move(result.model);
   }
@@ -73,7 +73,7 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
     if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
       warnings->push_back(issue);
     else
-      std::cerr << models::format(issue) << "\n";
+      std::cerr << models::format(issue);
   }
   return std::move(result.model);
 }

@@ -66,34 +66,9 @@ double as_double(const Value& v) {
 
 std::string value_text(const Value& v) { return properties::print(*make_expr(Span{}, Literal{v})); }
 
-/// Levenshtein distance (two rows).
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-/// The nearest known name, if it is near enough to be a plausible typo.
+/// The nearest known name, if it is near enough to be a plausible typo (the project's one rule).
 std::optional<std::string> nearest(std::string_view name, const std::vector<std::string>& known) {
-  const std::size_t limit = name.size() <= 2 ? 1 : name.size() <= 5 ? 2 : name.size() / 3;
-  std::optional<std::string> best;
-  std::size_t best_distance = limit + 1;
-  for (const std::string& k : known) {
-    const std::size_t d = edit_distance(name, k);
-    if (d < best_distance && d < std::max(name.size(), k.size())) {
-      best_distance = d;
-      best = k;
-    }
-  }
-  return best;
+  return hrisk::nearest_name(name, known);
 }
 
 bool parse_value(std::string_view text, Value& out) {

@@ -21,7 +21,7 @@ target_include_directories(hrisk_models PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
 # API, the CLI's --version, the fit's generator field); cmake/install.cmake installs it.
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/hrisk/version.hpp @ONLY)
 target_include_directories(hrisk_models PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
-target_link_libraries(hrisk_models PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)
+target_link_libraries(hrisk_models PUBLIC Eigen3::Eigen hrisk_diagnostics PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)
 # Scenario files (models/scenario.cpp); static builds export it: hriskConfig needs find_dependency(yaml-cpp).
 target_link_libraries(hrisk_models PRIVATE yaml-cpp)
 # The .tra reader parses large files with two threads. The installed package's consumers get

@@ -29,14 +29,6 @@
 
 namespace hrisk::models {
 
-std::string format(const FileIssue& issue) {
-  std::string out = issue.file;
-  if (issue.line > 0) out += ":" + std::to_string(issue.line);
-  out += issue.severity == FileIssue::Severity::error ? ": error: " : ": warning: ";
-  out += issue.message;
-  return out;
-}
-
 ExplicitPaths sibling_paths(const std::filesystem::path& tra) {
   ExplicitPaths paths{tra, std::nullopt, std::nullopt};
   std::error_code ec;
@@ -788,7 +780,7 @@ bool read_tra(const MappedFile& file, const BuildOptions& options, std::size_t p
     const auto lines_of = first_lines(h, problem_states);
     for (std::size_t k = 0; k < problem_states.size(); ++k)
       out.row_issues.push_back(
-          {FileIssue::Severity::error, r.file, lines_of[k], std::move(problem_messages[k])});
+          {.message = std::move(problem_messages[k]), .file = r.file, .line = lines_of[k]});
     return true;
   }
   // Summed duplicates leave holes at the ends of their rows: close them.
@@ -1071,7 +1063,7 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
   auto model =
       std::move(builder).build_from_csr(std::move(tra.matrix), std::move(tra.deadlocks), problems);
   for (const auto& p : problems)
-    result.issues.push_back({FileIssue::Severity::error, tra_file, 0, p.message});
+    result.issues.push_back({.message = p.message, .file = tra_file, .state = p.state});
   if (!model) return result;
   detail::warn_fixed_deadlocks(*model, tra_file, result.issues);
   if (!detail::attach_reward_files(paths.state_rewards, paths.transition_rewards, *model,

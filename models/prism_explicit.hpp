@@ -5,21 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics/diagnostic.hpp"
 #include "models/dtmc.hpp"
 
 namespace hrisk::models {
 
-/// A problem found while loading a file, located by file and line (0: no particular line).
-struct FileIssue {
-  enum class Severity { error, warning };
-  Severity severity = Severity::error;
-  std::string file;
-  std::size_t line = 0;
-  std::string message;
-};
-
-/// `file:line: error: message`.
-std::string format(const FileIssue& issue);
+/// A problem found while loading a file, located by file and line (0: no particular line):
+/// the project's one diagnostic type.
+using FileIssue = hrisk::Diagnostic;
+/// `file:line: error: message` (diagnostics/diagnostic.hpp).
+using hrisk::format;
+using hrisk::headline;
 
 /// Paths of a PRISM explicit model; all but tra optional.
 struct ExplicitPaths {

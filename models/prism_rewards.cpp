@@ -272,11 +272,13 @@ bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
       if (i < state_files.size() && name != structure.name) {
         auto show = [](const std::string& s) { return s.empty() ? "unnamed" : '"' + s + '"'; };
         issues.push_back(
-            {FileIssue::Severity::error, transition_files[i].string(), transition.name_line,
-             "reward structure " + std::to_string(i + 1) + ": these transition rewards are " +
-                 show(name) + ", but the state rewards they pair with (" + state_files[i].string() +
-                 ") are " + show(structure.name) +
-                 " (the i-th state and transition reward files form structure i)"});
+            {.message = "reward structure " + std::to_string(i + 1) +
+                        ": these transition rewards are " + show(name) +
+                        ", but the state rewards they pair with (" + state_files[i].string() +
+                        ") are " + show(structure.name) +
+                        " (the i-th state and transition reward files form structure i)",
+             .file = transition_files[i].string(),
+             .line = transition.name_line});
         return false;
       }
       structure.name = name;
@@ -289,7 +291,7 @@ bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
     if (!all_zero(transition.values)) structure.transition = std::move(transition.values);
     if (auto err = model.add_rewards(std::move(structure)); !err.empty()) {
       const auto& file = i < state_files.size() ? state_files[i] : transition_files[i];
-      issues.push_back({FileIssue::Severity::error, file.string(), 0, err});
+      issues.push_back({.message = err, .file = file.string()});
       return false;
     }
   }

@@ -47,43 +47,12 @@ std::size_t horizon_steps(double stop_time, double dt, double tolerance) {
   return static_cast<std::size_t>(std::max(0.0, std::ceil(guarded)));
 }
 
-std::string format(const ScenarioIssue& issue) {
-  std::string out = issue.file;
-  if (issue.line > 0) {
-    out += ":" + std::to_string(issue.line);
-    if (issue.column > 0) out += ":" + std::to_string(issue.column);
-  }
-  out += ": error: " + issue.message + "\n";
-  if (issue.line > 0 && !issue.source_line.empty()) {
-    out += "  " + issue.source_line + "\n  ";
-    for (int c = 1; c < issue.column && c <= static_cast<int>(issue.source_line.size()); ++c)
-      out += issue.source_line[static_cast<std::size_t>(c - 1)] == '\t' ? '\t' : ' ';
-    out += "^\n";
-  }
-  return out;
-}
-
 namespace {
 
 std::string number_text(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 std::string join(const std::vector<std::string>& names, const std::string& sep = ", ") {
@@ -95,14 +64,7 @@ std::string join(const std::vector<std::string>& names, const std::string& sep =
 // "; did you mean 'x'?" for a near miss, else "; expected one of: …" (`what` names the list).
 std::string suggestion(const std::string& name, const std::vector<std::string>& known,
                        const std::string& what) {
-  const std::string* best = nullptr;
-  std::size_t best_d = 0;
-  for (const auto& k : known) {
-    const std::size_t d = edit_distance(name, k);
-    if (best == nullptr || d < best_d) best = &k, best_d = d;
-  }
-  if (best != nullptr && best_d <= std::max<std::size_t>(2, name.size() / 3))
-    return "; did you mean '" + *best + "'?";
+  if (const auto best = nearest_name(name, known)) return "; did you mean '" + *best + "'?";
   return "; " + what + ": " + join(known);
 }
 
@@ -125,12 +87,15 @@ class Reader {
   std::size_t issue_count() const { return issues_.size(); }
 
   void error(const YAML::Mark& mark, std::string message) {
-    ScenarioIssue issue{file_, 0, 0, std::move(message), {}};
+    ScenarioIssue issue;
+    issue.file = file_;
+    issue.message = std::move(message);
     if (!mark.is_null() && mark.line >= 0) {
-      issue.line = mark.line + 1;
-      issue.column = mark.column + 1;
+      issue.line = static_cast<std::size_t>(mark.line) + 1;
       if (static_cast<std::size_t>(mark.line) < lines_.size())
         issue.source_line = lines_[static_cast<std::size_t>(mark.line)];
+      // yaml-cpp counts bytes; the formatter's columns are code points.
+      issue.column = code_point_column(issue.source_line, static_cast<std::size_t>(mark.column) + 1);
     }
     issues_.push_back(std::move(issue));
   }
@@ -661,7 +626,7 @@ ScenarioResult load_scenario(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     ScenarioResult result;
-    result.issues.push_back({path.string(), 0, 0, "cannot open the file", {}});
+    result.issues.push_back({.message = "cannot open the file", .file = path.string()});
     return result;
   }
   std::ostringstream buffer;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "diagnostics/diagnostic.hpp"
 #include "models/robot.hpp"
 #include "models/robot_motion.hpp"
 #include "models/task_program.hpp"
@@ -84,17 +85,11 @@ struct Scenario {
   PlanarRobot planar_robot() const { return PlanarRobot(robot, human_radius); }
 };
 
-/// An error in a scenario file, located by line and column (1-based; 0: the whole file).
-struct ScenarioIssue {
-  std::string file;
-  int line = 0;
-  int column = 0;
-  std::string message;
-  std::string source_line;  // the offending line of the file, for the caret
-};
-
+/// An error in a scenario file, located by line and column (1-based, the column in code
+/// points; 0: the whole file), with its source line: the project's one diagnostic type.
+using ScenarioIssue = hrisk::Diagnostic;
 /// `file:line:column: error: message`, then the source line and a caret under the column.
-std::string format(const ScenarioIssue& issue);
+using hrisk::format;
 
 struct ScenarioResult {
   std::optional<Scenario> scenario;  // absent if any error

@@ -48,9 +48,10 @@ void warn_fixed_deadlocks(const Dtmc& model, const std::string& file,
     list += std::to_string(dead[i]);
   }
   if (dead.size() > 5) list += ", ...";
-  issues.push_back({FileIssue::Severity::warning, file, 0,
-                    "deadlocks detected and fixed in " + std::to_string(dead.size()) +
-                        " states (self-loop added, labelled \"deadlock\"): " + list});
+  issues.push_back({.severity = Severity::warning,
+                    .message = "deadlocks detected and fixed in " + std::to_string(dead.size()) +
+                               " states (self-loop added, labelled \"deadlock\"): " + list,
+                    .file = file});
 }
 
 void finish(DtmcBuilder&& builder, const BuildOptions& options, const std::string& file,
@@ -59,7 +60,7 @@ void finish(DtmcBuilder&& builder, const BuildOptions& options, const std::strin
   auto model = std::move(builder).build(options, problems);
   for (const auto& p : problems) {
     std::size_t line = p.state && *p.state < row_lines.size() ? row_lines[*p.state] : 0;
-    result.issues.push_back({FileIssue::Severity::error, file, line, p.message});
+    result.issues.push_back({.message = p.message, .file = file, .line = line, .state = p.state});
   }
   if (!model) return;
   warn_fixed_deadlocks(*model, file, result.issues);

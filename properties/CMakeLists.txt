@@ -1,7 +1,6 @@
 add_library(hrisk_properties
-  diagnostic.cpp
   printer.cpp
   canonical.cpp
 )
 target_include_directories(hrisk_properties PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
-target_link_libraries(hrisk_properties PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)
+target_link_libraries(hrisk_properties PUBLIC hrisk_diagnostics PRIVATE $<BUILD_INTERFACE:hrisk_warnings>)

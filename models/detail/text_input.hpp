@@ -65,7 +65,7 @@ struct Reporter {
   std::vector<FileIssue>& issues;
   bool failed = false;
   void error(std::size_t line, std::string message) {
-    issues.push_back({FileIssue::Severity::error, file, line, std::move(message)});
+    issues.push_back({.message = std::move(message), .file = file, .line = line});
     failed = true;
   }
 };

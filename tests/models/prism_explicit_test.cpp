@@ -35,7 +35,7 @@ Loaded load_texts(const TempDir& dir, const std::string& tra, const std::string*
   auto r = load_prism_explicit(paths, options);
   Loaded out{std::move(r.model), {}};
   for (const auto& issue : r.issues) {
-    auto text = format(issue);
+    auto text = headline(issue);
     // Show paths relative to the temp dir so that expectations are stable.
     auto pos = text.find(dir.path().string() + "/");
     if (pos != std::string::npos) text.erase(pos, dir.path().string().size() + 1);
@@ -326,7 +326,7 @@ TEST(PrismExplicit, ReferenceCountsMatchTheReadme) {
 std::string issues_text(const TempDir& dir, const LoadResult& r) {
   std::string out;
   for (const auto& issue : r.issues) {
-    auto text = format(issue);
+    auto text = headline(issue);
     auto pos = text.find(dir.path().string() + "/");
     if (pos != std::string::npos) text.erase(pos, dir.path().string().size() + 1);
     out += text + "\n";

@@ -34,7 +34,7 @@ std::size_t nonzero(const std::vector<double>& v) {
 std::string issues_text(const TempDir& dir, const LoadResult& r) {
   std::string out;
   for (const auto& issue : r.issues) {
-    auto text = format(issue);
+    auto text = headline(issue);
     for (auto pos = text.find(dir.path().string() + "/"); pos != std::string::npos;
          pos = text.find(dir.path().string() + "/"))
       text.erase(pos, dir.path().string().size() + 1);

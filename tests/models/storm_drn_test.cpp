@@ -87,7 +87,7 @@ TEST_P(StormDrnErrors, GiveOneClearError) {
   auto r = load_storm_drn(dir.write("m.drn", GetParam().text));
   EXPECT_FALSE(r.model);
   ASSERT_FALSE(r.issues.empty());
-  auto text = format(r.issues.front());
+  auto text = headline(r.issues.front());
   text.erase(0, dir.path().string().size() + 1);
   EXPECT_EQ(text, GetParam().expected);
 }
