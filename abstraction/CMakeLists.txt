@@ -11,7 +11,9 @@ add_library(hrisk_abstraction
   motion_model_fit.cpp
   motion_model_file.cpp
   write_trajectories.cpp
-  grid.cpp kernel.cpp abstraction_file.cpp local_dtmc.cpp validate.cpp
+  grid.cpp
+  quadrature.cpp kernel_build.cpp kernel.cpp model_checksum.cpp reflection_symmetry.cpp
+  abstraction_file.cpp local_dtmc.cpp validate.cpp
   kernel_transitions.cpp
   from_motion_model.cpp
 )

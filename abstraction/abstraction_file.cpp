@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "abstraction/detail/kernel_tables.hpp"
 #include "models/detail/mapped_file.hpp"
 
 namespace hrisk::abstraction {

@@ -209,29 +209,17 @@ class Abstraction {
   std::size_t num_successors() const { return successors_.size(); }
   std::size_t memory_bytes() const;
 
-  /// Storage, for abstraction_file.cpp.
-  struct Tables {
-    std::vector<std::int32_t> kernel_of;  ///< (v0 index * num_pdfs + pdf) -> kernel id or -1
-    std::vector<std::uint64_t> offsets;   ///< kernel id -> first successor; size kernels + 1
-    std::vector<double> epsilon;
-    std::vector<double> error;
-    std::vector<StoredSuccessor> successors;
-  };
+  /// The storage (owned tables, or views into a mapped file) and its accessors, for
+  /// abstraction_file.cpp and the tests: defined in abstraction/detail/kernel_tables.hpp,
+  /// which is not installed.
+  struct Tables;
+  struct Views;
   static Abstraction from_tables(const Grid& grid, ClassRule rule, std::string checksum, double cut,
                                  Tables tables);
-  /// Views into tables owned elsewhere (a memory-mapped file), kept alive by `owner`.
-  struct Views {
-    std::span<const std::int32_t> kernel_of;
-    std::span<const std::uint64_t> offsets;
-    std::span<const double> epsilon;
-    std::span<const double> error;
-    std::span<const StoredSuccessor> successors;
-  };
   static Abstraction from_views(const Grid& grid, ClassRule rule, std::string checksum, double cut,
                                 Views tables, std::shared_ptr<const void> owner);
   Tables tables() const;
-  /// The tables in place (no copy).
-  Views views() const { return {kernel_of_, offsets_, epsilon_, error_, successors_}; }
+  Views views() const;
 
  private:
   std::int32_t kernel_id(int vx, int vy, int ax, int ay, int& rotation) const;
@@ -261,15 +249,5 @@ std::string motion_model_checksum(const models::HumanMotionParameters& model);
 /// that of (s, i, n-1-j), the a_perp edges are symmetric and the standing pdf is symmetric):
 /// then the kernels of reflected velocity cells are reflections of each other.
 bool reflection_symmetric(const models::HumanMotionParameters& model, double tolerance = 1e-12);
-
-/// Kernel-level integral used by build (exposed for tests): the probability that the body-frame
-/// acceleration U ~ pdfs lands in R(heading)^T (world cell (ax, ay) of size da), with the summed
-/// error estimate added to `error`.
-double cell_probability(const models::MotionPdfs& pdfs, double heading_cos, double heading_sin,
-                        int ax, int ay, double da, double tolerance, double& error);
-/// The same over the world-frame rectangle [x0, x1) x [y0, y1) (m/s^2).
-double rect_probability(const models::MotionPdfs& pdfs, double heading_cos, double heading_sin,
-                        double x0, double x1, double y0, double y1, double tolerance,
-                        double& error);
 
 }  // namespace hrisk::abstraction

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "abstraction/abstraction_file.hpp"
+#include "abstraction/detail/kernel_tables.hpp"
 #include "tests/abstraction/abstraction_test_support.hpp"
 
 namespace hrisk::abstraction {

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "abstraction/abstraction_file.hpp"
+#include "abstraction/detail/kernel_tables.hpp"
 #include "abstraction/kernel_transitions.hpp"
 #include "abstraction/local_dtmc.hpp"
 #include "abstraction/validate.hpp"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "abstraction/detail/quadrature.hpp"
 #include "abstraction/kernel.hpp"
 #include "tests/abstraction/abstraction_test_support.hpp"
 
