@@ -2,6 +2,8 @@
 add_library(hrisk_lang
   grammar.cpp
   check.cpp
+  constants.cpp
+  const_overrides.cpp
 )
 target_include_directories(hrisk_lang PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_lang PUBLIC hrisk_properties PRIVATE $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:hrisk_warnings>)

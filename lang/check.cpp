@@ -5,11 +5,10 @@
 
 #include "lang/check.hpp"
 
+#include "lang/detail/constants.hpp"
 #include "properties/printer.hpp"
 
 #include <algorithm>
-#include <cctype>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <set>
@@ -21,7 +20,11 @@ namespace {
 
 using namespace hrisk::properties;
 
-using Value = std::variant<bool, std::int64_t, double>;
+using detail::as_double;
+using detail::numeric;
+using detail::type_of;
+using detail::Value;
+using detail::value_text;
 
 // ---------------------------------------------------------------------------------------------
 // Small helpers
@@ -50,54 +53,9 @@ const char* type_word(Type t) {
   return "?";
 }
 
-bool numeric(Type t) { return t != Type::boolean; }
-
-Type type_of(const Value& v) {
-  if (std::holds_alternative<bool>(v)) return Type::boolean;
-  if (std::holds_alternative<std::int64_t>(v)) return Type::integer;
-  return Type::real;
-}
-
-double as_double(const Value& v) {
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-  if (const auto* d = std::get_if<double>(&v)) return *d;
-  return std::get<bool>(v) ? 1.0 : 0.0;
-}
-
-std::string value_text(const Value& v) { return properties::print(*make_expr(Span{}, Literal{v})); }
-
 /// The nearest known name, if it is near enough to be a plausible typo (the project's one rule).
 std::optional<std::string> nearest(std::string_view name, const std::vector<std::string>& known) {
   return hrisk::nearest_name(name, known);
-}
-
-bool parse_value(std::string_view text, Value& out) {
-  if (text == "true") {
-    out = true;
-    return true;
-  }
-  if (text == "false") {
-    out = false;
-    return true;
-  }
-  const char* begin = text.data();
-  const char* end = text.data() + text.size();
-  if (text.find_first_of(".eE") == std::string_view::npos) {
-    std::int64_t i = 0;
-    auto [p, ec] = std::from_chars(begin, end, i);
-    if (ec == std::errc() && p == end) {
-      out = i;
-      return true;
-    }
-    return false;
-  }
-  double d = 0;
-  auto [p, ec] = std::from_chars(begin, end, d);
-  if (ec == std::errc() && p == end) {
-    out = d;
-    return true;
-  }
-  return false;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -316,7 +274,7 @@ void Checker::constants(const std::vector<ConstDecl>& decls,
       }
     } else if (over != overrides.end()) {
       Value v;
-      if (!parse_value(over->value, v)) {
+      if (!detail::parse_value(over->value, v)) {
         error(c.name_span, "invalid value '" + over->value + "' given with --const for constant '" +
                                c.name + "'");
       } else {
@@ -574,14 +532,7 @@ std::optional<Resolved> Checker::unary(const Expr& e, const Unary& n, const Cont
   }
   Resolved r{make_expr(e.span, Unary{n.op, operand->e}), operand->type, {}, operand->atom};
   if (operand->value) {
-    const Value& v = *operand->value;
-    if (n.op == UnaryOp::logical_not) {
-      r.value = Value{!std::get<bool>(v)};
-    } else if (const auto* i = std::get_if<std::int64_t>(&v)) {
-      r.value = Value{-*i};
-    } else {
-      r.value = Value{-std::get<double>(v)};
-    }
+    r.value = detail::fold_unary(n.op, *operand->value);
     r.e = make_expr(e.span, Literal{*r.value});
   }
   return r;
@@ -637,65 +588,14 @@ std::optional<Resolved> Checker::binary(const Expr& e, const Binary& n, const Co
              {},
              lhs->atom.empty() ? rhs->atom : lhs->atom};
   if (lhs->value && rhs->value) {
-    const Value& a = *lhs->value;
-    const Value& b = *rhs->value;
-    Value v;
-    switch (n.op) {
-      case BinaryOp::iff:
-        v = std::get<bool>(a) == std::get<bool>(b);
-        break;
-      case BinaryOp::implies:
-        v = !std::get<bool>(a) || std::get<bool>(b);
-        break;
-      case BinaryOp::logical_or:
-        v = std::get<bool>(a) || std::get<bool>(b);
-        break;
-      case BinaryOp::logical_and:
-        v = std::get<bool>(a) && std::get<bool>(b);
-        break;
-      case BinaryOp::eq:
-        v = numeric(lhs->type) ? as_double(a) == as_double(b) : a == b;
-        break;
-      case BinaryOp::ne:
-        v = numeric(lhs->type) ? as_double(a) != as_double(b) : a != b;
-        break;
-      case BinaryOp::lt:
-        v = as_double(a) < as_double(b);
-        break;
-      case BinaryOp::le:
-        v = as_double(a) <= as_double(b);
-        break;
-      case BinaryOp::gt:
-        v = as_double(a) > as_double(b);
-        break;
-      case BinaryOp::ge:
-        v = as_double(a) >= as_double(b);
-        break;
-      case BinaryOp::div:
-        v = as_double(a) / as_double(b);
-        break;
-      default: {
-        if (type == Type::integer) {
-          const std::int64_t x = std::get<std::int64_t>(a);
-          const std::int64_t y = std::get<std::int64_t>(b);
-          std::int64_t z = 0;
-          const bool overflow = n.op == BinaryOp::add   ? __builtin_add_overflow(x, y, &z)
-                                : n.op == BinaryOp::sub ? __builtin_sub_overflow(x, y, &z)
-                                                        : __builtin_mul_overflow(x, y, &z);
-          if (overflow) {
-            error(e.span, "integer overflow in constant expression");
-            return std::nullopt;
-          }
-          v = z;
-        } else {
-          const double x = as_double(a);
-          const double y = as_double(b);
-          v = n.op == BinaryOp::add ? x + y : n.op == BinaryOp::sub ? x - y : x * y;
-        }
-      }
+    const std::optional<Value> v =
+        detail::fold_binary(n.op, type, lhs->type, *lhs->value, *rhs->value);
+    if (!v) {
+      error(e.span, "integer overflow in constant expression");
+      return std::nullopt;
     }
-    r.value = v;
-    r.e = make_expr(e.span, Literal{v});
+    r.value = *v;
+    r.e = make_expr(e.span, Literal{*v});
   }
   return r;
 }
@@ -743,29 +643,7 @@ std::optional<Resolved> Checker::call(const Expr& e, const Call& n, const Contex
   if (!ok) return std::nullopt;
   Resolved r{make_expr(e.span, std::move(c)), type, {}, atom};
   if (constant) {
-    Value v;
-    if (n.function == Function::abs) {
-      const Value& x = values[0];
-      if (const auto* i = std::get_if<std::int64_t>(&x)) {
-        v = *i < 0 ? -*i : *i;
-      } else {
-        v = std::fabs(std::get<double>(x));
-      }
-    } else {
-      double best = as_double(values[0]);
-      for (const Value& x : values) {
-        best = n.function == Function::min ? std::min(best, as_double(x))
-                                           : std::max(best, as_double(x));
-      }
-      if (type == Type::integer) {
-        v = static_cast<std::int64_t>(best);
-        for (const Value& x : values) {  // exact for large integers
-          if (as_double(x) == best) v = x;
-        }
-      } else {
-        v = best;
-      }
-    }
+    const Value v = detail::fold_call(n.function, type, values);
     r.value = v;
     r.e = make_expr(e.span, Literal{v});
   }
@@ -1138,80 +1016,7 @@ std::optional<Resolved> Checker::filter(const Expr& e, const Filter& n, const Co
       make_expr(e.span, Filter{n.op, prop->e, states ? states->e : nullptr}), type, {}, {}};
 }
 
-bool is_name(std::string_view s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  return std::all_of(s.begin(), s.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
-  });
-}
-
 }  // namespace
-
-std::vector<ConstOverride> parse_const_overrides(std::string_view text,
-                                                 std::vector<Diagnostic>& diagnostics) {
-  std::vector<ConstOverride> out;
-  auto trim = [&](std::size_t& b, std::size_t& e) {
-    while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
-    while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
-  };
-  const bool blank = std::all_of(
-      text.begin(), text.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); });
-  if (blank) return out;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    std::size_t end = text.find(',', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::size_t b = pos;
-    std::size_t e = end;
-    trim(b, e);
-    const Span item{static_cast<std::uint32_t>(b), static_cast<std::uint32_t>(e)};
-    if (b == e) {
-      if (!blank) diagnostics.push_back({Severity::error, item, "expected NAME=VALUE"});
-    } else if (const std::size_t eq = text.substr(b, e - b).find('=');
-               eq == std::string_view::npos) {
-      diagnostics.push_back({Severity::error, item, "expected NAME=VALUE, but there is no '='"});
-    } else {
-      std::size_t nb = b, ne = b + eq, vb = b + eq + 1, ve = e;
-      trim(nb, ne);
-      trim(vb, ve);
-      const std::string name(text.substr(nb, ne - nb));
-      const std::string value(text.substr(vb, ve - vb));
-      if (!is_name(name)) {
-        diagnostics.push_back({Severity::error,
-                               Span{static_cast<std::uint32_t>(nb), static_cast<std::uint32_t>(ne)},
-                               "expected a constant name before '='"});
-      } else if (value.empty()) {
-        diagnostics.push_back({Severity::error, item, "expected a value after '='"});
-      } else if (std::any_of(out.begin(), out.end(),
-                             [&](const ConstOverride& o) { return o.name == name; })) {
-        diagnostics.push_back({Severity::error, item, "constant '" + name + "' is given twice"});
-      } else {
-        out.push_back(
-            {name, value, Span{static_cast<std::uint32_t>(nb), static_cast<std::uint32_t>(ne)}});
-      }
-    }
-    pos = end + 1;
-  }
-  return out;
-}
-
-std::vector<Diagnostic> check_const_names(const PropertyFile& file,
-                                          const std::vector<ConstOverride>& overrides,
-                                          std::string_view file_name) {
-  std::vector<std::string> declared;
-  for (const ConstDecl& c : file.constants) declared.push_back(c.name);
-  std::vector<Diagnostic> out;
-  for (const ConstOverride& o : overrides) {
-    if (std::find(declared.begin(), declared.end(), o.name) != declared.end()) continue;
-    std::string message = "no constant named '" + o.name + "' in " + std::string(file_name);
-    if (auto s = nearest(o.name, declared))
-      message += "; did you mean '" + *s + "'?";
-    else if (declared.empty())
-      message += " (it declares no constants)";
-    out.push_back({Severity::error, o.name_span, std::move(message)});
-  }
-  return out;
-}
 
 CheckResult check(const PropertyFile& file, const Signature& signature,
                   const std::vector<ConstOverride>& overrides, std::string_view text) {
