@@ -1,6 +1,7 @@
 # Boost.Spirit X3 stays private to this target: no X3 type appears in a public header.
 add_library(hrisk_lang
   grammar.cpp
+  parse.cpp
   check.cpp
   constants.cpp
   const_overrides.cpp
