@@ -51,6 +51,27 @@ struct space_parser : x3::parser<space_parser> {
 };
 constexpr space_parser skipper{};
 
+// `quoted(what)`: a string (lang/detail/lexer.hpp), no skipping; one whose line or text ends
+// before its closing '"' is a SyntaxError "expected <what>" there.
+struct quoted_parser : x3::parser<quoted_parser> {
+  using attribute_type = x3::unused_type;
+  static bool const has_attribute = false;
+  constexpr explicit quoted_parser(const char* what_) : what(what_) {}
+
+  template <typename Iterator, typename Context, typename RContext, typename Attribute>
+  bool parse(Iterator& first, Iterator const& last, Context const&, RContext&, Attribute&) const {
+    if (first == last || *first != '"') return false;
+    const It stop = string_end(first, last);
+    if (stop - first < 2 || stop[-1] != '"')
+      throw SyntaxError{stop, std::string("expected ") + what};
+    first = stop;
+    return true;
+  }
+  const char* what;
+};
+
+constexpr quoted_parser quoted(const char* what) { return quoted_parser(what); }
+
 // `expect(what, p)`: p or a SyntaxError "expected <what>" at the current position.
 template <typename Subject>
 struct expect_directive : x3::unary_parser<Subject, expect_directive<Subject>> {

@@ -625,9 +625,8 @@ const x3::rule<class item_rule> item = "a declaration or a property";
 
 const auto name_def = token[x3::lexeme[x3::char_("a-zA-Z_") >> *id_char]][make_name];
 const auto label_name_def =
-    token[x3::lexeme['"' >> *(x3::char_ - '"' - '\n') >>
-                     expect("'\"' to close the label name (strings end at the end of the line)",
-                            '"')]][make_label_name];
+    token[quoted("'\"' to close the label name (strings end at the end of the line)")]
+         [make_label_name];
 
 const auto number_def =
     token[x3::lexeme[+digit >> -('.' >> *digit) >>
