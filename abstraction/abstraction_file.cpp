@@ -176,7 +176,8 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
                       std::shared_ptr<const void> owner) {
   AbstractionLoad out;
   auto fail = [&](const std::string& what) {
-    out.error = fmt::format("{}: error: {}", name, what);
+    out.diagnostic = Diagnostic{.message = what, .file = name};
+    out.error = headline(out.diagnostic);
     return out;
   };
   if (b.size() < 12 || std::memcmp(b.data(), kMagic, 8) != 0)
@@ -291,8 +292,11 @@ AbstractionLoad load_abstraction(const std::string& path) {
   auto file = std::make_shared<models::detail::MappedFile>();
   if (file->open(path, models::detail::MappedFile::Access::in_place)) {
     AbstractionLoad out;
-    out.error = fmt::format("{}: error: cannot open the abstraction file: {}", path,
-                            std::strerror(file->error_number()));
+    out.diagnostic = Diagnostic{
+        .message = fmt::format("cannot open the abstraction file: {}",
+                               std::strerror(file->error_number())),
+        .file = path};
+    out.error = headline(out.diagnostic);
     return out;
   }
   // What could not be mapped (a pipe) was read into a buffer: its tables are copied.

@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "abstraction/kernel.hpp"
+#include "diagnostics/diagnostic.hpp"
 #include "models/human_motion.hpp"
 
 namespace hrisk::abstraction {
@@ -26,7 +27,8 @@ std::string abstraction_bytes(const Abstraction& abstraction);
 /// `path: error: ...`.
 struct AbstractionLoad {
   std::optional<Abstraction> abstraction;
-  std::string error;
+  Diagnostic diagnostic;  ///< the error, as data (file, message)
+  std::string error;      ///< headline(diagnostic); empty when loaded
 };
 
 /// Reads and verifies (magic, version, header and payload checksums, table consistency).

@@ -341,20 +341,27 @@ MotionModelLoad parse_motion_model(const std::string& name, const std::string& t
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    r.error = fmt::format("{}: error: not valid JSON: {}", name, e.what());
+    r.diagnostic = Diagnostic{.message = fmt::format("not valid JSON: {}", e.what()), .file = name};
+    r.error = headline(r.diagnostic);
     return r;
   }
   try {
     r.model = read_model(j);
   } catch (const SchemaError& e) {
-    r.error = fmt::format("{}: error: {}: {}", name, e.path, e.message);
+    r.diagnostic = Diagnostic{.message = fmt::format("{}: {}", e.path, e.message), .file = name};
+    r.error = headline(r.diagnostic);
   }
   return r;
 }
 
 MotionModelLoad load_motion_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) return {std::nullopt, fmt::format("{}: error: cannot open the file", path)};
+  if (!in) {
+    MotionModelLoad r;
+    r.diagnostic = Diagnostic{.message = "cannot open the file", .file = path};
+    r.error = headline(r.diagnostic);
+    return r;
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return parse_motion_model(path, ss.str());

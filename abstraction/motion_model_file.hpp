@@ -6,6 +6,7 @@
 
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/motion_model_fit.hpp"
+#include "diagnostics/diagnostic.hpp"
 
 namespace hrisk::abstraction {
 
@@ -26,7 +27,8 @@ std::string motion_model_json(const MotionModelFile& model);
 /// `file: error: $.pdfs[2].a_par.three_kernels.kernels[1].width: must be > 0 (found -0.1)`.
 struct MotionModelLoad {
   std::optional<MotionModelFile> model;
-  std::string error;
+  Diagnostic diagnostic;  ///< the error, as data (file, message)
+  std::string error;      ///< headline(diagnostic); empty when loaded
 };
 
 /// Parses and validates a model file's text; `name` is used in messages.

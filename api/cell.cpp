@@ -79,6 +79,7 @@ std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& 
     const auto model = abstraction::load_motion_model(path.string());
     if (!model.model) {
       out.errors.push_back(model.error);
+      out.diagnostics.push_back(model.diagnostic);
       return std::nullopt;
     }
     abstraction::AbstractionRequest request;
@@ -87,9 +88,13 @@ std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& 
     request.memory_limit = options.memory_limit;
     request.threads = options.threads;
     auto built = abstraction::build_abstraction(*model.model, path.string(), request);
-    for (auto& w : built.warnings) out.warnings.push_back(path.string() + ": warning: " + w);
+    for (auto& w : built.warnings) {
+      out.diagnostics.push_back({.severity = Severity::warning, .message = w, .file = path.string()});
+      out.warnings.push_back(headline(out.diagnostics.back()));
+    }
     if (!built.abstraction) {
-      out.errors.push_back(path.string() + ": error: " + built.error);
+      out.diagnostics.push_back({.message = built.error, .file = path.string()});
+      out.errors.push_back(headline(out.diagnostics.back()));
       return std::nullopt;
     }
     return std::move(built.abstraction);
@@ -97,6 +102,7 @@ std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& 
   auto loaded = abstraction::load_abstraction(path.string());
   if (!loaded.abstraction) {
     out.errors.push_back(loaded.error);
+    out.diagnostics.push_back(loaded.diagnostic);
     return std::nullopt;
   }
   const auto& grid = loaded.abstraction->grid();
@@ -104,10 +110,14 @@ std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& 
     return std::abs(a - b) > 1e-9 * std::max(1.0, std::abs(b));
   };
   if (differs(grid.dx(), s.dx) || differs(grid.dt(), s.dt)) {
-    out.errors.push_back(fmt::format(
-        "{}: error: the abstraction was built for dx = {} m, dt = {} s, but the scenario {} asks "
-        "for dx = {} m, dt = {} s (rebuild it with hrisk abstract --dx {} --dt {})",
-        path.string(), grid.dx(), grid.dt(), scenario_path.string(), s.dx, s.dt, s.dx, s.dt));
+    out.diagnostics.push_back(
+        {.message = fmt::format("the abstraction was built for dx = {} m, dt = {} s, but the "
+                                "scenario {} asks for dx = {} m, dt = {} s (rebuild it with "
+                                "hrisk abstract --dx {} --dt {})",
+                                grid.dx(), grid.dt(), scenario_path.string(), s.dx, s.dt, s.dx,
+                                s.dt),
+         .file = path.string()});
+    out.errors.push_back(headline(out.diagnostics.back()));
     return std::nullopt;
   }
   return std::move(loaded.abstraction);
@@ -120,7 +130,8 @@ LoadedCell load_cell(const std::filesystem::path& scenario_path,
   LoadedCell out;
   try {
     auto loaded = models::load_scenario(scenario_path);
-    for (const auto& issue : loaded.issues) out.errors.push_back(models::format(issue));
+    for (const auto& issue : loaded.issues) out.errors.push_back(format(issue));
+    out.diagnostics = std::move(loaded.issues);
     if (!loaded.scenario) return out;
     auto abs = abstraction_for(*loaded.scenario, scenario_path, abstraction_path, options, out);
     if (!abs) return out;
@@ -128,13 +139,15 @@ LoadedCell load_cell(const std::filesystem::path& scenario_path,
     try {
       plan = models::realize(loaded.scenario->program, options.seed, options.plan_duration);
     } catch (const std::length_error& e) {
-      out.errors.push_back(scenario_path.string() + ": error: " + e.what());
+      out.diagnostics.push_back({.message = e.what(), .file = scenario_path.string()});
+      out.errors.push_back(headline(out.diagnostics.back()));
       return out;
     }
     out.cell = std::make_unique<Cell>(std::move(*loaded.scenario), std::move(*abs), std::move(plan));
   } catch (const std::exception& e) {
     out.cell.reset();
-    out.errors.push_back(fmt::format("cannot load the cell: {}", e.what()));
+    out.diagnostics.push_back({.message = fmt::format("cannot load the cell: {}", e.what())});
+    out.errors.push_back(headline(out.diagnostics.back()));
   }
   return out;
 }

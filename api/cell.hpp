@@ -12,6 +12,7 @@
 #include "abstraction/kernel.hpp"
 #include "abstraction/kernel_transitions.hpp"
 #include "api/monitor.hpp"
+#include "diagnostics/diagnostic.hpp"
 #include "checker/collision_predictor.hpp"
 #include "models/scenario.hpp"
 #include "models/task_program.hpp"
@@ -64,7 +65,8 @@ struct Cell {
 /// A loaded cell, or the reasons it could not be loaded (`file:line:col: error: ...`).
 struct LoadedCell {
   std::unique_ptr<Cell> cell;
-  std::vector<std::string> errors;
+  std::vector<Diagnostic> diagnostics;  ///< every error and warning, as data
+  std::vector<std::string> errors;      ///< the errors, formatted (with carets where located)
   std::vector<std::string> warnings;
   explicit operator bool() const { return cell != nullptr; }
 };

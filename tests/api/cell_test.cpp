@@ -97,6 +97,9 @@ TEST(CellApi, ErrorsComeBackAsData) {
   EXPECT_FALSE(missing);
   ASSERT_EQ(missing.errors.size(), 1u);
   EXPECT_NE(missing.errors[0].find("cannot open the file"), std::string::npos) << missing.errors[0];
+  ASSERT_EQ(missing.diagnostics.size(), 1u);  // the same, as data
+  EXPECT_EQ(missing.diagnostics[0].message, "cannot open the file");
+  EXPECT_EQ(missing.diagnostics[0].file, (dir.path() / "none.yaml").string());
   const auto bad_model = load_cell(kExamples + "shoe-cell.yaml", dir.write("m.json", "{"));
   EXPECT_FALSE(bad_model);
   ASSERT_FALSE(bad_model.errors.empty());
@@ -105,6 +108,9 @@ TEST(CellApi, ErrorsComeBackAsData) {
   EXPECT_FALSE(bad_hra);
   ASSERT_FALSE(bad_hra.errors.empty());
   EXPECT_NE(bad_hra.errors[0].find("x.hra"), std::string::npos) << bad_hra.errors[0];
+  ASSERT_EQ(bad_hra.diagnostics.size(), 1u);
+  EXPECT_EQ(bad_hra.diagnostics[0].severity, Severity::error);
+  EXPECT_EQ(bad_hra.diagnostics[0].file, (dir.path() / "x.hra").string());
   // Built from a model fitted at another dt: a warning, not an error.
   const auto other_dt = load_cell(kExamples + "shoe-cell.yaml", kExamples + "motion-model.json");
   EXPECT_TRUE(other_dt);
