@@ -46,9 +46,11 @@ AbstractionBuild build_abstraction(const MotionModelFile& model, const std::stri
   KernelOptions opts;
   opts.cut = r.cut;
   opts.threads = r.threads;
+  opts.progress = r.progress;
   out.estimate = Abstraction::estimate(*out.grid, params, opts);
   out.memory_limit = r.memory_limit > 0 ? r.memory_limit : available_memory();
   if (out.memory_limit > 0 && static_cast<double>(out.estimate.peak_bytes) > out.memory_limit) {
+    out.over_memory_limit = true;
     out.error = fmt::format(
         "the abstraction at dx = {} m, dt = {} s needs about {} ({} kernels, about {} "
         "successors) but {} {}; use a coarser dx or a lower maximum speed",
@@ -57,6 +59,7 @@ AbstractionBuild build_abstraction(const MotionModelFile& model, const std::stri
         r.memory_limit > 0 ? "are allowed" : "are available");
     return out;
   }
+  if (r.before_build) r.before_build(out);
   try {
     out.abstraction = Abstraction::build(*out.grid, params, opts, &out.stats);
   } catch (const std::exception& e) {  // a worker's failure (memory) reaches us here

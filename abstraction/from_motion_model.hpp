@@ -3,6 +3,7 @@
 // abstract` does, for the embedding API and the command line alike.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 #include "abstraction/motion_model_fit.hpp"
 
 namespace hrisk::abstraction {
+
+struct AbstractionBuild;
 
 /// The grid and build settings (`hrisk abstract`'s options and defaults).
 struct AbstractionRequest {
@@ -27,6 +30,10 @@ struct AbstractionRequest {
   /// Bytes the build may take, checked against its estimate before anything is allocated;
   /// 0: the memory available now (MemAvailable).
   double memory_limit = 0;
+  bool progress = false;     ///< the kernel build's progress bar on stderr
+  /// Called once the estimate passed the memory check, before the kernels are built (the
+  /// grid, the estimate and the warnings are set): `hrisk abstract` prints the grid there.
+  std::function<void(const AbstractionBuild&)> before_build;
 };
 
 /// What build_abstraction did: the abstraction, or the error (nothing built).
@@ -36,6 +43,7 @@ struct AbstractionBuild {
   BuildEstimate estimate;
   BuildStats stats;
   double memory_limit = 0;   ///< the limit the estimate was checked against
+  bool over_memory_limit = false;  ///< the error is the memory check's (estimate > limit)
   std::string error;         ///< "the abstraction at dx = ... needs about ..."
   std::vector<std::string> warnings;  ///< e.g. a model fitted at another dt
 };

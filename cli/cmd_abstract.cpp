@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "abstraction/abstraction_file.hpp"
+#include "abstraction/from_motion_model.hpp"
 #include "abstraction/grid.hpp"
 #include "abstraction/kernel.hpp"
 #include "abstraction/motion_model_file.hpp"
@@ -87,66 +88,23 @@ std::optional<int> parse_factor(const std::string& name, const std::string& text
   return k;
 }
 
-int run_abstract(const AbstractArgs& a) {
-  const abstraction::MotionModelLoad loaded = abstraction::load_motion_model(a.model);
-  if (!loaded.model) {
-    std::cerr << loaded.error << "\n";
-    return 1;
-  }
-  const abstraction::PdfChoice choice = a.pdf == "gaussian"  ? abstraction::PdfChoice::gaussian
-                                        : a.pdf == "kernels" ? abstraction::PdfChoice::kernels
-                                                             : abstraction::PdfChoice::selected;
-  models::HumanMotionParameters params = abstraction::to_parameters(loaded.model->fit, choice);
-  double support = 0;
-  for (const auto& m : params.pdfs)
-    support = std::max(support, std::hypot(std::max(-m.a_par.lower(), m.a_par.upper()),
-                                           std::max(-m.a_perp.lower(), m.a_perp.upper())));
-  std::string err;
-  const auto kv = parse_factor("--dv-factor", a.dv_factor, err);
-  const auto ka = kv ? parse_factor("--da-factor", a.da_factor, err) : std::nullopt;
-  if (!kv || !ka) {
-    std::cerr << "error: " << err << "\n";
-    return 1;
-  }
-  abstraction::GridSpec spec{a.dx, a.dt, a.max_speed, a.max_accel > 0 ? a.max_accel : support,
-                             *kv,  *ka};
-  const auto grid = abstraction::Grid::make(spec, err);
-  if (!grid) {
-    std::cerr << "error: " << err << "\n";
-    return 1;
-  }
-  if (std::abs(params.dt - a.dt) > 1e-9 * std::max(1.0, a.dt))
-    std::cerr << fmt::format(
-        "warning: {} was fitted at dt = {} s, the abstraction uses dt = {} s: its pdfs (of the "
-        "next body-frame acceleration over one {} s step) are applied unchanged at every {} s "
-        "step, which is a different motion (accelerations per step are not rescaled); refit "
-        "the trajectories at {} s ('hrisk fit --resample {}') for a faithful model\n",
-        a.model, params.dt, a.dt, params.dt, a.dt, a.dt, a.dt);
-  abstraction::KernelOptions opts;
-  opts.cut = a.cut;
-  opts.threads = a.threads;
-  opts.progress = true;
-  const abstraction::BuildEstimate est = abstraction::Abstraction::estimate(*grid, params, opts);
-  const double limit = a.memory_limit > 0 ? a.memory_limit : available_memory();
-  if (limit > 0 && static_cast<double>(est.peak_bytes) > limit) {
-    std::cerr << fmt::format(
-        "error: the abstraction at dx = {} m, dt = {} s needs about {} ({} kernels, about {} "
-        "successors) but {} {}; use a coarser --dx or a lower --max-speed\n",
-        a.dx, a.dt, bytes_text(static_cast<double>(est.peak_bytes)), est.kernels, est.successors,
-        bytes_text(limit), a.memory_limit > 0 ? "are allowed (--memory-limit)" : "are available");
-    return 1;
-  }
-  std::cerr << fmt::format(
+/// The grid line printed before the kernels are built.
+std::string grid_text(const AbstractArgs& a, const abstraction::AbstractionBuild& b) {
+  const abstraction::Grid& grid = *b.grid;
+  const int kv = grid.dv_factor(), ka = grid.da_factor();
+  return fmt::format(
       "grid: dx = {} m, dt = {} s, dv = {:.4g} m/s{}, da = {:.4g} m/s^2{}; {} velocity cells (|v| "
       "<= {} m/s), {} acceleration cells (|a_x|, |a_y| <= {:.4g} m/s^2); estimate {} kernels, "
       "{}\n",
-      a.dx, a.dt, grid->dv(), *kv > 1 ? fmt::format(" ({} dx/dt)", *kv) : "", grid->da(),
-      *ka > 1 ? fmt::format(" ({} dx/dt^2)", *ka) : "", grid->num_velocities(), a.max_speed,
-      grid->num_accels(), (grid->accel_radius() + 0.5) * grid->da(), est.kernels,
-      bytes_text(static_cast<double>(est.peak_bytes)));
-  abstraction::BuildStats st;
-  const abstraction::Abstraction abs = abstraction::Abstraction::build(*grid, params, opts, &st);
-  std::cerr << fmt::format(
+      a.dx, a.dt, grid.dv(), kv > 1 ? fmt::format(" ({} dx/dt)", kv) : "", grid.da(),
+      ka > 1 ? fmt::format(" ({} dx/dt^2)", ka) : "", grid.num_velocities(), a.max_speed,
+      grid.num_accels(), (grid.accel_radius() + 0.5) * grid.da(), b.estimate.kernels,
+      bytes_text(static_cast<double>(b.estimate.peak_bytes)));
+}
+
+/// The build's report line.
+std::string built_text(const abstraction::BuildStats& st) {
+  return fmt::format(
       "built {} kernels, {} successors ({:.1f} per kernel), {} in {:.2f} s; max truncation "
       "epsilon {:.3g} (speed {:.3g}, acceleration bound {:.3g}, cut {:.3g}); max integration "
       "error estimate {:.2g}; standing heading-average error {:.2g}; pdfs mirror-symmetric in "
@@ -155,12 +113,68 @@ int run_abstract(const AbstractArgs& a) {
       bytes_text(static_cast<double>(st.bytes)), st.seconds, st.max_truncation, st.mass_speed,
       st.mass_accel, st.mass_cut, st.max_integration_error, st.heading_error,
       st.reflection_symmetric ? "yes" : "no");
-  if (auto e = abstraction::save_abstraction(abs, a.out)) {
+}
+
+/// The memory check's refusal, in the command line's words (--dx, --memory-limit).
+std::string memory_error_text(const AbstractArgs& a, const abstraction::AbstractionBuild& b) {
+  return fmt::format(
+      "error: the abstraction at dx = {} m, dt = {} s needs about {} ({} kernels, about {} "
+      "successors) but {} {}; use a coarser --dx or a lower --max-speed\n",
+      a.dx, a.dt, bytes_text(static_cast<double>(b.estimate.peak_bytes)), b.estimate.kernels,
+      b.estimate.successors, bytes_text(b.memory_limit),
+      a.memory_limit > 0 ? "are allowed (--memory-limit)" : "are available");
+}
+
+int run_abstract(const AbstractArgs& a) {
+  const abstraction::MotionModelLoad loaded = abstraction::load_motion_model(a.model);
+  if (!loaded.model) {
+    std::cerr << loaded.error << "\n";
+    return 1;
+  }
+  std::string err;
+  const auto kv = parse_factor("--dv-factor", a.dv_factor, err);
+  const auto ka = kv ? parse_factor("--da-factor", a.da_factor, err) : std::nullopt;
+  if (!kv || !ka) {
+    std::cerr << "error: " << err << "\n";
+    return 1;
+  }
+  abstraction::AbstractionRequest request;
+  request.dx = a.dx;
+  request.dt = a.dt;
+  request.max_speed = a.max_speed;
+  request.max_accel = a.max_accel;
+  request.dv_factor = *kv;
+  request.da_factor = *ka;
+  request.cut = a.cut;
+  request.pdf = a.pdf == "gaussian"  ? abstraction::PdfChoice::gaussian
+                : a.pdf == "kernels" ? abstraction::PdfChoice::kernels
+                                     : abstraction::PdfChoice::selected;
+  request.threads = a.threads;
+  request.memory_limit = a.memory_limit;
+  request.progress = true;
+  auto print_warnings = [](const abstraction::AbstractionBuild& b) {
+    for (const auto& w : b.warnings) std::cerr << "warning: " << w << "\n";
+  };
+  request.before_build = [&](const abstraction::AbstractionBuild& b) {
+    print_warnings(b);
+    std::cerr << grid_text(a, b);
+  };
+  const abstraction::AbstractionBuild built =
+      abstraction::build_abstraction(*loaded.model, a.model, request);
+  if (!built.abstraction) {
+    if (built.over_memory_limit) print_warnings(built);
+    std::cerr << (built.over_memory_limit ? memory_error_text(a, built)
+                                          : "error: " + built.error + "\n");
+    return 1;
+  }
+  std::cerr << built_text(built.stats);
+  if (auto e = abstraction::save_abstraction(*built.abstraction, a.out)) {
     std::cerr << *e << "\n";
     return 1;
   }
   std::cerr << "wrote " << a.out << "\n";
-  if (a.json) std::cout << abstract_json(a, *grid, est, st).dump(2) << "\n";
+  if (a.json)
+    std::cout << abstract_json(a, *built.grid, built.estimate, built.stats).dump(2) << "\n";
   return 0;
 }
 
