@@ -23,7 +23,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <nlohmann/json.hpp>
 
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/detail/sha256.hpp"
@@ -38,6 +37,7 @@
 #include "sim/matched.hpp"
 #include "sim/operators.hpp"
 #include "sim/study.hpp"
+#include "sim/study_outputs.hpp"
 #include "sim/working_day.hpp"
 
 namespace hrisk::cli {
@@ -45,7 +45,6 @@ namespace hrisk::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
 
 struct SimulateCommand {
   std::string scenario, abstraction, out;
@@ -84,25 +83,6 @@ constexpr double kMaxBootstrapDraws = 1e8;  // replicates x days, 8 bytes each
 constexpr double kMaxSpeed = 100;           // m/s
 constexpr double kMaxDistance = 1000;       // m
 
-/// The default sweep of the sensor's range, as factors of the reference range.
-constexpr double kRangeFactors[] = {0.25, 0.5, 0.75, 1.0, 1.25, 1.5};
-
-double quantile(std::vector<float> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(
-      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size() - 1) + 0.5)));
-  return v[i];
-}
-
-/// A number for a CSV cell: empty when not finite.
-std::string num(double x, const char* f = "{:.6g}") {
-  return std::isfinite(x) ? fmt::format(fmt::runtime(f), x) : std::string();
-}
-/// A number for JSON: null when not finite.
-Json jnum(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
-Json jinterval(const sim::Interval& i) { return Json::array({jnum(i.low), jnum(i.high)}); }
-
 /// A progress bar on stderr, redrawn at most once per percent.
 class Progress {
  public:
@@ -131,11 +111,6 @@ class Progress {
   std::mutex mutex_;
 };
 
-/// A file's path and SHA-256 for the provenance record.
-struct FileRecord {
-  std::string path, sha256;
-};
-
 std::optional<std::string> read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
@@ -147,10 +122,7 @@ std::optional<std::string> read_file(const std::string& path) {
 /// The operators' paths and where they came from.
 struct Operators {
   std::vector<sim::SourcePath> paths;
-  std::vector<FileRecord> track_files;
-  std::optional<FileRecord> model_file;
-  std::string model_checksum;          // motion_model_checksum of the --model operators
-  std::set<std::string> model_inputs;  // SHA-256 of the files the --model was fitted on
+  sim::Provenance provenance;  // the operators' part; provenance() adds the predictor's
 };
 
 std::optional<Operators> load_operators(const SimulateCommand& o, const models::Scenario& sc) {
@@ -161,7 +133,7 @@ std::optional<Operators> load_operators(const SimulateCommand& o, const models::
       for (const auto& e : loaded.errors) std::cerr << abstraction::format_error(e) << "\n";
       return std::nullopt;
     }
-    for (const auto& f : loaded.set.files) ops.track_files.push_back({f.path, f.sha256});
+    for (const auto& f : loaded.set.files) ops.provenance.operator_tracks.push_back({f.path, f.sha256});
     ops.paths = sim::recorded_paths(loaded.set.tracks, loaded.set.dt, sc.dt, o.min_path_length);
   }
   if (!o.model.empty()) {
@@ -171,10 +143,10 @@ std::optional<Operators> load_operators(const SimulateCommand& o, const models::
       return std::nullopt;
     }
     const auto params = abstraction::to_parameters(m.model->fit, abstraction::PdfChoice::selected);
-    ops.model_file =
-        FileRecord{o.model, abstraction::detail::sha256_hex(read_file(o.model).value_or(""))};
-    ops.model_checksum = abstraction::motion_model_checksum(params);
-    for (const auto& f : m.model->inputs) ops.model_inputs.insert(f.sha256);
+    ops.provenance.operator_model = sim::FileRecord{
+        o.model, abstraction::detail::sha256_hex(read_file(o.model).value_or(""))};
+    ops.provenance.operator_model_checksum = abstraction::motion_model_checksum(params);
+    for (const auto& f : m.model->inputs) ops.provenance.operator_model_inputs.insert(f.sha256);
     const models::HumanMotionModel model(params);
     for (auto& p : sim::model_paths(model, sc.dt, o.model_paths, o.model_path_duration,
                                     o.model_start_speed, o.seed))
@@ -189,25 +161,12 @@ std::optional<Operators> load_operators(const SimulateCommand& o, const models::
   return ops;
 }
 
-/// Whether the operators are held out from the predictor's motion model (--predictor-model):
-/// no operator track file is among the model's training files (by SHA-256), and operators
-/// simulated from a model (--model) come from another model fitted on other files. Null
-/// without --predictor-model. Returns false on a model that does not load or does not match
-/// the abstraction (error printed).
-bool provenance(const SimulateCommand& o, const CellSetup& cell, const Operators& ops, Json& out) {
-  out["operator_tracks"] = Json::array();
-  for (const auto& f : ops.track_files)
-    out["operator_tracks"].push_back({{"path", f.path}, {"sha256", f.sha256}});
-  out["operator_model"] =
-      ops.model_file ? Json{{"path", ops.model_file->path}, {"sha256", ops.model_file->sha256}}
-                     : Json(nullptr);
-  out["abstraction_motion_model_checksum"] = cell.abstraction.motion_model_checksum();
-  if (o.predictor_model.empty()) {
-    out["predictor_model"] = nullptr;
-    out["held_out"] = nullptr;
-    out["held_out_reason"] = "unknown: give --predictor-model (the abstraction's motion model)";
-    return true;
-  }
+/// The predictor's motion model (--predictor-model) in the provenance record, checked against
+/// the abstraction; sim::held_out compares its training files with the operators'. Returns
+/// false on a model that does not load or does not match the abstraction (error printed).
+bool provenance(const SimulateCommand& o, const CellSetup& cell, sim::Provenance& out) {
+  out.abstraction_checksum = cell.abstraction.motion_model_checksum();
+  if (o.predictor_model.empty()) return true;
   auto m = abstraction::load_motion_model(o.predictor_model);
   if (!m.model) {
     std::cerr << m.error << "\n";
@@ -225,396 +184,9 @@ bool provenance(const SimulateCommand& o, const CellSetup& cell, const Operators
         o.predictor_model);
     return false;
   }
-  std::set<std::string> training;
-  Json inputs = Json::array();
-  for (const auto& f : m.model->inputs) {
-    training.insert(f.sha256);
-    inputs.push_back({{"path", f.path}, {"sha256", f.sha256}});
-  }
-  out["predictor_model"] = {{"path", o.predictor_model}, {"training_files", inputs}};
-  std::vector<std::string> shared;
-  for (const auto& f : ops.track_files)
-    if (training.count(f.sha256)) shared.push_back(f.path);
-  bool own_model = false;
-  if (ops.model_file) {
-    own_model = ops.model_checksum == cell.abstraction.motion_model_checksum();
-    for (const auto& h : ops.model_inputs) own_model = own_model || training.count(h) > 0;
-  }
-  out["held_out"] = shared.empty() && !own_model;
-  out["held_out_reason"] =
-      !shared.empty() ? fmt::format("operator tracks in the model's training files: {}",
-                                    fmt::join(shared, ", "))
-      : own_model     ? "operators simulated from the predictor's model or one fitted on its files"
-                      : "no operator track among the model's training files";
+  out.predictor_model = o.predictor_model;
+  for (const auto& f : m.model->inputs) out.training_files.push_back({f.path, f.sha256});
   return true;
-}
-
-/// The sweeps and the policy settings.
-struct Sweeps {
-  double reference_range = 0;  // the paper's range
-  std::string range_rule;
-  std::vector<double> ranges;
-  std::vector<sim::PolicySetting> settings;
-};
-
-Sweeps make_sweeps(const SimulateCommand& o, const models::Scenario& sc, const Operators& ops) {
-  Sweeps s;
-  if (o.max_human_speed) {
-    s.reference_range = sim::proximity_sensor_range(*o.max_human_speed, sc.stop_time);
-    s.range_rule = fmt::format("{} m/s × T_stop", *o.max_human_speed);
-  } else {
-    s.reference_range =
-        sim::covered_distance_quantile(ops.paths, sc.dt, sc.stop_time, o.proximity_quantile);
-    s.range_rule = fmt::format("quantile {} of the distance covered in T_stop = {} s",
-                               o.proximity_quantile, sc.stop_time);
-  }
-  s.ranges = o.proximity_ranges;
-  if (s.ranges.empty())
-    for (double f : kRangeFactors) s.ranges.push_back(f * s.reference_range);
-  // The reference range is always a setting (Fig. 5 and ratios.csv are against it).
-  if (std::none_of(s.ranges.begin(), s.ranges.end(),
-                   [&](double r) { return std::abs(r - s.reference_range) < 1e-12; }))
-    s.ranges.push_back(s.reference_range);
-  std::sort(s.ranges.begin(), s.ranges.end());
-  std::vector<double> speeds = o.ssm_speeds, thetas = o.thresholds;
-  std::sort(speeds.begin(), speeds.end());
-  std::sort(thetas.begin(), thetas.end());
-  s.settings = sim::policy_settings(s.ranges, speeds, true, thetas);
-  return s;
-}
-
-std::size_t find_setting(const sim::StudyResult& r, sim::PolicyKind kind, double knob) {
-  for (std::size_t p = 0; p < r.settings.size(); ++p)
-    if (r.settings[p].kind == kind && std::abs(r.settings[p].knob - knob) < 1e-12) return p;
-  return r.settings.size();
-}
-
-std::string knob_text(const sim::PolicySetting& s) {
-  return s.kind == sim::PolicyKind::none || s.kind == sim::PolicyKind::iso_ssm_measured
-             ? std::string()
-             : fmt::format("{:g}", s.knob);
-}
-Json knob_json(const sim::PolicySetting& s) {
-  return knob_text(s).empty() ? Json(nullptr) : Json(s.knob);
-}
-
-/// outcomes.csv and the per-run rows of outcomes.json.
-Json write_outcomes(const fs::path& dir, const sim::StudyResult& r) {
-  Json rows = Json::array();
-  std::ofstream csv(dir / "outcomes.csv");
-  csv << "fast_share,day,policy,setting,knob,threshold,steps,total_s,halted_s,running_s,"
-         "halted_fraction,halts,cycles,tracked_steps,contacts,impacts,impacts_robot_moving,"
-         "contact_s,impact_s,max_relative_speed,predictions,latency_p50_us,latency_p99_us,"
-         "latency_max_us,fail_safe_halts,run_s\n";
-  for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
-    for (std::size_t p = 0; p < r.settings.size(); ++p)
-      for (std::size_t d = 0; d < r.days; ++d) {
-        const auto& run = r.run(s, p, d);
-        const auto& x = run.outcome;
-        const auto& set = r.settings[p];
-        const bool pred = set.kind == sim::PolicyKind::predictor;
-        const auto& lat = run.latencies_us;
-        const double p50 = quantile(lat, 0.5), p99 = quantile(lat, 0.99), pmax = quantile(lat, 1);
-        csv << fmt::format(
-            "{},{},{},{},{},{},{},{:.2f},{:.2f},{:.2f},{:.6f},{},{},{},{},{},{},{:.3f},{:.3f},"
-            "{:.4f},{},{:.2f},{:.2f},{:.2f},{},{:.3f}\n",
-            r.fast_shares[s], d, set.family(), set.label(), knob_text(set),
-            pred ? knob_text(set) : "", x.steps, x.total_time, x.halted_time, x.running_time,
-            x.halted_time / x.total_time, x.halts, x.cycles, x.tracked_steps, x.contacts, x.impacts,
-            x.impacts_robot_moving, x.contact_time, x.impact_time, x.max_impact_speed, lat.size(),
-            p50, p99, pmax, run.fail_safe_halts, run.seconds);
-        Json j{{"fast_share", r.fast_shares[s]},
-               {"day", d},
-               {"policy", set.family()},
-               {"setting", set.label()},
-               {"knob", knob_json(set)},
-               {"threshold", pred ? Json(set.knob) : Json(nullptr)},
-               {"steps", x.steps},
-               {"total_s", x.total_time},
-               {"halted_s", x.halted_time},
-               {"running_s", x.running_time},
-               {"halts", x.halts},
-               {"cycles", x.cycles},
-               {"plan_time_s", x.plan_time},
-               {"tracked_steps", x.tracked_steps},
-               {"contacts", x.contacts},
-               {"impacts", x.impacts},
-               {"impacts_robot_moving", x.impacts_robot_moving},
-               {"contact_s", x.contact_time},
-               {"impact_s", x.impact_time},
-               {"max_relative_speed", x.max_impact_speed}};
-        if (pred) {
-          j["predictions"] = lat.size();
-          j["latency_us"] = {{"p50", p50}, {"p99", p99}, {"max", pmax}};
-          j["fail_safe_halts"] = run.fail_safe_halts;
-        }
-        j["run_s"] = run.seconds;
-        rows.push_back(std::move(j));
-      }
-  return rows;
-}
-
-/// summary.csv (each setting over the days) and paired.csv (each setting − the predictor).
-Json write_summary(const fs::path& dir, const sim::StudyResult& r, const sim::StudySummary& sum) {
-  Json settings = Json::array(), paired = Json::array();
-  std::ofstream csv(dir / "summary.csv");
-  csv << "fast_share,policy,setting,knob,days,impacts_per_day,impacts_per_day_ci95_low,"
-         "impacts_per_day_ci95_high,halted_fraction,halted_fraction_ci95_low,"
-         "halted_fraction_ci95_high\n";
-  for (const auto& x : sum.settings) {
-    const auto& set = r.settings[x.setting];
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[x.share], set.family(),
-                       set.label(), knob_text(set), r.days, num(x.impacts_per_day),
-                       num(x.impacts_ci.low), num(x.impacts_ci.high), num(x.halted_fraction),
-                       num(x.halted_ci.low), num(x.halted_ci.high));
-    settings.push_back({{"fast_share", r.fast_shares[x.share]},
-                        {"policy", set.family()},
-                        {"setting", set.label()},
-                        {"knob", knob_json(set)},
-                        {"impacts_per_day", jnum(x.impacts_per_day)},
-                        {"impacts_per_day_ci95", jinterval(x.impacts_ci)},
-                        {"halted_fraction", jnum(x.halted_fraction)},
-                        {"halted_fraction_ci95", jinterval(x.halted_ci)}});
-  }
-  std::ofstream pcsv(dir / "paired.csv");
-  pcsv << "fast_share,threshold,policy,setting,knob,impacts_difference,"
-          "impacts_difference_ci95_low,impacts_difference_ci95_high,halted_difference,"
-          "halted_difference_ci95_low,halted_difference_ci95_high\n";
-  for (const auto& x : sum.paired) {
-    const auto& set = r.settings[x.setting];
-    const double theta = r.settings[x.predictor].knob;
-    const auto& i = x.impacts;
-    const auto& h = x.halted;
-    pcsv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[x.share], theta,
-                        set.family(), set.label(), knob_text(set), num(i.mean_difference),
-                        num(i.difference.low), num(i.difference.high), num(h.mean_difference),
-                        num(h.difference.low), num(h.difference.high));
-    paired.push_back({{"fast_share", r.fast_shares[x.share]},
-                      {"threshold", theta},
-                      {"setting", set.label()},
-                      {"impacts_difference", jnum(i.mean_difference)},
-                      {"impacts_difference_ci95", jinterval(i.difference)},
-                      {"halted_difference", jnum(h.mean_difference)},
-                      {"halted_difference_ci95", jinterval(h.difference)}});
-  }
-  return Json{{"settings", settings}, {"paired", paired}};
-}
-
-const char* side(int out_of_range) {
-  return out_of_range > 0 ? "above" : out_of_range < 0 ? "below" : "";
-}
-
-/// matched.json and matched.csv: the predictor at each θ against each baseline's sweep.
-void write_matched(const fs::path& dir, const sim::StudyResult& r, const sim::StudySummary& sum) {
-  Json rows = Json::array();
-  std::ofstream csv(dir / "matched.csv");
-  csv << "fast_share,baseline,threshold,impacts_per_day,halted_fraction,baseline_halted_fraction,"
-         "ratio,ratio_ci95_low,ratio_ci95_high,impacts_per_day_ci95_low,"
-         "impacts_per_day_ci95_high,halted_fraction_ci95_low,halted_fraction_ci95_high,"
-         "out_of_range,replicates_out_of_range\n";
-  for (const auto& row : sum.matched) {
-    const auto& m = row.matched;
-    const std::string baseline = sim::PolicySetting{row.baseline, 0}.family();
-    const double theta = r.settings[row.predictor].knob;
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[row.share],
-                       baseline, theta, num(m.impacts_per_day), num(m.halted_fraction),
-                       num(m.baseline_halted_fraction), num(m.ratio), num(m.ratio_ci.low),
-                       num(m.ratio_ci.high), num(m.impacts_ci.low), num(m.impacts_ci.high),
-                       num(m.halted_ci.low), num(m.halted_ci.high), side(m.out_of_range),
-                       num(m.replicates_out_of_range, "{:.4f}"));
-    rows.push_back({{"fast_share", r.fast_shares[row.share]},
-                    {"baseline", baseline},
-                    {"threshold", theta},
-                    {"impacts_per_day", jnum(m.impacts_per_day)},
-                    {"halted_fraction", jnum(m.halted_fraction)},
-                    {"baseline_halted_fraction", jnum(m.baseline_halted_fraction)},
-                    {"ratio", jnum(m.ratio)},
-                    {"ratio_ci95", jinterval(m.ratio_ci)},
-                    {"impacts_per_day_ci95", jinterval(m.impacts_ci)},
-                    {"halted_fraction_ci95", jinterval(m.halted_ci)},
-                    {"out_of_range", m.out_of_range != 0},
-                    {"out_of_range_side", m.out_of_range ? Json(side(m.out_of_range)) : Json()},
-                    {"replicates_out_of_range", m.replicates_out_of_range}});
-  }
-  std::ofstream(dir / "matched.json") << rows.dump(2) << "\n";
-}
-
-/// ratios.csv (Fig. 5): the predictor's halted time against the reference sensor's, both ways.
-Json write_ratios(const fs::path& dir, const sim::StudyResult& r, double reference_range,
-                  const std::vector<sim::Resample>& resamples) {
-  Json rows = Json::array();
-  std::ofstream csv(dir / "ratios.csv");
-  csv << "fast_share,threshold,proximity_range_m,proximity_halted_s,hrisk_halted_s,"
-         "hrisk_over_proximity,hrisk_over_proximity_ci95_low,hrisk_over_proximity_ci95_high,"
-         "proximity_over_hrisk,proximity_over_hrisk_ci95_low,proximity_over_hrisk_ci95_high\n";
-  const std::size_t prox = find_setting(r, sim::PolicyKind::proximity, reference_range);
-  for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
-    for (std::size_t p = 0; p < r.settings.size(); ++p) {
-      if (r.settings[p].kind != sim::PolicyKind::predictor || prox >= r.settings.size()) continue;
-      const auto hp = r.halted_fraction(s, prox), hh = r.halted_fraction(s, p);
-      const auto a = sim::ratio_of_means(hh, hp, resamples, 0.95);
-      const auto b = sim::ratio_of_means(hp, hh, resamples, 0.95);
-      const double day_s = r.run(s, p, 0).outcome.total_time;
-      const double mp = sim::mean_over(hp) * day_s, mh = sim::mean_over(hh) * day_s;
-      csv << fmt::format("{},{},{:.4f},{:.2f},{:.2f},{},{},{},{},{},{}\n", r.fast_shares[s],
-                         r.settings[p].knob, reference_range, mp, mh, num(a.ratio), num(a.ci.low),
-                         num(a.ci.high), num(b.ratio), num(b.ci.low), num(b.ci.high));
-      rows.push_back({{"fast_share", r.fast_shares[s]},
-                      {"threshold", r.settings[p].knob},
-                      {"proximity_range_m", reference_range},
-                      {"proximity_halted_s", mp},
-                      {"hrisk_halted_s", mh},
-                      {"hrisk_over_proximity", jnum(a.ratio)},
-                      {"hrisk_over_proximity_ci95", jinterval(a.ci)},
-                      {"proximity_over_hrisk", jnum(b.ratio)},
-                      {"proximity_over_hrisk_ci95", jinterval(b.ci)}});
-    }
-  return rows;
-}
-
-/// impacts.csv (every impact, with the robot's speed: severity) and prediction_times.csv.
-void write_events(const fs::path& dir, const sim::StudyResult& r, double dt) {
-  std::ofstream csv(dir / "impacts.csv");
-  csv << "fast_share,day,policy,setting,knob,operator,source,step,t,relative_speed,robot_speed,"
-         "halt_commanded,relative,moving\n";
-  std::ofstream lat(dir / "prediction_times.csv");
-  lat << "fast_share,threshold,latency_us\n";
-  for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
-    for (std::size_t p = 0; p < r.settings.size(); ++p)
-      for (std::size_t d = 0; d < r.days; ++d) {
-        const auto& set = r.settings[p];
-        const auto& run = r.run(s, p, d);
-        for (const auto& e : run.outcome.impact_events)
-          csv << fmt::format("{},{},{},{},{},{},{},{},{:.2f},{:.3f},{:.3f},{},{},{}\n",
-                             r.fast_shares[s], d, set.family(), set.label(), knob_text(set),
-                             e.operator_id, r.operators[d][e.operator_id].source, e.step,
-                             static_cast<double>(e.step) * dt, e.relative_speed, e.robot_speed,
-                             e.halt_commanded ? 1 : 0, e.relative ? 1 : 0, e.moving ? 1 : 0);
-        if (d == 0)
-          for (float us : run.latencies_us)
-            lat << r.fast_shares[s] << ',' << set.knob << ',' << us << '\n';
-      }
-}
-
-/// calibration.csv: the predictor's GO decisions binned by their upper bound, over the days.
-void write_calibration(const fs::path& dir, const sim::StudyResult& r, std::size_t horizon) {
-  std::ofstream csv(dir / "calibration.csv");
-  csv << "fast_share,threshold,bin_low,bin_high,decisions,impacts,mean_bad,mean_upper,"
-         "observed_frequency,observed_ci95_low,observed_ci95_high,realized_impacts\n";
-  for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
-    for (std::size_t p = 0; p < r.settings.size(); ++p) {
-      if (r.settings[p].kind != sim::PolicyKind::predictor) continue;
-      auto bins = sim::calibration_bins();
-      for (std::size_t d = 0; d < r.days; ++d) {
-        const auto& run = r.run(s, p, d);
-        sim::add_to_calibration(bins, run.decisions, run.outcome.impact_events, horizon);
-      }
-      sim::finish_calibration(bins);
-      for (const auto& b : bins) {
-        const double n = static_cast<double>(b.decisions);
-        csv << fmt::format("{},{},{:g},{:g},{},{},{},{},{},{},{},{}\n", r.fast_shares[s],
-                           r.settings[p].knob, b.low, b.high, b.decisions, b.impacts,
-                           num(b.sum_bad / n), num(b.sum_upper / n), num(b.observed()),
-                           num(b.observed_ci.low), num(b.observed_ci.high), b.realized_impacts);
-      }
-    }
-}
-
-/// trace.csv (Fig. 6): the operator of day 0 who spends the most steps within the robot's
-/// reach, with each setting's halts at the first share. Returns that operator's index.
-std::optional<std::size_t> write_trace(const fs::path& dir, const sim::StudyResult& r,
-                                       const CellSetup& cell, const models::Plan& plan) {
-  const auto& sc = cell.scenario;
-  const auto& operators = r.operators.front();
-  std::optional<std::size_t> featured;
-  std::size_t best = 0;
-  const double reach = sc.robot.rho_max + cell.robot.inflation();
-  for (std::size_t i = 0; i < operators.size(); ++i) {
-    std::size_t n = 0;
-    for (const auto& p : operators[i].p) n += (p - sc.robot.base).norm() < reach;
-    if (!featured || n > best) best = n, featured = i;
-  }
-  std::ofstream csv(dir / "trace.csv");
-  csv << "step,t,x,y,phase,robot_theta,robot_rho";
-  for (const auto& set : r.settings) csv << ",halted:" << set.label();
-  csv << "\n";
-  if (!featured) return featured;
-  const auto& op = operators[*featured];
-  for (std::size_t j = 0; j < op.p.size() && op.enter_step + j < r.steps; ++j) {
-    const std::size_t k = op.enter_step + j;
-    const double t = static_cast<double>(k) * sc.dt;
-    const auto q = plan.pose(t);  // the unprotected robot's pose (the halted runs differ)
-    csv << fmt::format("{},{:.2f},{:.4f},{:.4f},\"{}\",{:.5f},{:.4f}", k, t, op.p[j].x(),
-                       op.p[j].y(), plan.phase_name(t), q.theta, q.rho);
-    for (std::size_t p = 0; p < r.settings.size(); ++p)
-      csv << ',' << static_cast<int>(r.run(0, p, 0).halted[k]);
-    csv << "\n";
-  }
-  return featured;
-}
-
-/// The run's constants for outcomes.json.
-Json run_constants(const SimulateCommand& o, const CellSetup& cell, const sim::StudyResult& r,
-                   const Sweeps& sw, const sim::StudyCell& sc_cell, const sim::StudyOptions& so,
-                   const Operators& ops) {
-  const auto& sc = cell.scenario;
-  Json j;
-  j["command"] = o.command_line;
-  j["scenario"] = o.scenario;
-  j["abstraction"] = o.abstraction;
-  j["seed"] = o.seed;
-  j["days"] = r.days;
-  j["day_seeds"] = Json::array();
-  for (std::size_t d = 0; d < r.days; ++d)
-    j["day_seeds"].push_back(
-        {{"plan", sim::plan_seed(o.seed, d)}, {"operators", sim::operator_seed(o.seed, d)}});
-  j["hours"] = o.hours;
-  j["steps"] = r.steps;
-  j["dt"] = sc.dt;
-  j["horizon_steps"] = cell.predictor_options().steps;
-  j["relative_speed_threshold"] = sc.relative_speed_threshold;
-  j["robot_speed_threshold"] = so.day.robot_speed_threshold;
-  j["operators"] = {{"paths", ops.paths.size()},
-                    {"count_per_day", Json::array()},
-                    {"arrivals_per_hour", o.arrivals_per_hour},
-                    {"approach_radius_m", o.approach_radius},
-                    {"entry_distance_m", so.operators.min_entry_distance},
-                    {"trajectories", o.trajectories},
-                    {"model", o.model}};
-  for (const auto& day : r.operators) j["operators"]["count_per_day"].push_back(day.size());
-  j["resume_after_steps"] = o.resume_after;
-  j["braking_time_s"] = so.day.braking_time;
-  j["decision_latency_s"] = so.day.decision_latency;
-  j["resume_time_s"] = so.day.resume_time;
-  j["substeps"] = o.substeps;
-  j["proximity"] = {
-      {"range_m", sw.reference_range}, {"range_rule", sw.range_rule}, {"ranges_m", sw.ranges}};
-  const auto& ssm = sc_cell.ssm;
-  j["iso_ssm"] = {{"human_speeds", o.ssm_speeds},
-                  {"reaction_time", ssm.reaction_time},
-                  {"stopping_time", ssm.stopping_time},
-                  {"stopping_distance", "v_r T_s / 2"},
-                  {"intrusion_distance", ssm.intrusion_distance},
-                  {"human_uncertainty", ssm.human_uncertainty},
-                  {"robot_uncertainty", ssm.robot_uncertainty}};
-  j["thresholds"] = o.thresholds;
-  j["bootstrap"] = {{"replicates", o.bootstrap}, {"seed", o.seed}, {"level", 0.95}};
-  return j;
-}
-
-Json cell_json(const CellSetup& cell) {
-  const auto& sc = cell.scenario;
-  Json stations = Json::array();
-  for (const auto& st : sc.program.stations) {
-    const auto seg = cell.robot.link(st.q);
-    stations.push_back({{"name", st.name}, {"tip", {seg.tip.x(), seg.tip.y()}}});
-  }
-  return {{"workspace",
-           {sc.workspace.x_min, sc.workspace.x_max, sc.workspace.y_min, sc.workspace.y_max}},
-          {"base", {sc.robot.base.x(), sc.robot.base.y()}},
-          {"reach", {sc.robot.rho_min, sc.robot.rho_max}},
-          {"inflation_m", cell.robot.inflation()},
-          {"stations", stations}};
 }
 
 /// Mean per day of each setting at each share, on stdout.
@@ -632,9 +204,11 @@ void print_summary(const sim::StudyResult& r, const sim::StudySummary& sum) {
     std::cout << fmt::format(
         "share {:g} hrisk@{:g} vs {} at {:.2f} impacts/day: halted ratio {} [{}, {}]{}\n",
         r.fast_shares[row.share], r.settings[row.predictor].knob,
-        sim::PolicySetting{row.baseline, 0}.family(), m.impacts_per_day, num(m.ratio, "{:.3f}"),
-        num(m.ratio_ci.low, "{:.3f}"), num(m.ratio_ci.high, "{:.3f}"),
-        m.out_of_range ? fmt::format(" (outside the sweep: {})", side(m.out_of_range)) : "");
+        sim::PolicySetting{row.baseline, 0}.family(), m.impacts_per_day, sim::csv_number(m.ratio, "{:.3f}"),
+        sim::csv_number(m.ratio_ci.low, "{:.3f}"), sim::csv_number(m.ratio_ci.high, "{:.3f}"),
+        m.out_of_range
+            ? fmt::format(" (outside the sweep: {})", sim::out_of_range_side(m.out_of_range))
+            : "");
   }
 }
 
@@ -702,7 +276,7 @@ sim::StudyCell make_study_cell(const CellSetup& cell) {
 }
 
 sim::StudyOptions study_options(const SimulateCommand& o, const models::Scenario& sc,
-                                const Sweeps& sweeps, const std::vector<double>& shares) {
+                                const sim::Sweeps& sweeps, const std::vector<double>& shares) {
   sim::StudyOptions so;
   so.fast_shares = shares;
   so.settings = sweeps.settings;
@@ -722,18 +296,48 @@ sim::StudyOptions study_options(const SimulateCommand& o, const models::Scenario
   return so;
 }
 
+/// The sweeps as given on the command line.
+sim::SweepOptions sweep_options(const SimulateCommand& o) {
+  sim::SweepOptions s;
+  s.max_human_speed = o.max_human_speed;
+  s.proximity_quantile = o.proximity_quantile;
+  s.proximity_ranges = o.proximity_ranges;
+  s.ssm_speeds = o.ssm_speeds;
+  s.thresholds = o.thresholds;
+  return s;
+}
+
+/// The study's record for outcomes.json.
+sim::StudyRecord study_record(const SimulateCommand& o, const Operators& ops,
+                              const sim::SweepOptions& sweep, const sim::Sweeps& sweeps,
+                              const sim::StudyOptions& so, const sim::BootstrapOptions& bo) {
+  sim::StudyRecord r;
+  r.command = o.command_line;
+  r.scenario = o.scenario;
+  r.abstraction = o.abstraction;
+  r.trajectories = o.trajectories;
+  r.model = o.model;
+  r.operator_paths = ops.paths.size();
+  r.provenance = ops.provenance;
+  r.sweep = sweep;
+  r.sweeps = sweeps;
+  r.options = so;
+  r.bootstrap = bo;
+  return r;
+}
+
 int run_simulate(const SimulateCommand& o) {
   const auto wall_start = std::chrono::steady_clock::now();
   if (!check_options(o)) return 1;
   auto cell = load_cell(o.scenario, o.abstraction, o.seed, 0);
   if (!cell) return 1;
   const models::Scenario& sc = cell->scenario;
-  const auto ops = load_operators(o, sc);
+  auto ops = load_operators(o, sc);
   const auto shares = ops ? fast_shares(o, sc) : std::nullopt;
   if (!shares) return 1;
-  Json prov;
-  if (!provenance(o, *cell, *ops, prov)) return 1;
-  const Sweeps sweeps = make_sweeps(o, sc, *ops);
+  if (!provenance(o, *cell, ops->provenance)) return 1;
+  const sim::SweepOptions sweep = sweep_options(o);
+  const sim::Sweeps sweeps = sim::make_sweeps(sweep, sc, ops->paths);
   std::cout << fmt::format("proximity sensor range {:.3f} m ({}); swept over {:.3g} m\n",
                            sweeps.reference_range, sweeps.range_rule,
                            fmt::join(sweeps.ranges, ", "));
@@ -763,41 +367,14 @@ int run_simulate(const SimulateCommand& o) {
     return 1;
   }
   const fs::path dir(o.out);
-  Json j = run_constants(o, *cell, result, sweeps, study_cell, so, *ops);
-  j["provenance"] = prov;
-  j["cell"] = cell_json(*cell);
-  j["fast_shares"] = *shares;
-  j["settings"] = Json::array();
-  for (const auto& s : result.settings)
-    j["settings"].push_back(
-        {{"policy", s.family()}, {"setting", s.label()}, {"knob", knob_json(s)}});
-  const models::Plan plan0 = models::realize(*models::with_fast_share(sc.program, shares->front()),
-                                             sim::plan_seed(o.seed, 0), o.hours * 3600 + 120);
-  const auto featured = write_trace(dir, result, *cell, plan0);
-  j["featured_operator"] = featured
-                               ? Json{{"id", *featured},
-                                      {"source", result.operators[0][*featured].source},
-                                      {"enter_step", result.operators[0][*featured].enter_step}}
-                               : Json(nullptr);
-  j["outcomes"] = write_outcomes(dir, result);
-  j["summary"] = write_summary(dir, result, summary);
-  j["ratios"] =
-      write_ratios(dir, result, sweeps.reference_range, sim::bootstrap_resamples(result.days, bo));
-  write_matched(dir, result, summary);
-  write_events(dir, result, sc.dt);
-  write_calibration(dir, result, study_cell.predictor.steps);
-  std::size_t predictions = 0;
-  for (const auto& run : result.runs) predictions += run.latencies_us.size();
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  j["runtime"] = {{"seconds", elapsed}, {"threads", o.threads}, {"predictions", predictions}};
-  std::ofstream(dir / "outcomes.json") << j.dump(2) << "\n";
-
+  const sim::StudyFiles files =
+      sim::write_study_outputs(dir, study_record(o, *ops, sweep, sweeps, so, bo), study_cell,
+                               cell->robot, result, summary, wall_start);
   std::cout << fmt::format(
       "{} days × {} shares × {} settings, {} h each ({} steps of {} s); "
       "{} paths; {} predictions; {:.1f} s\n",
       result.days, shares->size(), result.settings.size(), o.hours, result.steps, sc.dt,
-      ops->paths.size(), predictions, elapsed);
+      ops->paths.size(), files.predictions, files.seconds);
   print_summary(result, summary);
   std::cout << "wrote " << (dir / "outcomes.csv").string()
             << ", outcomes.json, summary.csv, paired.csv, matched.csv, matched.json, ratios.csv, "

@@ -5,6 +5,7 @@ add_library(hrisk_sim
   operators.cpp
   policies.cpp
   study.cpp
+  study_outputs.cpp
   working_day.cpp
 )
 target_include_directories(hrisk_sim PUBLIC
@@ -12,4 +13,4 @@ target_include_directories(hrisk_sim PUBLIC
   $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_sim
   PUBLIC hrisk_checker hrisk_abstraction hrisk_models
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:hrisk_warnings>)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:hrisk_warnings>)
