@@ -22,6 +22,7 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/validate.hpp"
+#include "abstraction/validate_report.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
@@ -90,28 +91,152 @@ Json one_step_json(const abstraction::Grid& g, const abstraction::OneStepCompari
   return j;
 }
 
+/// The one-step comparison as text (the first 15 rows).
+void print_one_step(const abstraction::Grid& g, const abstraction::CellState& cell,
+                    const abstraction::OneStepComparison& one, std::size_t samples) {
+  std::cout << fmt::format(
+      "one step from cell P=({}, {}) V=({}, {}) A=({}, {}) [centre x={:.4g} y={:.4g} vx={:.4g} "
+      "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s{}, {} samples, 99% Wilson "
+      "intervals\n",
+      cell.px, cell.py, cell.vx, cell.vy, cell.ax, cell.ay, g.position_centre(cell.px),
+      g.position_centre(cell.py), g.velocity_centre(cell.vx), g.velocity_centre(cell.vy),
+      g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(),
+      g.aligned() ? ""
+                  : fmt::format(", dv = {} dx/dt, da = {} dx/dt^2", g.dv_factor(), g.da_factor()),
+      samples);
+  // On the aligned grid P' - P = V' = V + A': only A' is shown.
+  const bool full = !g.aligned();
+  std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", "dp x", "dp y", "v'x", "v'y") : "")
+            << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
+                           "DTMC", "MC", "MC low", "MC high", "|diff|");
+  const std::size_t show = std::min<std::size_t>(one.rows.size(), 15);
+  for (std::size_t i = 0; i < show; ++i) {
+    const auto& r = one.rows[i];
+    std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
+              << fmt::format(
+                     "{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n", r.ax,
+                     r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
+                     std::abs(r.dtmc - r.mc),
+                     r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
+  }
+  if (show < one.rows.size())
+    std::cout << fmt::format("  ... {} more rows\n", one.rows.size() - show);
+  std::cout << fmt::format(
+      "successors {}: max |DTMC - MC| = {:.3g}; {} of {} DTMC values outside the MC interval "
+      "(about {:.1f} expected by chance); epsilon {:.3g} (MC beyond the bounds: {:.3g}); "
+      "{} samples off their acceleration's cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
+      one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
+      0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
+      one.dtmc_seconds, one.mc_seconds);
+}
+
+/// P(F<=m region) for --json.
+Json region_json(std::size_t steps, const abstraction::Box& region,
+                 const abstraction::RegionProbability& dtmc,
+                 const abstraction::MonteCarloProbability& mc) {
+  return {{"steps", steps},
+          {"box_m", {region.x_min, region.x_max, region.y_min, region.y_max}},
+          {"dtmc",
+           {{"probability", dtmc.probability},
+            {"upper", dtmc.probability + dtmc.truncation},
+            {"unexpanded", dtmc.unexpanded},
+            {"states", dtmc.states},
+            {"time_s", dtmc.seconds}}},
+          {"mc", mc_json(mc)},
+          {"abs_error", std::abs(dtmc.probability - mc.probability)},
+          {"time_ratio", mc.seconds / std::max(dtmc.seconds, 1e-9)}};
+}
+
+/// P(F<=m region) as text.
+void print_region(std::size_t steps, const abstraction::Box& region,
+                  const abstraction::RegionProbability& dtmc,
+                  const abstraction::MonteCarloProbability& mc, std::size_t samples) {
+  std::cout << fmt::format(
+      "\nP(F<={} region [{}, {}) x [{}, {})) from the cell centre:\n  DTMC [{:.6g}, {:.6g}] "
+      "({} states, {:.3g} s{})\n  MC    {:.6g} in [{:.6g}, {:.6g}] (99%, {} samples, {:.3g} "
+      "s)\n  |DTMC - MC| = {:.3g}; MC time / DTMC time = {:.3g}\n",
+      steps, region.x_min, region.x_max, region.y_min, region.y_max, dtmc.probability,
+      dtmc.probability + dtmc.truncation, dtmc.states, dtmc.seconds,
+      dtmc.unexpanded > 0 ? fmt::format(", {:.3g} unexpanded", dtmc.unexpanded) : "",
+      mc.probability, mc.interval.low, mc.interval.high, samples, mc.seconds,
+      std::abs(dtmc.probability - mc.probability), mc.seconds / std::max(dtmc.seconds, 1e-9));
+}
+
+/// The grid study for --json.
+Json grid_study_json(const abstraction::GridStudyReport& study) {
+  Json j = {{"mc", mc_json(study.mc)}, {"rows", Json::array()}};
+  for (const auto& r : study.rows)
+    j["rows"].push_back(
+        {{"dx_m", r.dx},
+         {"cell",
+          {r.initial.px, r.initial.py, r.initial.vx, r.initial.vy, r.initial.ax, r.initial.ay}},
+         {"dtmc", r.dtmc.probability},
+         {"dtmc_upper", r.dtmc.probability + r.dtmc.truncation},
+         {"unexpanded", r.dtmc.unexpanded},
+         {"abs_error", std::abs(r.dtmc.probability - study.mc.probability)},
+         {"kernels", r.kernels},
+         {"states", r.dtmc.states},
+         {"build_time_s", r.build_seconds},
+         {"dtmc_time_s", r.dtmc.seconds}});
+  return j;
+}
+
+/// The grid study as text.
+void print_grid_study(std::size_t steps, const std::vector<double>& st,
+                      const abstraction::GridStudyReport& study, std::size_t samples) {
+  const auto& mc0 = study.mc;
+  std::cout << fmt::format(
+      "\ngrid study: P(F<={} region) from x={} y={} vx={} vy={}; MC from the exact state: "
+      "{:.6g} in [{:.6g}, {:.6g}] ({} samples, {:.3g} s)\n",
+      steps, st[0], st[1], st[2], st[3], mc0.probability, mc0.interval.low, mc0.interval.high,
+      samples, mc0.seconds);
+  std::cout << fmt::format("{:>8} {:>12} {:>12} {:>10} {:>9} {:>9} {:>9} {:>8}\n", "dx", "DTMC",
+                           "DTMC+eps", "|D-MC|", "kernels", "build s", "DTMC s", "states");
+  for (const auto& r : study.rows)
+    std::cout << fmt::format(
+        "{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n", r.dx,
+        r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
+        std::abs(r.dtmc.probability - mc0.probability), r.kernels, r.build_seconds,
+        r.dtmc.seconds, r.dtmc.states);
+}
+
+/// --csv and --plot of the grid study; false on an error (printed).
+bool write_grid_study(const ValidateArgs& a, const abstraction::GridStudyReport& study) {
+  std::string csv_path = a.csv;
+  if (csv_path.empty() && !a.plot.empty())
+    csv_path =
+        (fs::temp_directory_path() / fmt::format("hrisk_grid_study_{}.csv", getpid())).string();
+  if (!csv_path.empty()) {
+    std::ofstream os(csv_path);
+    if (!os || !(os << abstraction::grid_study_csv(study))) {
+      std::cerr << csv_path << ": error: cannot write the file\n";
+      return false;
+    }
+  }
+  if (a.plot.empty()) return true;
+  const std::string script = find_script("plot_grid_study.py");
+  if (script.empty()) {
+    std::cerr << "error: scripts/plot_grid_study.py not found (set HRISK_SCRIPTS_DIR)\n";
+    return false;
+  }
+  const int rc = run_program({python_interpreter(), script, csv_path, a.plot});
+  if (a.csv.empty()) fs::remove(csv_path);
+  if (rc != 0) {
+    std::cerr << fmt::format(
+        "error: the plot script failed (exit {}); it needs Python 3 with matplotlib\n", rc);
+    return false;
+  }
+  if (!a.json) std::cout << "wrote " << a.plot << "\n";
+  return true;
+}
+
 constexpr std::size_t kMaxSamples = 1'000'000'000;   // Monte Carlo: about 10 min a step
 constexpr double kMinDx = 1e-4, kMaxDx = 100;        // m, as hrisk abstract --dx
 constexpr double kStateBounds[] = {1e4, 100, 1000};  // |position| m, |velocity| m/s, |a| m/s^2
 
-/// The states region_probability stores before its last step, estimated before it runs: it
-/// expands every state by its kernel's successors and merges equal cells, so step t holds at
-/// most about s^t states for s successors per kernel (s^t is close while the reachable cells
-/// are not exhausted: the s^m successor terms of the last step, which it counts, were 1.9e5
-/// estimated against 1.7e5 counted at 5 cm and m = 3, 1.1e7 against 9.4e6 at m = 4; beyond,
-/// merging makes it an overestimate). The last step only sums successor probabilities (a few ns
-/// each) and stores nothing; a stored state costs about 1 us and 100 bytes (m = 5 at 5 cm: 1.1e7
-/// estimated, 13 s).
-double stored_states(double successors_per_kernel, std::size_t steps) {
-  double total = 0, layer = 1;
-  for (std::size_t t = 1; t < steps && total < 1e300; ++t) total += layer *= successors_per_kernel;
-  return total;
-}
-
 /// Refuses a horizon whose DTMC exploration would store more than `limit` states.
-bool horizon_fits(double successors_per_kernel, std::size_t steps, double limit,
+bool horizon_fits(double successors_per_kernel, double stored, std::size_t steps, double limit,
                   const std::string& where) {
-  const double stored = stored_states(std::max(1.0, successors_per_kernel), steps);
   if (stored <= limit) return true;
   std::cerr << fmt::format(
       "error: P(F<={} region){} on the DTMC would store about {:.3g} states ({:.3g} successors "
@@ -134,38 +259,22 @@ bool parse_list(const std::string& text, std::vector<double>& out) {
   return !out.empty();
 }
 
-/// The grid study builds an abstraction at each dx and explores its DTMC: both are estimated
-/// first. Kernels have the same spread in m/s^2 at every dx, so a kernel's successors scale
-/// with (dx0 / dx)^2 from the loaded abstraction's dx0; the build's memory is
-/// Abstraction::estimate's for the whole grid (the study builds only the velocities its steps
-/// reach, so this is an upper bound).
+/// The grid study's cost at each dx, checked before anything runs (its states, then its build's
+/// memory against what is available).
 bool sweep_fits(const abstraction::Abstraction& abs, const models::HumanMotionParameters& params,
                 const std::vector<double>& dxs, std::size_t steps, double max_states) {
-  const abstraction::Grid& g = abs.grid();
-  const double per_kernel =
-      abs.num_kernels() ? static_cast<double>(abs.num_successors()) / abs.num_kernels() : 1.0;
-  double reach_accel = 0;
-  for (const auto& m : params.pdfs)
-    reach_accel = std::max(reach_accel, std::hypot(std::max(-m.a_par.lower(), m.a_par.upper()),
-                                                   std::max(-m.a_perp.lower(), m.a_perp.upper())));
   const double memory = available_memory();
   for (double dx : dxs) {
-    const double scale = g.dx() / dx;
-    if (!horizon_fits(per_kernel * scale * scale, steps, max_states,
+    const auto e = abstraction::estimate_grid_study(abs, params, dx, steps, max_states);
+    if (!horizon_fits(e.successors_per_kernel, e.stored_states, steps, max_states,
                       fmt::format(" of the grid study at dx = {} m", dx)))
       return false;
-    std::string err;
-    const auto grid = abstraction::Grid::make(
-        {dx, g.dt(), g.spec().max_speed, reach_accel, g.dv_factor(), g.da_factor()}, err);
-    if (!grid) continue;  // the study skips it
-    abstraction::KernelOptions ko;
-    ko.cut = abs.cut();
-    const auto est = abstraction::Abstraction::estimate(*grid, params, ko);
-    if (memory > 0 && static_cast<double>(est.peak_bytes) > memory) {
+    if (e.build && memory > 0 && static_cast<double>(e.build->peak_bytes) > memory) {
       std::cerr << fmt::format(
           "error: --sweep-dx {}: the abstraction at this dx needs up to {} ({} kernels) but {} "
           "are available; use a coarser dx\n",
-          dx, bytes_text(static_cast<double>(est.peak_bytes)), est.kernels, bytes_text(memory));
+          dx, bytes_text(static_cast<double>(e.build->peak_bytes)), e.build->kernels,
+          bytes_text(memory));
       return false;
     }
   }
@@ -218,7 +327,6 @@ int run_validate(const ValidateArgs& a) {
         "runs the model at the abstraction's dt (the same pdfs per step), as the DTMC does\n",
         a.model, params.dt, g.dt());
   params.dt = g.dt();
-  const models::HumanMotionModel model(params);
 
   std::vector<double> st, rg;
   if (!parse_list(a.state, st) || (st.size() != 4 && st.size() != 6)) {
@@ -245,9 +353,10 @@ int run_validate(const ValidateArgs& a) {
                                kStateBounds[0], r);
       return 1;
     }
-  const double successors_per_kernel =
-      abs.num_kernels() ? static_cast<double>(abs.num_successors()) / abs.num_kernels() : 1.0;
-  if (!horizon_fits(successors_per_kernel, a.steps, a.max_states, "")) return 1;
+  const double per_kernel = abstraction::successors_per_kernel(abs);
+  if (!horizon_fits(per_kernel, abstraction::stored_states(std::max(1.0, per_kernel), a.steps),
+                    a.steps, a.max_states, ""))
+    return 1;
   // The grid study's values are checked before anything runs.
   std::vector<double> dxs;
   if (!a.sweep.empty()) {
@@ -269,164 +378,42 @@ int run_validate(const ValidateArgs& a) {
   }
   const abstraction::Box region{rg[0], rg[1], rg[2], rg[3]};
   doc["state"] = st;
-  models::HumanState start;
-  start.p = {st[0], st[1]};
-  start.v = {st[2], st[3]};
-  if (st.size() == 6) start.a = {st[4], st[5]};
-  start.heading = std::atan2(start.v.y(), start.v.x());
-  const abstraction::CellState cell{g.position_cell(st[0]),       g.position_cell(st[1]),
-                                    g.velocity_cell(start.v.x()), g.velocity_cell(start.v.y()),
-                                    g.accel_cell(start.a.x()),    g.accel_cell(start.a.y())};
-  if (!g.has_velocity(cell.vx, cell.vy) || !g.has_accel(cell.ax, cell.ay) ||
-      !abs.has_kernel(cell.vx, cell.vy, cell.ax, cell.ay)) {
+  const abstraction::ValidationStart start = abstraction::validation_start(abs, st);
+  const abstraction::CellState& cell = start.cell;
+  if (!start.in_grid) {
     std::cerr << fmt::format(
         "error: the state's cell (v cell ({}, {}), a cell ({}, {})) is outside the abstraction's "
         "grid (|v| <= {} m/s, |a_x|, |a_y| <= {:.4g} m/s^2)\n",
         cell.vx, cell.vy, cell.ax, cell.ay, g.spec().max_speed, (g.accel_radius() + 0.5) * g.da());
     return 1;
   }
-
-  // 1. One step from the cell centre.
-  const auto one = abstraction::compare_one_step(abs, model, cell, a.samples, a.seed);
-  doc["one_step"] = one_step_json(g, one);
-  if (!a.json) {
-    std::cout << fmt::format(
-        "one step from cell P=({}, {}) V=({}, {}) A=({}, {}) [centre x={:.4g} y={:.4g} vx={:.4g} "
-        "vy={:.4g} ax={:.4g} ay={:.4g}], dx = {} m, dt = {} s{}, {} samples, 99% Wilson "
-        "intervals\n",
-        cell.px, cell.py, cell.vx, cell.vy, cell.ax, cell.ay, g.position_centre(cell.px),
-        g.position_centre(cell.py), g.velocity_centre(cell.vx), g.velocity_centre(cell.vy),
-        g.accel_centre(cell.ax), g.accel_centre(cell.ay), g.dx(), g.dt(),
-        g.aligned() ? ""
-                    : fmt::format(", dv = {} dx/dt, da = {} dx/dt^2", g.dv_factor(), g.da_factor()),
-        a.samples);
-    // On the aligned grid P' - P = V' = V + A': only A' is shown.
-    const bool full = !g.aligned();
-    std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", "dp x", "dp y", "v'x", "v'y") : "")
-              << fmt::format("{:>5} {:>5}  {:>12} {:>12} {:>12} {:>12} {:>10}\n", "a'x", "a'y",
-                             "DTMC", "MC", "MC low", "MC high", "|diff|");
-    const std::size_t show = std::min<std::size_t>(one.rows.size(), 15);
-    for (std::size_t i = 0; i < show; ++i) {
-      const auto& r = one.rows[i];
-      std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
-                << fmt::format(
-                       "{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n", r.ax,
-                       r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
-                       std::abs(r.dtmc - r.mc),
-                       r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
+  abstraction::ValidationRequest request;
+  request.samples = a.samples;
+  request.steps = a.steps;
+  request.region = region;
+  request.seed = a.seed;
+  request.sweep_dx = dxs;
+  request.progress = true;
+  const auto on_part = [&](abstraction::ValidationPart part, const abstraction::ValidationReport& r) {
+    switch (part) {
+      case abstraction::ValidationPart::one_step:
+        doc["one_step"] = one_step_json(g, r.one_step);
+        if (!a.json) print_one_step(g, cell, r.one_step, a.samples);
+        break;
+      case abstraction::ValidationPart::region:
+        doc["region"] = region_json(a.steps, region, r.dtmc, r.mc);
+        if (!a.json) print_region(a.steps, region, r.dtmc, r.mc, a.samples);
+        doc["grid_study"] = nullptr;
+        break;
+      case abstraction::ValidationPart::grid_study:
+        doc["grid_study"] = grid_study_json(*r.grid_study);
+        if (!a.json) print_grid_study(a.steps, st, *r.grid_study, a.samples);
+        break;
     }
-    if (show < one.rows.size())
-      std::cout << fmt::format("  ... {} more rows\n", one.rows.size() - show);
-    std::cout << fmt::format(
-        "successors {}: max |DTMC - MC| = {:.3g}; {} of {} DTMC values outside the MC interval "
-        "(about {:.1f} expected by chance); epsilon {:.3g} (MC beyond the bounds: {:.3g}); "
-        "{} samples off their acceleration's cell (rounding); DTMC {:.3g} s, MC {:.3g} s\n",
-        one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
-        0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
-        one.dtmc_seconds, one.mc_seconds);
-  }
-
-  // 2. m steps: P(F<=m region) from the cell centre.
-  const auto dtmc = abstraction::region_probability(abs, cell, a.steps, region);
-  const models::HumanState centre = abstraction::cell_centre_state(g, cell, start.heading);
-  const auto mc =
-      abstraction::region_probability_mc(model, centre, a.steps, region, a.samples, a.seed + 1);
-  doc["region"] = {{"steps", a.steps},
-                   {"box_m", {region.x_min, region.x_max, region.y_min, region.y_max}},
-                   {"dtmc",
-                    {{"probability", dtmc.probability},
-                     {"upper", dtmc.probability + dtmc.truncation},
-                     {"unexpanded", dtmc.unexpanded},
-                     {"states", dtmc.states},
-                     {"time_s", dtmc.seconds}}},
-                   {"mc", mc_json(mc)},
-                   {"abs_error", std::abs(dtmc.probability - mc.probability)},
-                   {"time_ratio", mc.seconds / std::max(dtmc.seconds, 1e-9)}};
-  if (!a.json)
-    std::cout << fmt::format(
-        "\nP(F<={} region [{}, {}) x [{}, {})) from the cell centre:\n  DTMC [{:.6g}, {:.6g}] "
-        "({} states, {:.3g} s{})\n  MC    {:.6g} in [{:.6g}, {:.6g}] (99%, {} samples, {:.3g} "
-        "s)\n  |DTMC - MC| = {:.3g}; MC time / DTMC time = {:.3g}\n",
-        a.steps, region.x_min, region.x_max, region.y_min, region.y_max, dtmc.probability,
-        dtmc.probability + dtmc.truncation, dtmc.states, dtmc.seconds,
-        dtmc.unexpanded > 0 ? fmt::format(", {:.3g} unexpanded", dtmc.unexpanded) : "",
-        mc.probability, mc.interval.low, mc.interval.high, a.samples, mc.seconds,
-        std::abs(dtmc.probability - mc.probability), mc.seconds / std::max(dtmc.seconds, 1e-9));
-  doc["grid_study"] = nullptr;
-
-  // 3. The grid study.
-  if (!a.sweep.empty()) {
-    const auto mc0 =
-        abstraction::region_probability_mc(model, start, a.steps, region, a.samples, a.seed + 2);
-    abstraction::KernelOptions ko;
-    ko.cut = abs.cut();
-    ko.progress = true;
-    const auto rows = abstraction::grid_study(params, g.dt(), g.spec().max_speed, dxs, start,
-                                              a.steps, region, ko, g.dv_factor(), g.da_factor());
-    if (!a.json) {
-      std::cout << fmt::format(
-          "\ngrid study: P(F<={} region) from x={} y={} vx={} vy={}; MC from the exact state: "
-          "{:.6g} in [{:.6g}, {:.6g}] ({} samples, {:.3g} s)\n",
-          a.steps, st[0], st[1], st[2], st[3], mc0.probability, mc0.interval.low, mc0.interval.high,
-          a.samples, mc0.seconds);
-      std::cout << fmt::format("{:>8} {:>12} {:>12} {:>10} {:>9} {:>9} {:>9} {:>8}\n", "dx", "DTMC",
-                               "DTMC+eps", "|D-MC|", "kernels", "build s", "DTMC s", "states");
-    }
-    Json& study = doc["grid_study"] = {{"mc", mc_json(mc0)}, {"rows", Json::array()}};
-    std::ostringstream csv;
-    csv << "dx,dtmc,dtmc_upper,mc,mc_low,mc_high,kernels,build_seconds,dtmc_seconds,mc_seconds,"
-           "states\n";
-    for (const auto& r : rows) {
-      study["rows"].push_back(
-          {{"dx_m", r.dx},
-           {"cell",
-            {r.initial.px, r.initial.py, r.initial.vx, r.initial.vy, r.initial.ax, r.initial.ay}},
-           {"dtmc", r.dtmc.probability},
-           {"dtmc_upper", r.dtmc.probability + r.dtmc.truncation},
-           {"unexpanded", r.dtmc.unexpanded},
-           {"abs_error", std::abs(r.dtmc.probability - mc0.probability)},
-           {"kernels", r.kernels},
-           {"states", r.dtmc.states},
-           {"build_time_s", r.build_seconds},
-           {"dtmc_time_s", r.dtmc.seconds}});
-      if (!a.json)
-        std::cout << fmt::format(
-            "{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n", r.dx,
-            r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
-            std::abs(r.dtmc.probability - mc0.probability), r.kernels, r.build_seconds,
-            r.dtmc.seconds, r.dtmc.states);
-      csv << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{}\n", r.dx,
-                         r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
-                         mc0.probability, mc0.interval.low, mc0.interval.high, r.kernels,
-                         r.build_seconds, r.dtmc.seconds, mc0.seconds, r.dtmc.states);
-    }
-    std::string csv_path = a.csv;
-    if (csv_path.empty() && !a.plot.empty())
-      csv_path =
-          (fs::temp_directory_path() / fmt::format("hrisk_grid_study_{}.csv", getpid())).string();
-    if (!csv_path.empty()) {
-      std::ofstream os(csv_path);
-      if (!os || !(os << csv.str())) {
-        std::cerr << csv_path << ": error: cannot write the file\n";
-        return 1;
-      }
-    }
-    if (!a.plot.empty()) {
-      const std::string script = find_script("plot_grid_study.py");
-      if (script.empty()) {
-        std::cerr << "error: scripts/plot_grid_study.py not found (set HRISK_SCRIPTS_DIR)\n";
-        return 1;
-      }
-      const int rc = run_program({python_interpreter(), script, csv_path, a.plot});
-      if (a.csv.empty()) fs::remove(csv_path);
-      if (rc != 0) {
-        std::cerr << fmt::format(
-            "error: the plot script failed (exit {}); it needs Python 3 with matplotlib\n", rc);
-        return 1;
-      }
-      if (!a.json) std::cout << "wrote " << a.plot << "\n";
-    }
-  }
+  };
+  const abstraction::ValidationReport report =
+      abstraction::validate_abstraction(abs, params, start, request, on_part);
+  if (report.grid_study && !write_grid_study(a, *report.grid_study)) return 1;
   if (a.json) std::cout << doc.dump(2) << "\n";
   return 0;
 }
