@@ -211,6 +211,7 @@ const char* to_string(PredictionStatus status) {
     case PredictionStatus::beyond_plan: return "beyond the plan";
     case PredictionStatus::bad_distribution: return "bad distribution";
     case PredictionStatus::out_of_memory: return "out of memory";
+    case PredictionStatus::over_budget: return "over budget";
     case PredictionStatus::failed: return "failed";
   }
   return "unknown";
@@ -475,9 +476,18 @@ class SlowCells {
 };
 
 /// One prediction: the forward propagation of DESIGN.md §4 with its running sums.
+/// Thrown by Propagation when it reaches PredictorOptions::max_work (caught in predict()).
+struct OverBudget {};
+
 class Propagation {
  public:
   using Tables = CollisionPredictor::Tables;
+
+  /// Counts the work done (states touched plus `pending` states built for the next step)
+  /// against the budget.
+  void charge(std::size_t pending) const {
+    if (out_.states_touched + pending > options_.max_work) throw OverBudget{};
+  }
 
   Propagation(const models::CellTransitions& transitions, const Tables& tables,
               const models::PlanarRobot& robot, const models::RobotMotion& motion,
@@ -624,6 +634,7 @@ void Propagation::last_step(const Key& t, double w, bool new_state) {
   out_.bad += w * bad;
   out_.safe += w * (total - bad);
   out_.states_touched += sl.count;
+  charge(0);
 }
 
 /// The last two steps in one pass (row sums, m >= 2): each successor of a state at step m - 2
@@ -769,6 +780,7 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
             }
           }
           if (k + 1 == m) out_.states_touched += succ.size();
+          charge(next.size());
         }
         remaining -= w;
         if (options_.early_exit && settled(remaining + pending)) {
@@ -892,6 +904,13 @@ Prediction CollisionPredictor::predict(
     return propagate(start, robot);
   } catch (const std::bad_alloc&) {
     return cannot_predict(PredictionStatus::out_of_memory, "out of memory");
+  } catch (const OverBudget&) {
+    return cannot_predict(
+        PredictionStatus::over_budget,
+        "the prediction would classify more than " + num(static_cast<double>(options_.max_work)) +
+            " states over its " + std::to_string(options_.steps) +
+            " steps (PredictorOptions::max_work; a shorter stop_time or a coarser grid needs "
+            "fewer)");
   } catch (const std::exception& e) {
     return cannot_predict(PredictionStatus::failed, e.what());
   } catch (...) {

@@ -46,6 +46,12 @@ struct PredictorOptions {
   /// the exact one: when bad + truncation stays below θ but the dropped mass could reach it,
   /// the prediction is run again without dropping (Prediction::refined). 0: off.
   double drop_fraction = 0;
+  /// The most states and successors one prediction may classify or build (Prediction::
+  /// states_touched plus the states kept for the next step): beyond it the prediction stops
+  /// with status over_budget, a HALT, within ~0.4 s. The shoe cell's predictions touch at most
+  /// ~1.6e5 (5 steps, no early exit, 75 states near the arm); a horizon of 11 steps on its
+  /// 5 cm grid would touch 7e8 (30 s, 1 GB).
+  std::size_t max_work = 2'000'000;
 };
 
 /// Why a prediction could not be made. Anything but `ok` is a HALT with the bounds [0, 1]: the
@@ -58,6 +64,7 @@ enum class PredictionStatus : std::uint8_t {
   beyond_plan,             ///< a plan time before 0 or after the plan's end
   bad_distribution,        ///< weights negative, all zero or summing to more than 1
   out_of_memory,           ///< the propagation could not allocate its states
+  over_budget,             ///< it would classify more than PredictorOptions::max_work states
   failed,                  ///< any other exception inside the propagation (a bug: reason says)
 };
 /// "ok", "not finite", "outside the velocity range", ...

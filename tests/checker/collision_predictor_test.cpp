@@ -254,6 +254,28 @@ TEST(CollisionPredictorStatus, StatesItCannotRepresentAreHaltsWithTheReason) {
   EXPECT_STREQ(to_string(S::outside_velocity_range), "outside the velocity range");
 }
 
+// Work that follows from the inputs is bounded: a prediction that would classify more states
+// than the budget stops with a status (a horizon of 11 steps on the shoe cell's 5 cm grid
+// used to take 30 s and 1 GB without a word).
+TEST(CollisionPredictorStatus, APredictionOverItsBudgetIsAHaltWithTheReason) {
+  Cell cell;
+  JitterKernel kernel(0.1, 10);
+  PredictorOptions options;
+  options.steps = 6;
+  options.early_exit = false;
+  const auto start = cell_state_of(kernel, 0.9, 0.4, 0.3, 0.3);
+  const auto full = CollisionPredictor(kernel, cell.robot, cell.plan, options).predict(start, 1.0);
+  ASSERT_EQ(full.status, PredictionStatus::ok) << full.decided_by;
+  ASSERT_GT(full.states_touched, 100u);
+  options.max_work = full.states_touched / 2;
+  const auto capped = CollisionPredictor(kernel, cell.robot, cell.plan, options).predict(start, 1.0);
+  expect_cannot_predict(capped, PredictionStatus::over_budget, "more than");
+  EXPECT_NE(capped.decided_by.find("over its 6 steps"), std::string::npos) << capped.decided_by;
+  options.max_work = full.states_touched;  // exactly enough
+  EXPECT_EQ(CollisionPredictor(kernel, cell.robot, cell.plan, options).predict(start, 1.0).bad,
+            full.bad);
+}
+
 TEST(CollisionPredictorStatus, CellStateOfSaturatesInsteadOfOverflowing) {
   JitterKernel kernel(0.1, 10);
   const auto s = cell_state_of(kernel, 1e300, -1e300, std::nan(""), 1e20, -1e20, 0);

@@ -230,5 +230,34 @@ TEST(Monitor, ATrackerJumpIsAHaltWithItsReasonNotACrash) {
       << lines[3].dump();
 }
 
+// The reproducer: `stop_time: 3` on the shipped 5 cm cell is a horizon of 11 steps,
+// whose prediction used to take 30 s and 1 GB without a word. It is a HALT over the
+// predictor's work budget, in well under a second of prediction.
+TEST(Predict, AHorizonTooLongForTheGridIsAHaltOverBudgetNotHalfAMinute) {
+  hrisk::testing::TempDir dir;
+  const std::string src = HRISK_SOURCE_DIR;
+  const std::string hra = (dir.path() / "cell.hra").string();
+  ASSERT_EQ(sh(std::string(HRISK_BINARY) + " abstract " + src +
+               "/examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out " + hra)
+                .exit_code,
+            0);
+  std::ifstream in(src + "/examples/shoe-cell.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string yaml = ss.str();
+  const auto pos = yaml.find("stop_time: 1.0");
+  ASSERT_NE(pos, std::string::npos);
+  yaml.replace(pos, 14, "stop_time: 3.0");
+  const auto scenario = dir.write("long.yaml", yaml);
+  const auto r = sh(std::string(HRISK_BINARY) + " predict --state 2,2,1,0 --time 2 --json" +
+                    " --scenario " + scenario.string() + " --abstraction " + hra);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["steps"], 11);
+  EXPECT_EQ(j["verdict"], "HALT");
+  EXPECT_EQ(j["status"], "over budget");
+  EXPECT_LT(j["latency_us"].get<double>(), 1e6);
+}
+
 }  // namespace
 
