@@ -17,6 +17,7 @@ add_library(hrisk_abstraction
   kernel_transitions.cpp
   from_motion_model.cpp
   validate_report.cpp
+  fit_report.cpp
 )
 target_include_directories(hrisk_abstraction PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_abstraction

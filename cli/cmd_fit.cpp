@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "abstraction/fit_report.hpp"
 #include "abstraction/kinematics.hpp"
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/motion_model_file.hpp"
@@ -61,24 +62,6 @@ struct FitArgs {
   bool json = false;
 };
 
-/// Histogram bins per pdf, estimated before the fit allocates them: the support over the
-/// width, the support as fit_motion_model derives it when not given (whole bins covering the
-/// 0.999 quantile of |U|).
-double histogram_bins(const std::vector<Transition>& transitions, double width,
-                      const std::optional<std::vector<double>>& support) {
-  if (support && support->size() == 2) return ((*support)[1] - (*support)[0]) / width;
-  std::vector<double> all;
-  all.reserve(2 * transitions.size());
-  for (const Transition& t : transitions) {
-    all.push_back(std::abs(t.next_par));
-    all.push_back(std::abs(t.next_perp));
-  }
-  const auto q =
-      all.begin() + static_cast<std::ptrdiff_t>(0.999 * static_cast<double>(all.size() - 1));
-  std::nth_element(all.begin(), q, all.end());
-  return 2 * std::max(1.0, std::ceil(*q / width - 0.5)) + 1;
-}
-
 std::string fmt_metric(double x) {
   return std::isfinite(x) ? fmt::format("{:7.4f}", x) : "      -";
 }
@@ -106,28 +89,6 @@ void print_table(const MotionModelFit& f, std::ostream& os) {
   }
 }
 
-struct Outcome {
-  std::size_t components = 0, kernel_wins = 0, pdfs = 0, pdf_wins = 0;
-};
-
-Outcome held_out_outcome(const MotionModelFit& f) {
-  Outcome o;
-  for (const PdfFit& p : f.pdfs) {
-    if (p.test == 0) continue;
-    ++o.pdfs;
-    int wins = 0;
-    for (const ComponentFit* c : {&p.a_par, &p.a_perp}) {
-      ++o.components;
-      if (c->kernels_metrics.heldout_loglik > c->gaussian_metrics.heldout_loglik) {
-        ++o.kernel_wins;
-        ++wins;
-      }
-    }
-    if (wins == 2) ++o.pdf_wins;
-  }
-  return o;
-}
-
 using Json = nlohmann::ordered_json;
 
 /// A fit metric for --json: null where the text prints '-' (not finite, e.g. no held-out data).
@@ -142,7 +103,8 @@ Json metrics_json(const FitMetrics& m) {
 
 /// The fit summary for --json (docs/json-output.md, "hrisk fit"): what the text prints.
 Json fit_json(const FitArgs& a, const TrajectorySet& set, const MotionModelFit& f,
-              std::size_t pooled, const Outcome& out) {
+              const FitSummary& summary) {
+  const HeldOutOutcome& out = summary.held_out;
   Json j;
   j["model"] = a.out;
   auto& inputs = j["inputs"] = Json::array();
@@ -179,7 +141,7 @@ Json fit_json(const FitArgs& a, const TrajectorySet& set, const MotionModelFit& 
     pdfs.push_back(std::move(pj));
   }
   j["cells"] = f.cells.size();
-  j["pooled_cells"] = pooled;
+  j["pooled_cells"] = summary.pooled_cells;
   j["held_out"] = {{"components", out.components},
                    {"kernel_wins", out.kernel_wins},
                    {"pdfs", out.pdfs},
@@ -188,7 +150,8 @@ Json fit_json(const FitArgs& a, const TrajectorySet& set, const MotionModelFit& 
   return j;
 }
 
-int run_fit(const FitArgs& a) {
+/// The trajectories, resampled if asked; null on an error (printed).
+std::optional<TrajectorySet> load_set(const FitArgs& a) {
   LoadOptions lo;
   if (a.format == "csv")
     lo.format = TrajectoryFormat::csv;
@@ -198,16 +161,18 @@ int run_fit(const FitArgs& a) {
   LoadResult loaded = load_trajectories(a.inputs, lo);
   if (!loaded.errors.empty()) {
     for (const InputError& e : loaded.errors) std::cerr << format_error(e) << "\n";
-    return 1;
+    return std::nullopt;
   }
   TrajectorySet set = std::move(loaded.set);
   if (a.resample_dt) set = resample(set, *a.resample_dt);
-  const std::vector<Transition> transitions =
-      extract_transitions(set.tracks, set.dt, a.standing_speed);
-  if (transitions.empty()) {
-    std::cerr << "error: no transitions: every track has fewer than 4 samples\n";
-    return 1;
-  }
+  return set;
+}
+
+/// The fit's options from the command line, checked (with the histograms' size) before the
+/// fit allocates; null on an error (printed).
+std::optional<MotionModelFitOptions> fit_options(const FitArgs& a,
+                                                 const std::vector<Transition>& transitions,
+                                                 double dt) {
   MotionModelFitOptions o;
   o.standing_speed = a.standing_speed;
   o.min_samples = a.min_samples;
@@ -217,7 +182,7 @@ int run_fit(const FitArgs& a) {
   if (!a.bins.empty()) {
     if (a.bins.size() != 3) {
       std::cerr << "--bins: error: expected three counts, speed,a_par,a_perp (e.g. 3,3,3)\n";
-      return 1;
+      return std::nullopt;
     }
     o.counts = {a.bins[0], a.bins[1], a.bins[2]};
   }
@@ -226,107 +191,125 @@ int run_fit(const FitArgs& a) {
     if (a.speed_edges) e.speed = *a.speed_edges;
     if (a.a_par_edges) e.a_par = *a.a_par_edges;
     if (a.a_perp_edges) e.a_perp = *a.a_perp_edges;
-    for (std::size_t i = 0; i < e.speed.size(); ++i)
-      if (!(e.speed[i] > a.standing_speed) || (i > 0 && !(e.speed[i] > e.speed[i - 1]))) {
+    switch (check_bin_edges(e, a.standing_speed)) {
+      case BinEdgesProblem::speed:
         std::cerr << "--speed-edges: error: edges must increase and lie above the standing "
                      "speed\n";
-        return 1;
-      }
-    for (const auto* v : {&e.a_par, &e.a_perp})
-      for (std::size_t i = 1; i < v->size(); ++i)
-        if (!((*v)[i] > (*v)[i - 1])) {
-          std::cerr << "--apar-edges/--aperp-edges: error: edges must increase\n";
-          return 1;
-        }
+        return std::nullopt;
+      case BinEdgesProblem::accel:
+        std::cerr << "--apar-edges/--aperp-edges: error: edges must increase\n";
+        return std::nullopt;
+      case BinEdgesProblem::none:
+        break;
+    }
     o.edges = e;
   }
   if (a.support) {
     if (a.support->size() != 2 || !((*a.support)[0] < (*a.support)[1])) {
       std::cerr << "--support: error: expected LOWER,UPPER with LOWER < UPPER\n";
-      return 1;
+      return std::nullopt;
     }
     o.support = std::pair{(*a.support)[0], (*a.support)[1]};
   }
-  {
-    const double width = a.histogram_width > 0 ? a.histogram_width : 0.01 / (set.dt * set.dt);
-    const double bins = histogram_bins(transitions, width, a.support);
-    if (!(bins <= a.max_bins)) {
-      std::cerr << fmt::format(
-          "error: the histograms would have about {:.3g} bins per pdf (the acceleration "
-          "support over the width {:g} m/s^2); the limit is {:g} (--max-bins): use a wider "
-          "--hist-width{}\n",
-          bins, width, a.max_bins, a.support ? " or a narrower --support" : "");
-      return 1;
-    }
+  const double width = a.histogram_width > 0 ? a.histogram_width : 0.01 / (dt * dt);
+  const double bins = histogram_bins(transitions, width, a.support);
+  if (!(bins <= a.max_bins)) {
+    std::cerr << fmt::format(
+        "error: the histograms would have about {:.3g} bins per pdf (the acceleration "
+        "support over the width {:g} m/s^2); the limit is {:g} (--max-bins): use a wider "
+        "--hist-width{}\n",
+        bins, width, a.max_bins, a.support ? " or a narrower --support" : "");
+    return std::nullopt;
   }
+  return o;
+}
+
+/// The fit summary as text.
+void print_fit(const FitArgs& a, const TrajectorySet& set, const MotionModelFit& f,
+               const FitSummary& summary) {
+  std::cout << fmt::format(
+      "{} tracks from {} file(s), dt = {} s{}; {} transitions ({} standing), {} with |U| "
+      "outside the support [{:.4f}, {:.4f}] m/s^2 dropped\n",
+      set.tracks.size(), set.files.size(), set.dt, a.resample_dt ? " (resampled)" : "",
+      f.transitions, f.standing_samples, f.outside_support, f.lower, f.upper);
+  std::cout << fmt::format(
+      "bins: speed edges [{:g}] m/s above standing < {} m/s; a_par edges [{:g}], a_perp edges "
+      "[{:g}] m/s^2; min {} samples; histogram width {:.4f} m/s^2; {}% of tracks held out\n\n",
+      fmt::join(f.edges.speed, ", "), f.standing_speed, fmt::join(f.edges.a_par, ", "),
+      fmt::join(f.edges.a_perp, ", "), f.min_samples, f.histogram_width, 100 * f.holdout);
+  print_table(f, std::cout);
+  const HeldOutOutcome& out = summary.held_out;
+  std::cout << fmt::format(
+      "\nKS: sup |F_n - F| over the training samples (KSbin: at the histogram edges only); KL: "
+      "D(data pmf || fit), nats; LLho: mean held-out log-likelihood. Smaller KS/KL, larger LLho "
+      "is better.\n{} of {} cells fall back to a pool. Held-out log-likelihood: 3 kernels "
+      "better in {} of {} components, in both components of {} of {} pdfs.\n",
+      summary.pooled_cells, f.cells.size(), out.kernel_wins, out.components, out.pdf_wins,
+      out.pdfs);
+}
+
+/// Writes the model file; false on an error (printed).
+bool write_model(const std::string& path, const MotionModelFile& model) {
+  std::ofstream os(path, std::ios::binary);
+  if (!os) {
+    std::cerr << path << ": error: cannot write the file\n";
+    return false;
+  }
+  os << motion_model_json(model);
+  if (!os) {
+    std::cerr << path << ": error: write failed\n";
+    return false;
+  }
+  return true;
+}
+
+/// Draws --plot; false on an error (printed).
+bool plot(const FitArgs& a) {
+  const std::string script = find_script("plot_fit.py");
+  if (script.empty()) {
+    std::cerr << "error: scripts/plot_fit.py not found (set HRISK_SCRIPTS_DIR)\n";
+    return false;
+  }
+  const int rc = run_program(
+      {python_interpreter(), script, a.out, a.plot, "--pdfs", std::to_string(a.plot_pdfs)});
+  if (rc != 0) {
+    std::cerr << fmt::format(
+        "error: the plot script failed (exit {}); it needs Python 3 with "
+        "matplotlib (Debian: python3-matplotlib)\n",
+        rc);
+    return false;
+  }
+  if (!a.json) std::cout << "wrote " << a.plot << "\n";
+  return true;
+}
+
+int run_fit(const FitArgs& a) {
+  const std::optional<TrajectorySet> set = load_set(a);
+  if (!set) return 1;
+  const std::vector<Transition> transitions =
+      extract_transitions(set->tracks, set->dt, a.standing_speed);
+  if (transitions.empty()) {
+    std::cerr << "error: no transitions: every track has fewer than 4 samples\n";
+    return 1;
+  }
+  const std::optional<MotionModelFitOptions> o = fit_options(a, transitions, set->dt);
+  if (!o) return 1;
   MotionModelFile model;
   try {
-    model.fit = fit_motion_model(transitions, set.dt, o);
+    model.fit = fit_motion_model(transitions, set->dt, *o);
   } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
-  model.inputs = set.files;
+  model.inputs = set->files;
   model.generator = fmt::format("hrisk {}: {}", hrisk::version_string, a.command_line);
   const MotionModelFit& f = model.fit;
-
-  if (!a.json) {
-    std::cout << fmt::format(
-        "{} tracks from {} file(s), dt = {} s{}; {} transitions ({} standing), {} with |U| "
-        "outside the support [{:.4f}, {:.4f}] m/s^2 dropped\n",
-        set.tracks.size(), set.files.size(), set.dt, a.resample_dt ? " (resampled)" : "",
-        f.transitions, f.standing_samples, f.outside_support, f.lower, f.upper);
-    std::cout << fmt::format(
-        "bins: speed edges [{:g}] m/s above standing < {} m/s; a_par edges [{:g}], a_perp edges "
-        "[{:g}] m/s^2; min {} samples; histogram width {:.4f} m/s^2; {}% of tracks held out\n\n",
-        fmt::join(f.edges.speed, ", "), f.standing_speed, fmt::join(f.edges.a_par, ", "),
-        fmt::join(f.edges.a_perp, ", "), f.min_samples, f.histogram_width, 100 * f.holdout);
-    print_table(f, std::cout);
-  }
-  std::size_t pooled = 0;
-  for (const CellAssignment& c : f.cells)
-    if (f.pdfs[c.pdf].id != cell_id(c.bin)) ++pooled;
-  const Outcome out = held_out_outcome(f);
-  if (!a.json)
-    std::cout << fmt::format(
-        "\nKS: sup |F_n - F| over the training samples (KSbin: at the histogram edges only); KL: "
-        "D(data pmf || fit), nats; LLho: mean held-out log-likelihood. Smaller KS/KL, larger LLho "
-        "is better.\n{} of {} cells fall back to a pool. Held-out log-likelihood: 3 kernels "
-        "better in {} of {} components, in both components of {} of {} pdfs.\n",
-        pooled, f.cells.size(), out.kernel_wins, out.components, out.pdf_wins, out.pdfs);
-
-  {
-    std::ofstream os(a.out, std::ios::binary);
-    if (!os) {
-      std::cerr << a.out << ": error: cannot write the file\n";
-      return 1;
-    }
-    os << motion_model_json(model);
-    if (!os) {
-      std::cerr << a.out << ": error: write failed\n";
-      return 1;
-    }
-  }
+  const FitSummary summary = summarize_fit(f);
+  if (!a.json) print_fit(a, *set, f, summary);
+  if (!write_model(a.out, model)) return 1;
   if (!a.json) std::cout << "wrote " << a.out << "\n";
-
-  if (!a.plot.empty()) {
-    const std::string script = find_script("plot_fit.py");
-    if (script.empty()) {
-      std::cerr << "error: scripts/plot_fit.py not found (set HRISK_SCRIPTS_DIR)\n";
-      return 1;
-    }
-    const int rc = run_program(
-        {python_interpreter(), script, a.out, a.plot, "--pdfs", std::to_string(a.plot_pdfs)});
-    if (rc != 0) {
-      std::cerr << fmt::format(
-          "error: the plot script failed (exit {}); it needs Python 3 with "
-          "matplotlib (Debian: python3-matplotlib)\n",
-          rc);
-      return 1;
-    }
-    if (!a.json) std::cout << "wrote " << a.plot << "\n";
-  }
-  if (a.json) std::cout << fit_json(a, set, f, pooled, out).dump(2) << "\n";
+  if (!a.plot.empty() && !plot(a)) return 1;
+  if (a.json) std::cout << fit_json(a, *set, f, summary).dump(2) << "\n";
   return 0;
 }
 
