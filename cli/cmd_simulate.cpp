@@ -382,6 +382,25 @@ int run_simulate(const SimulateCommand& o) {
   return o.no_plot ? 0 : plot(o);
 }
 
+/// The command line recorded in outcomes.json.
+std::string command_line(const SimulateCommand& o) {
+  std::string cl =
+      fmt::format("hrisk simulate --scenario {} --abstraction {} --hours {} --days {} --seed {}",
+                  o.scenario, o.abstraction, o.hours, o.days, o.seed);
+  cl += " --thresholds " + fmt::format("{}", fmt::join(o.thresholds, ","));
+  if (!o.fast_shares.empty())
+    cl += " --fast-share " + fmt::format("{}", fmt::join(o.fast_shares, ","));
+  if (!o.proximity_ranges.empty())
+    cl += " --proximity-ranges " + fmt::format("{}", fmt::join(o.proximity_ranges, ","));
+  cl += " --ssm-speeds " + fmt::format("{}", fmt::join(o.ssm_speeds, ","));
+  if (!o.trajectories.empty())
+    cl += " --trajectories " + fmt::format("{}", fmt::join(o.trajectories, " "));
+  if (!o.model.empty()) cl += " --model " + o.model;
+  if (!o.predictor_model.empty()) cl += " --predictor-model " + o.predictor_model;
+  cl += " --out " + o.out;
+  return cl;
+}
+
 }  // namespace
 
 void register_simulate(CLI::App& app, int& exit_code) {
@@ -472,21 +491,7 @@ void register_simulate(CLI::App& app, int& exit_code) {
       ->check(integer_in(1, 1'000'000));
   cmd->add_flag("--no-plot", o->no_plot, "do not draw the figures");
   cmd->callback([o, &exit_code] {
-    std::string cl =
-        fmt::format("hrisk simulate --scenario {} --abstraction {} --hours {} --days {} --seed {}",
-                    o->scenario, o->abstraction, o->hours, o->days, o->seed);
-    cl += " --thresholds " + fmt::format("{}", fmt::join(o->thresholds, ","));
-    if (!o->fast_shares.empty())
-      cl += " --fast-share " + fmt::format("{}", fmt::join(o->fast_shares, ","));
-    if (!o->proximity_ranges.empty())
-      cl += " --proximity-ranges " + fmt::format("{}", fmt::join(o->proximity_ranges, ","));
-    cl += " --ssm-speeds " + fmt::format("{}", fmt::join(o->ssm_speeds, ","));
-    if (!o->trajectories.empty())
-      cl += " --trajectories " + fmt::format("{}", fmt::join(o->trajectories, " "));
-    if (!o->model.empty()) cl += " --model " + o->model;
-    if (!o->predictor_model.empty()) cl += " --predictor-model " + o->predictor_model;
-    cl += " --out " + o->out;
-    o->command_line = cl;
+    o->command_line = command_line(*o);
     exit_code = run_simulate(*o);
   });
 }

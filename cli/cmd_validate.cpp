@@ -281,6 +281,58 @@ bool sweep_fits(const abstraction::Abstraction& abs, const models::HumanMotionPa
   return true;
 }
 
+/// --state and --region, checked; false on an error (printed).
+bool parse_state_region(const ValidateArgs& a, std::vector<double>& st, std::vector<double>& rg) {
+  if (!parse_list(a.state, st) || (st.size() != 4 && st.size() != 6)) {
+    std::cerr << "error: --state must be x,y,vx,vy or x,y,vx,vy,ax,ay (m, m/s, m/s^2)\n";
+    return false;
+  }
+  if (!parse_list(a.region, rg) || rg.size() != 4 || !(rg[0] < rg[1]) || !(rg[2] < rg[3])) {
+    std::cerr << "error: --region must be x_min,x_max,y_min,y_max with min < max (m)\n";
+    return false;
+  }
+  // Cells are ints: positions, velocities and accelerations far beyond any grid would overflow
+  // them (the velocity and acceleration cells are then checked against the grid).
+  for (std::size_t i = 0; i < st.size(); ++i)
+    if (!(std::abs(st[i]) <= kStateBounds[i / 2])) {
+      std::cerr << fmt::format(
+          "error: --state: |x|, |y| must be <= {:g} m, |vx|, |vy| <= {:g} m/s, |ax|, |ay| <= "
+          "{:g} m/s^2 (found {})\n",
+          kStateBounds[0], kStateBounds[1], kStateBounds[2], st[i]);
+      return false;
+    }
+  for (double r : rg)
+    if (!(std::abs(r) <= kStateBounds[0])) {
+      std::cerr << fmt::format("error: --region: every bound must be within +-{:g} m (found {})\n",
+                               kStateBounds[0], r);
+      return false;
+    }
+  return true;
+}
+
+/// --sweep-dx, checked with the grid study's cost; false on an error (printed).
+bool parse_sweep(const ValidateArgs& a, const abstraction::Abstraction& abs,
+                 const models::HumanMotionParameters& params, std::vector<double>& dxs) {
+  if (!a.sweep.empty()) {
+    if (!parse_list(a.sweep, dxs)) {
+      std::cerr << "error: --sweep-dx must be a comma list of cell sizes (m)\n";
+      return false;
+    }
+    for (double d : dxs)
+      if (!(d >= kMinDx && d <= kMaxDx)) {
+        std::cerr << fmt::format(
+            "error: --sweep-dx: every dx must be in [{:g}, {:g}] m (found {})\n", kMinDx, kMaxDx,
+            d);
+        return false;
+      }
+    if (!sweep_fits(abs, params, dxs, a.steps, a.max_states)) return false;
+  } else if (!a.plot.empty()) {
+    std::cerr << "error: --plot needs --sweep-dx\n";
+    return false;
+  }
+  return true;
+}
+
 int run_validate(const ValidateArgs& a) {
   const auto t_load = std::chrono::steady_clock::now();
   const abstraction::AbstractionLoad abs_load = abstraction::load_abstraction(a.abstraction);
@@ -329,53 +381,14 @@ int run_validate(const ValidateArgs& a) {
   params.dt = g.dt();
 
   std::vector<double> st, rg;
-  if (!parse_list(a.state, st) || (st.size() != 4 && st.size() != 6)) {
-    std::cerr << "error: --state must be x,y,vx,vy or x,y,vx,vy,ax,ay (m, m/s, m/s^2)\n";
-    return 1;
-  }
-  if (!parse_list(a.region, rg) || rg.size() != 4 || !(rg[0] < rg[1]) || !(rg[2] < rg[3])) {
-    std::cerr << "error: --region must be x_min,x_max,y_min,y_max with min < max (m)\n";
-    return 1;
-  }
-  // Cells are ints: positions, velocities and accelerations far beyond any grid would overflow
-  // them (the velocity and acceleration cells are then checked against the grid).
-  for (std::size_t i = 0; i < st.size(); ++i)
-    if (!(std::abs(st[i]) <= kStateBounds[i / 2])) {
-      std::cerr << fmt::format(
-          "error: --state: |x|, |y| must be <= {:g} m, |vx|, |vy| <= {:g} m/s, |ax|, |ay| <= "
-          "{:g} m/s^2 (found {})\n",
-          kStateBounds[0], kStateBounds[1], kStateBounds[2], st[i]);
-      return 1;
-    }
-  for (double r : rg)
-    if (!(std::abs(r) <= kStateBounds[0])) {
-      std::cerr << fmt::format("error: --region: every bound must be within +-{:g} m (found {})\n",
-                               kStateBounds[0], r);
-      return 1;
-    }
+  if (!parse_state_region(a, st, rg)) return 1;
   const double per_kernel = abstraction::successors_per_kernel(abs);
   if (!horizon_fits(per_kernel, abstraction::stored_states(std::max(1.0, per_kernel), a.steps),
                     a.steps, a.max_states, ""))
     return 1;
   // The grid study's values are checked before anything runs.
   std::vector<double> dxs;
-  if (!a.sweep.empty()) {
-    if (!parse_list(a.sweep, dxs)) {
-      std::cerr << "error: --sweep-dx must be a comma list of cell sizes (m)\n";
-      return 1;
-    }
-    for (double d : dxs)
-      if (!(d >= kMinDx && d <= kMaxDx)) {
-        std::cerr << fmt::format(
-            "error: --sweep-dx: every dx must be in [{:g}, {:g}] m (found {})\n", kMinDx, kMaxDx,
-            d);
-        return 1;
-      }
-    if (!sweep_fits(abs, params, dxs, a.steps, a.max_states)) return 1;
-  } else if (!a.plot.empty()) {
-    std::cerr << "error: --plot needs --sweep-dx\n";
-    return 1;
-  }
+  if (!parse_sweep(a, abs, params, dxs)) return 1;
   const abstraction::Box region{rg[0], rg[1], rg[2], rg[3]};
   doc["state"] = st;
   const abstraction::ValidationStart start = abstraction::validation_start(abs, st);
