@@ -32,7 +32,7 @@ AbstractionBuild build_abstraction(const MotionModelFile& model, const std::stri
   for (const auto& m : params.pdfs)
     support = std::max(support, std::hypot(std::max(-m.a_par.lower(), m.a_par.upper()),
                                            std::max(-m.a_perp.lower(), m.a_perp.upper())));
-  const GridSpec spec{r.dx,         r.dt,        r.max_speed, r.max_accel > 0 ? r.max_accel : support,
+  const GridSpec spec{r.dx,        r.dt,       r.max_speed, r.max_accel > 0 ? r.max_accel : support,
                       r.dv_factor, r.da_factor};
   out.grid = Grid::make(spec, out.error);
   if (!out.grid) return out;

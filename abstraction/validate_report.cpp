@@ -104,9 +104,9 @@ std::string grid_study_csv(const GridStudyReport& study) {
          "states\n";
   for (const auto& r : study.rows)
     csv << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{}\n", r.dx,
-                       r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
-                       mc0.probability, mc0.interval.low, mc0.interval.high, r.kernels,
-                       r.build_seconds, r.dtmc.seconds, mc0.seconds, r.dtmc.states);
+                       r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation, mc0.probability,
+                       mc0.interval.low, mc0.interval.high, r.kernels, r.build_seconds,
+                       r.dtmc.seconds, mc0.seconds, r.dtmc.states);
   return csv.str();
 }
 

@@ -26,9 +26,9 @@ double successors_per_kernel(const Abstraction& abstraction);
 
 /// The grid study's cost at one dx, estimated before it runs.
 struct GridStudyEstimate {
-  double successors_per_kernel = 0;  ///< scaled from the loaded abstraction's by (dx0 / dx)^2
-  double stored_states = 0;          ///< stored_states(max(1, successors_per_kernel), steps)
-  bool over_states = false;          ///< stored_states > the limit: the build is not estimated
+  double successors_per_kernel = 0;    ///< scaled from the loaded abstraction's by (dx0 / dx)^2
+  double stored_states = 0;            ///< stored_states(max(1, successors_per_kernel), steps)
+  bool over_states = false;            ///< stored_states > the limit: the build is not estimated
   std::optional<BuildEstimate> build;  ///< null when over_states or the grid is refused
 };
 
@@ -47,15 +47,14 @@ struct ValidationStart {
 };
 
 /// `values`: x, y, vx, vy[, ax, ay] (m, m/s, m/s^2).
-ValidationStart validation_start(const Abstraction& abstraction,
-                                 const std::vector<double>& values);
+ValidationStart validation_start(const Abstraction& abstraction, const std::vector<double>& values);
 
 /// What to compare.
 struct ValidationRequest {
   std::size_t samples = 100000;  ///< Monte Carlo samples of each estimate
   std::size_t steps = 3;         ///< the horizon m of P(F<=m region)
   Box region;
-  std::uint64_t seed = 1;  ///< one step: seed; the region: seed + 1; the grid study: seed + 2
+  std::uint64_t seed = 1;        ///< one step: seed; the region: seed + 1; the grid study: seed + 2
   std::vector<double> sweep_dx;  ///< the grid study's cell sizes; empty: no grid study
   bool progress = false;         ///< the grid study's kernel builds' progress bar on stderr
 };

@@ -133,7 +133,8 @@ std::optional<Operators> load_operators(const SimulateCommand& o, const models::
       for (const auto& e : loaded.errors) std::cerr << abstraction::format_error(e) << "\n";
       return std::nullopt;
     }
-    for (const auto& f : loaded.set.files) ops.provenance.operator_tracks.push_back({f.path, f.sha256});
+    for (const auto& f : loaded.set.files)
+      ops.provenance.operator_tracks.push_back({f.path, f.sha256});
     ops.paths = sim::recorded_paths(loaded.set.tracks, loaded.set.dt, sc.dt, o.min_path_length);
   }
   if (!o.model.empty()) {
@@ -143,8 +144,8 @@ std::optional<Operators> load_operators(const SimulateCommand& o, const models::
       return std::nullopt;
     }
     const auto params = abstraction::to_parameters(m.model->fit, abstraction::PdfChoice::selected);
-    ops.provenance.operator_model = sim::FileRecord{
-        o.model, abstraction::detail::sha256_hex(read_file(o.model).value_or(""))};
+    ops.provenance.operator_model =
+        sim::FileRecord{o.model, abstraction::detail::sha256_hex(read_file(o.model).value_or(""))};
     ops.provenance.operator_model_checksum = abstraction::motion_model_checksum(params);
     for (const auto& f : m.model->inputs) ops.provenance.operator_model_inputs.insert(f.sha256);
     const models::HumanMotionModel model(params);
@@ -204,8 +205,9 @@ void print_summary(const sim::StudyResult& r, const sim::StudySummary& sum) {
     std::cout << fmt::format(
         "share {:g} hrisk@{:g} vs {} at {:.2f} impacts/day: halted ratio {} [{}, {}]{}\n",
         r.fast_shares[row.share], r.settings[row.predictor].knob,
-        sim::PolicySetting{row.baseline, 0}.family(), m.impacts_per_day, sim::csv_number(m.ratio, "{:.3f}"),
-        sim::csv_number(m.ratio_ci.low, "{:.3f}"), sim::csv_number(m.ratio_ci.high, "{:.3f}"),
+        sim::PolicySetting{row.baseline, 0}.family(), m.impacts_per_day,
+        sim::csv_number(m.ratio, "{:.3f}"), sim::csv_number(m.ratio_ci.low, "{:.3f}"),
+        sim::csv_number(m.ratio_ci.high, "{:.3f}"),
         m.out_of_range
             ? fmt::format(" (outside the sweep: {})", sim::out_of_range_side(m.out_of_range))
             : "");

@@ -113,11 +113,10 @@ void print_one_step(const abstraction::Grid& g, const abstraction::CellState& ce
   for (std::size_t i = 0; i < show; ++i) {
     const auto& r = one.rows[i];
     std::cout << (full ? fmt::format("{:>5} {:>5} {:>5} {:>5} ", r.dpx, r.dpy, r.vx, r.vy) : "")
-              << fmt::format(
-                     "{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n", r.ax,
-                     r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
-                     std::abs(r.dtmc - r.mc),
-                     r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
+              << fmt::format("{:>5} {:>5}  {:>12.6g} {:>12.6g} {:>12.6g} {:>12.6g} {:>10.3g}{}\n",
+                             r.ax, r.ay, r.dtmc, r.mc, r.mc_interval.low, r.mc_interval.high,
+                             std::abs(r.dtmc - r.mc),
+                             r.dtmc < r.mc_interval.low || r.dtmc > r.mc_interval.high ? " *" : "");
   }
   if (show < one.rows.size())
     std::cout << fmt::format("  ... {} more rows\n", one.rows.size() - show);
@@ -193,11 +192,10 @@ void print_grid_study(std::size_t steps, const std::vector<double>& st,
   std::cout << fmt::format("{:>8} {:>12} {:>12} {:>10} {:>9} {:>9} {:>9} {:>8}\n", "dx", "DTMC",
                            "DTMC+eps", "|D-MC|", "kernels", "build s", "DTMC s", "states");
   for (const auto& r : study.rows)
-    std::cout << fmt::format(
-        "{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n", r.dx,
-        r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
-        std::abs(r.dtmc.probability - mc0.probability), r.kernels, r.build_seconds,
-        r.dtmc.seconds, r.dtmc.states);
+    std::cout << fmt::format("{:>8} {:>12.6g} {:>12.6g} {:>10.3g} {:>9} {:>9.3g} {:>9.3g} {:>8}\n",
+                             r.dx, r.dtmc.probability, r.dtmc.probability + r.dtmc.truncation,
+                             std::abs(r.dtmc.probability - mc0.probability), r.kernels,
+                             r.build_seconds, r.dtmc.seconds, r.dtmc.states);
 }
 
 /// --csv and --plot of the grid study; false on an error (printed).
@@ -407,7 +405,8 @@ int run_validate(const ValidateArgs& a) {
   request.seed = a.seed;
   request.sweep_dx = dxs;
   request.progress = true;
-  const auto on_part = [&](abstraction::ValidationPart part, const abstraction::ValidationReport& r) {
+  const auto on_part = [&](abstraction::ValidationPart part,
+                           const abstraction::ValidationReport& r) {
     switch (part) {
       case abstraction::ValidationPart::one_step:
         doc["one_step"] = one_step_json(g, r.one_step);

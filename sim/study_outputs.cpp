@@ -32,7 +32,6 @@ double quantile(std::vector<float> v, double q) {
 Json jnum(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 Json jinterval(const Interval& i) { return Json::array({jnum(i.low), jnum(i.high)}); }
 
-
 std::size_t find_setting(const StudyResult& r, PolicyKind kind, double knob) {
   for (std::size_t p = 0; p < r.settings.size(); ++p)
     if (r.settings[p].kind == kind && std::abs(r.settings[p].knob - knob) < 1e-12) return p;
@@ -115,8 +114,9 @@ Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary
     const auto& set = r.settings[x.setting];
     csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[x.share], set.family(),
                        set.label(), knob_text(set), r.days, csv_number(x.impacts_per_day),
-                       csv_number(x.impacts_ci.low), csv_number(x.impacts_ci.high), csv_number(x.halted_fraction),
-                       csv_number(x.halted_ci.low), csv_number(x.halted_ci.high));
+                       csv_number(x.impacts_ci.low), csv_number(x.impacts_ci.high),
+                       csv_number(x.halted_fraction), csv_number(x.halted_ci.low),
+                       csv_number(x.halted_ci.high));
     settings.push_back({{"fast_share", r.fast_shares[x.share]},
                         {"policy", set.family()},
                         {"setting", set.label()},
@@ -137,8 +137,9 @@ Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary
     const auto& h = x.halted;
     pcsv << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[x.share], theta,
                         set.family(), set.label(), knob_text(set), csv_number(i.mean_difference),
-                        csv_number(i.difference.low), csv_number(i.difference.high), csv_number(h.mean_difference),
-                        csv_number(h.difference.low), csv_number(h.difference.high));
+                        csv_number(i.difference.low), csv_number(i.difference.high),
+                        csv_number(h.mean_difference), csv_number(h.difference.low),
+                        csv_number(h.difference.high));
     paired.push_back({{"fast_share", r.fast_shares[x.share]},
                       {"threshold", theta},
                       {"setting", set.label()},
@@ -149,7 +150,6 @@ Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary
   }
   return Json{{"settings", settings}, {"paired", paired}};
 }
-
 
 /// matched.json and matched.csv: the predictor at each θ against each baseline's sweep.
 void write_matched(const fs::path& dir, const StudyResult& r, const StudySummary& sum) {
@@ -163,25 +163,27 @@ void write_matched(const fs::path& dir, const StudyResult& r, const StudySummary
     const auto& m = row.matched;
     const std::string baseline = PolicySetting{row.baseline, 0}.family();
     const double theta = r.settings[row.predictor].knob;
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[row.share],
-                       baseline, theta, csv_number(m.impacts_per_day), csv_number(m.halted_fraction),
-                       csv_number(m.baseline_halted_fraction), csv_number(m.ratio), csv_number(m.ratio_ci.low),
-                       csv_number(m.ratio_ci.high), csv_number(m.impacts_ci.low), csv_number(m.impacts_ci.high),
-                       csv_number(m.halted_ci.low), csv_number(m.halted_ci.high), out_of_range_side(m.out_of_range),
-                       csv_number(m.replicates_out_of_range, "{:.4f}"));
-    rows.push_back({{"fast_share", r.fast_shares[row.share]},
-                    {"baseline", baseline},
-                    {"threshold", theta},
-                    {"impacts_per_day", jnum(m.impacts_per_day)},
-                    {"halted_fraction", jnum(m.halted_fraction)},
-                    {"baseline_halted_fraction", jnum(m.baseline_halted_fraction)},
-                    {"ratio", jnum(m.ratio)},
-                    {"ratio_ci95", jinterval(m.ratio_ci)},
-                    {"impacts_per_day_ci95", jinterval(m.impacts_ci)},
-                    {"halted_fraction_ci95", jinterval(m.halted_ci)},
-                    {"out_of_range", m.out_of_range != 0},
-                    {"out_of_range_side", m.out_of_range ? Json(out_of_range_side(m.out_of_range)) : Json()},
-                    {"replicates_out_of_range", m.replicates_out_of_range}});
+    csv << fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.fast_shares[row.share], baseline, theta,
+        csv_number(m.impacts_per_day), csv_number(m.halted_fraction),
+        csv_number(m.baseline_halted_fraction), csv_number(m.ratio), csv_number(m.ratio_ci.low),
+        csv_number(m.ratio_ci.high), csv_number(m.impacts_ci.low), csv_number(m.impacts_ci.high),
+        csv_number(m.halted_ci.low), csv_number(m.halted_ci.high),
+        out_of_range_side(m.out_of_range), csv_number(m.replicates_out_of_range, "{:.4f}"));
+    rows.push_back(
+        {{"fast_share", r.fast_shares[row.share]},
+         {"baseline", baseline},
+         {"threshold", theta},
+         {"impacts_per_day", jnum(m.impacts_per_day)},
+         {"halted_fraction", jnum(m.halted_fraction)},
+         {"baseline_halted_fraction", jnum(m.baseline_halted_fraction)},
+         {"ratio", jnum(m.ratio)},
+         {"ratio_ci95", jinterval(m.ratio_ci)},
+         {"impacts_per_day_ci95", jinterval(m.impacts_ci)},
+         {"halted_fraction_ci95", jinterval(m.halted_ci)},
+         {"out_of_range", m.out_of_range != 0},
+         {"out_of_range_side", m.out_of_range ? Json(out_of_range_side(m.out_of_range)) : Json()},
+         {"replicates_out_of_range", m.replicates_out_of_range}});
   }
   std::ofstream(dir / "matched.json") << rows.dump(2) << "\n";
 }
@@ -204,8 +206,9 @@ Json write_ratios(const fs::path& dir, const StudyResult& r, double reference_ra
       const double day_s = r.run(s, p, 0).outcome.total_time;
       const double mp = mean_over(hp) * day_s, mh = mean_over(hh) * day_s;
       csv << fmt::format("{},{},{:.4f},{:.2f},{:.2f},{},{},{},{},{},{}\n", r.fast_shares[s],
-                         r.settings[p].knob, reference_range, mp, mh, csv_number(a.ratio), csv_number(a.ci.low),
-                         csv_number(a.ci.high), csv_number(b.ratio), csv_number(b.ci.low), csv_number(b.ci.high));
+                         r.settings[p].knob, reference_range, mp, mh, csv_number(a.ratio),
+                         csv_number(a.ci.low), csv_number(a.ci.high), csv_number(b.ratio),
+                         csv_number(b.ci.low), csv_number(b.ci.high));
       rows.push_back({{"fast_share", r.fast_shares[s]},
                       {"threshold", r.settings[p].knob},
                       {"proximity_range_m", reference_range},
@@ -261,8 +264,9 @@ void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t ho
         const double n = static_cast<double>(b.decisions);
         csv << fmt::format("{},{},{:g},{:g},{},{},{},{},{},{},{},{}\n", r.fast_shares[s],
                            r.settings[p].knob, b.low, b.high, b.decisions, b.impacts,
-                           csv_number(b.sum_bad / n), csv_number(b.sum_upper / n), csv_number(b.observed()),
-                           csv_number(b.observed_ci.low), csv_number(b.observed_ci.high), b.realized_impacts);
+                           csv_number(b.sum_bad / n), csv_number(b.sum_upper / n),
+                           csv_number(b.observed()), csv_number(b.observed_ci.low),
+                           csv_number(b.observed_ci.high), b.realized_impacts);
       }
     }
 }
@@ -270,8 +274,8 @@ void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t ho
 /// trace.csv (Fig. 6): the operator of day 0 who spends the most steps within the robot's
 /// reach, with each setting's halts at the first share. Returns that operator's index.
 std::optional<std::size_t> write_trace(const fs::path& dir, const StudyResult& r,
-                                       const models::Scenario& sc,
-                                       const models::PlanarRobot& robot, const models::Plan& plan) {
+                                       const models::Scenario& sc, const models::PlanarRobot& robot,
+                                       const models::Plan& plan) {
   const auto& operators = r.operators.front();
   std::optional<std::size_t> featured;
   std::size_t best = 0;
@@ -337,15 +341,14 @@ Json run_constants(const StudyRecord& o, const StudyCell& sc_cell, const StudyRe
   j["proximity"] = {
       {"range_m", sw.reference_range}, {"range_rule", sw.range_rule}, {"ranges_m", sw.ranges}};
   const auto& ssm = sc_cell.ssm;
-  j["iso_ssm"] = {{"human_speeds", o.sweep.ssm_speeds},
-                  {"reaction_time", ssm.reaction_time},
-                  {"stopping_time", ssm.stopping_time},
-                  {"stopping_distance", "v_r T_s / 2"},
-                  {"intrusion_distance", ssm.intrusion_distance},
-                  {"human_uncertainty", ssm.human_uncertainty},
-                  {"robot_uncertainty", ssm.robot_uncertainty}};
+  j["iso_ssm"] = {
+      {"human_speeds", o.sweep.ssm_speeds},           {"reaction_time", ssm.reaction_time},
+      {"stopping_time", ssm.stopping_time},           {"stopping_distance", "v_r T_s / 2"},
+      {"intrusion_distance", ssm.intrusion_distance}, {"human_uncertainty", ssm.human_uncertainty},
+      {"robot_uncertainty", ssm.robot_uncertainty}};
   j["thresholds"] = o.sweep.thresholds;
-  j["bootstrap"] = {{"replicates", o.bootstrap.replicates}, {"seed", o.bootstrap.seed}, {"level", 0.95}};
+  j["bootstrap"] = {
+      {"replicates", o.bootstrap.replicates}, {"seed", o.bootstrap.seed}, {"level", 0.95}};
   return j;
 }
 
@@ -368,17 +371,17 @@ Json provenance_json(const Provenance& p) {
   out["operator_tracks"] = Json::array();
   for (const auto& f : p.operator_tracks)
     out["operator_tracks"].push_back({{"path", f.path}, {"sha256", f.sha256}});
-  out["operator_model"] =
-      p.operator_model
-          ? Json{{"path", p.operator_model->path}, {"sha256", p.operator_model->sha256}}
-          : Json(nullptr);
+  out["operator_model"] = p.operator_model ? Json{{"path", p.operator_model->path},
+                                                  {"sha256", p.operator_model->sha256}}
+                                           : Json(nullptr);
   out["abstraction_motion_model_checksum"] = p.abstraction_checksum;
   const HeldOut h = held_out(p);
   if (p.predictor_model.empty()) {
     out["predictor_model"] = nullptr;
   } else {
     Json inputs = Json::array();
-    for (const auto& f : p.training_files) inputs.push_back({{"path", f.path}, {"sha256", f.sha256}});
+    for (const auto& f : p.training_files)
+      inputs.push_back({{"path", f.path}, {"sha256", f.sha256}});
     out["predictor_model"] = {{"path", p.predictor_model}, {"training_files", inputs}};
   }
   out["held_out"] = h.held_out ? Json(*h.held_out) : Json(nullptr);
@@ -392,7 +395,6 @@ std::string csv_number(double x, const char* f) {
   return std::isfinite(x) ? fmt::format(fmt::runtime(f), x) : std::string();
 }
 
-
 const char* out_of_range_side(int out_of_range) {
   return out_of_range > 0 ? "above" : out_of_range < 0 ? "below" : "";
 }
@@ -404,8 +406,7 @@ Sweeps make_sweeps(const SweepOptions& o, const models::Scenario& sc,
     s.reference_range = proximity_sensor_range(*o.max_human_speed, sc.stop_time);
     s.range_rule = fmt::format("{} m/s × T_stop", *o.max_human_speed);
   } else {
-    s.reference_range =
-        covered_distance_quantile(paths, sc.dt, sc.stop_time, o.proximity_quantile);
+    s.reference_range = covered_distance_quantile(paths, sc.dt, sc.stop_time, o.proximity_quantile);
     s.range_rule = fmt::format("quantile {} of the distance covered in T_stop = {} s",
                                o.proximity_quantile, sc.stop_time);
   }
@@ -438,9 +439,8 @@ HeldOut held_out(const Provenance& p) {
     for (const auto& h : p.operator_model_inputs) own_model = own_model || training.count(h) > 0;
   }
   return {shared.empty() && !own_model,
-          !shared.empty()
-              ? fmt::format("operator tracks in the model's training files: {}",
-                            fmt::join(shared, ", "))
+          !shared.empty() ? fmt::format("operator tracks in the model's training files: {}",
+                                        fmt::join(shared, ", "))
           : own_model ? "operators simulated from the predictor's model or one fitted on its files"
                       : "no operator track among the model's training files"};
 }
@@ -459,8 +459,9 @@ StudyFiles write_study_outputs(const fs::path& dir, const StudyRecord& record,
   for (const auto& s : result.settings)
     j["settings"].push_back(
         {{"policy", s.family()}, {"setting", s.label()}, {"knob", knob_json(s)}});
-  const models::Plan plan0 = models::realize(*models::with_fast_share(sc.program, so.fast_shares.front()),
-                                             plan_seed(so.seed, 0), so.hours * 3600 + 120);
+  const models::Plan plan0 =
+      models::realize(*models::with_fast_share(sc.program, so.fast_shares.front()),
+                      plan_seed(so.seed, 0), so.hours * 3600 + 120);
   const auto featured = write_trace(dir, result, sc, robot, plan0);
   j["featured_operator"] = featured
                                ? Json{{"id", *featured},
@@ -476,8 +477,7 @@ StudyFiles write_study_outputs(const fs::path& dir, const StudyRecord& record,
   write_calibration(dir, result, cell.predictor.steps);
   StudyFiles files;
   for (const auto& run : result.runs) files.predictions += run.latencies_us.size();
-  files.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  files.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   j["runtime"] = {
       {"seconds", files.seconds}, {"threads", so.threads}, {"predictions", files.predictions}};
   std::ofstream(dir / "outcomes.json") << j.dump(2) << "\n";
