@@ -5,7 +5,7 @@
 # Coverage instrumentation for the libraries the harnesses read through (the tests and the
 # other executables linking them need no libFuzzer: the sanitizer runtimes provide the hooks).
 foreach(lib hrisk_diagnostics hrisk_properties hrisk_lang hrisk_models hrisk_checker
-            hrisk_abstraction)
+            hrisk_abstraction hrisk_api)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
@@ -21,7 +21,8 @@ set(HRISK_FUZZ_HARNESSES
   const:hrisk_lang
   scenario:hrisk_models
   motion_model:hrisk_abstraction
-  abstraction:hrisk_abstraction)
+  abstraction:hrisk_abstraction
+  monitor:hrisk_api)
 
 foreach(entry ${HRISK_FUZZ_HARNESSES})
   string(REPLACE ":" ";" parts ${entry})

@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 src=$PWD
 shared=$src/../shared/reference
 
-ALL="prism_tra prism_lab prism_sta prism_rewards storm_drn property const scenario motion_model abstraction"
+ALL="prism_tra prism_lab prism_sta prism_rewards storm_drn property const scenario motion_model abstraction monitor"
 seconds=60
 if [ $# -gt 0 ] && [[ $1 =~ ^[0-9]+$ ]]; then
   seconds=$1
@@ -40,6 +40,7 @@ seed_globs() {
     scenario) echo "examples/*.yaml" ;;
     motion_model) echo "" ;;
     abstraction) echo "tests/abstraction/data/*.hra" ;;
+    monitor) echo "" ;;
   esac
 }
 

@@ -32,6 +32,12 @@ configure_san() {
 #  system compiler and no -fsanitize, which cannot link the instrumented static libraries;
 #  they test packaging and run in the normal build.
 ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix)$'
+# QUICK=1 (CI's per-change stage) also leaves out the two slowest tests under ASan, 4 minutes of
+# one core together: Cell.PredictGeneralPathAgreesWithTheFastPath (156 s) and
+# Robustness.TenMegabyteFile (90 s); the full run (no QUICK) has them.
+if [ -n "${QUICK:-}" ]; then
+  ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Cell\.PredictGeneralPathAgreesWithTheFastPath|Robustness\.TenMegabyteFile)$'
+fi
 
 run_asan() {
   configure_san
