@@ -6,23 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/splitmix64.hpp"
+
 namespace hrisk::bench {
 
-namespace {
-
-/// SplitMix64 (Steele, Lea & Flood 2014): tiny, fast, identical on every platform.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
-
-}  // namespace
+using hrisk::testing::SplitMix64;
 
 void generate_random_dtmc(const std::filesystem::path& dir, const std::string& stem,
                           std::uint32_t states, std::uint32_t per_state, double bad_fraction,

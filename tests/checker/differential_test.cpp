@@ -40,6 +40,7 @@
 #include "tests/support/check_text.hpp"
 #include "tests/support/random_models.hpp"
 #include "tests/support/random_property.hpp"
+#include "tests/support/shoe_cell.hpp"
 
 namespace hrisk::checker {
 namespace {
@@ -557,40 +558,7 @@ TEST(Differential, BoundedOperatorsAgreeWithTheirQueries) {
 
 // ---- (d) the collision predictor against the general path -----------------------------------
 
-/// The bundled shoe cell on the abstraction of examples/motion-model.json at 10 cm: the
-/// minimum of predictor_abstraction_test.cpp's ShoeCell (the paper's question, or a GO's).
-struct ShoeCell {
-  models::Scenario scenario;
-  std::optional<abstraction::Abstraction> abs;
-  std::unique_ptr<abstraction::KernelTransitions> transitions;
-  models::PlanarRobot robot;
-  models::Plan plan;
-
-  explicit ShoeCell(bool paper) {
-    const std::string src = HRISK_SOURCE_DIR;
-    auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
-    EXPECT_TRUE(sc.scenario);
-    scenario = *sc.scenario;
-    scenario.dx = 0.10;
-    if (paper) {
-      scenario.question = models::Question::plan;
-      scenario.stop_time_tolerance = 0.01;
-      scenario.swept_occupancy = false;
-      scenario.impact_rule = models::ImpactRule::relative_speed;
-    }
-    auto mm = abstraction::load_motion_model(src + "/examples/motion-model.json");
-    EXPECT_TRUE(mm.model) << mm.error;
-    const auto params = abstraction::to_parameters(mm.model->fit, abstraction::PdfChoice::selected);
-    std::string error;
-    auto grid = abstraction::Grid::make({scenario.dx, scenario.dt, 2.5, 1.8, 1, 1}, error);
-    EXPECT_TRUE(grid) << error;
-    abs = abstraction::Abstraction::build(*grid, params);
-    transitions =
-        std::make_unique<abstraction::KernelTransitions>(*abs, static_cast<int>(scenario.steps()));
-    robot = scenario.planar_robot();
-    plan = models::realize(scenario.program, 3, 120);
-  }
-};
+using testing::ShoeCell;
 
 /// `trials` random cell states (positions within 1.5 m of the robot's base, velocities and
 /// accelerations anywhere on the grid) and plan times (anywhere in the plan, so that the horizon
@@ -663,14 +631,14 @@ int random_predictions_match(const ShoeCell& cell, int trials, std::uint64_t see
 
 TEST(Differential, CollisionPredictorEqualsTheGeneralPathFromRandomCellStates) {
   {
-    ShoeCell paper(true);
+    ShoeCell paper(1, 1, true);
     for (const std::size_t m : {1u, 2u, 3u}) {
       SCOPED_TRACE("paper's question, m = " + std::to_string(m) + ", seed " +
                    std::to_string(100 + m));
       EXPECT_GE(random_predictions_match(paper, 25, 100 + m, m), 2);
     }
   }
-  ShoeCell go(false);
+  ShoeCell go(1, 1, false);
   SCOPED_TRACE("a GO's commitment, m = 2, seed 200");
   EXPECT_GE(random_predictions_match(go, 8, 200, 2), 1);
 }

@@ -17,46 +17,12 @@
 #include "models/robot_environment.hpp"
 #include "models/scenario.hpp"
 #include "tests/support/check_text.hpp"
+#include "tests/support/shoe_cell.hpp"
 
 namespace hrisk::checker {
 namespace {
 
-struct ShoeCell {
-  models::Scenario scenario;
-  std::optional<abstraction::Abstraction> abs;
-  std::unique_ptr<abstraction::KernelTransitions> transitions;
-  models::PlanarRobot robot;
-  models::Plan plan;
-
-  /// `paper`: the paper's question (the plan over ceil(0.99 / 0.33) = 3 steps, at the
-  /// instants, relative speed), as before issue 12; otherwise the bundled cell's (a GO's
-  /// commitment with the brake over 5 steps, swept, robot speed).
-  explicit ShoeCell(int dv_factor = 1, int da_factor = 1, bool paper = true) {
-    const std::string src = HRISK_SOURCE_DIR;
-    auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
-    EXPECT_TRUE(sc.scenario);
-    scenario = *sc.scenario;
-    scenario.dx = 0.10;
-    if (paper) {
-      scenario.question = models::Question::plan;
-      scenario.stop_time_tolerance = 0.01;
-      scenario.swept_occupancy = false;
-      scenario.impact_rule = models::ImpactRule::relative_speed;
-    }
-    auto mm = abstraction::load_motion_model(src + "/examples/motion-model.json");
-    EXPECT_TRUE(mm.model) << mm.error;
-    const auto params = abstraction::to_parameters(mm.model->fit, abstraction::PdfChoice::selected);
-    std::string error;
-    auto grid = abstraction::Grid::make(
-        {scenario.dx, scenario.dt, 2.5, 1.8, dv_factor, da_factor}, error);
-    EXPECT_TRUE(grid) << error;
-    abs = abstraction::Abstraction::build(*grid, params);
-    transitions =
-        std::make_unique<abstraction::KernelTransitions>(*abs, static_cast<int>(scenario.steps()));
-    robot = scenario.planar_robot();
-    plan = models::realize(scenario.program, 3, 120);
-  }
-};
+using testing::ShoeCell;
 
 /// Up to `trials` random states around the robot: the predictor (early exit off) against
 /// P=? [ F<=m "impact" ] on the exported local DTMC. Returns how many had a non-zero answer.

@@ -205,14 +205,19 @@ TEST_F(Cell, MonitorNeverCrashesOnRandomBytes) {
 // A tracker jump across the view in one period (an ID swap), 42 m/s, on the shipped 5 cm cell:
 // beyond the speeds the predictor can represent, while the arm moves. The monitor answers HALT
 // with the reason and keeps running (it used to die on an uncaught exception).
+/// The shipped cell's abstraction (5 cm) in `dir`, built by hrisk abstract; its path.
+std::string shipped_abstraction(const hrisk::testing::TempDir& dir) {
+  const std::string hra = (dir.path() / "cell.hra").string();
+  const auto r = sh(std::string(HRISK_BINARY) + " abstract " + HRISK_SOURCE_DIR +
+                    "/examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out " + hra);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  return hra;
+}
+
 TEST(Monitor, ATrackerJumpIsAHaltWithItsReasonNotACrash) {
   hrisk::testing::TempDir dir;
   const std::string src = HRISK_SOURCE_DIR;
-  const std::string hra = (dir.path() / "cell.hra").string();
-  ASSERT_EQ(sh(std::string(HRISK_BINARY) + " abstract " + src +
-               "/examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out " + hra)
-                .exit_code,
-            0);
+  const std::string hra = shipped_abstraction(dir);
   const auto input = dir.write("in.csv",
                                "3.00,1,-2.9,-3.4\n3.33,1,-2.9,-3.4\n3.66,1,-2.9,-3.4\n"
                                "3.99,1,6.9,6.4\n4.32,1,6.9,6.4\n4.65,1,6.9,6.4\n");
@@ -236,11 +241,7 @@ TEST(Monitor, ATrackerJumpIsAHaltWithItsReasonNotACrash) {
 TEST(Predict, AHorizonTooLongForTheGridIsAHaltOverBudgetNotHalfAMinute) {
   hrisk::testing::TempDir dir;
   const std::string src = HRISK_SOURCE_DIR;
-  const std::string hra = (dir.path() / "cell.hra").string();
-  ASSERT_EQ(sh(std::string(HRISK_BINARY) + " abstract " + src +
-               "/examples/motion-model-0.33.json --dx 0.05 --dt 0.33 --out " + hra)
-                .exit_code,
-            0);
+  const std::string hra = shipped_abstraction(dir);
   std::ifstream in(src + "/examples/shoe-cell.yaml");
   std::stringstream ss;
   ss << in.rdbuf();

@@ -15,24 +15,10 @@
 #include <vector>
 
 #include "models/dtmc.hpp"
+#include "tests/support/splitmix64.hpp"
 
 namespace hrisk::testing {
 
-/// SplitMix64 (Steele, Lea & Flood 2014): tiny, fast, identical on every platform.
-struct SplitMix64 {
-  std::uint64_t state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  /// Uniform in [lo, hi] (inclusive; lo <= hi).
-  std::uint64_t between(std::uint64_t lo, std::uint64_t hi) { return lo + next() % (hi - lo + 1); }
-  bool chance(double p) { return uniform() < p; }
-};
 
 /// How random_dtmc() draws a model; every field is a range or a probability, the seed picks
 /// the rest.
