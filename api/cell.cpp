@@ -42,7 +42,7 @@ Decision Cell::decide(const std::vector<checker::HumanState>& people,
       if (std::isfinite(h.x) && std::isfinite(h.y) && !scenario.workspace.contains(h.x, h.y)) {
         p.halt = true;
         p.undecided = 1;
-        p.status = checker::PredictionStatus::outside_grid;
+        p.status = checker::PredictionStatus::outside_workspace;
         p.decided_by = fmt::format("outside the workspace at ({}, {})", h.x, h.y);
       } else {
         p = predictor->predict(h, state);

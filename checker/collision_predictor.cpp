@@ -208,6 +208,7 @@ const char* to_string(PredictionStatus status) {
     case PredictionStatus::not_finite: return "not finite";
     case PredictionStatus::outside_velocity_range: return "outside the velocity range";
     case PredictionStatus::outside_grid: return "outside the grid";
+    case PredictionStatus::outside_workspace: return "outside the workspace";
     case PredictionStatus::beyond_plan: return "beyond the plan";
     case PredictionStatus::bad_distribution: return "bad distribution";
     case PredictionStatus::out_of_memory: return "out of memory";

@@ -61,6 +61,7 @@ enum class PredictionStatus : std::uint8_t {
   not_finite,              ///< a position, velocity, acceleration, weight or time is NaN or ±inf
   outside_velocity_range,  ///< a velocity beyond the abstraction's grid (velocity_radius)
   outside_grid,            ///< a position beyond the cells the propagation can index (±32767)
+  outside_workspace,       ///< outside the scenario's workspace (set by api's Cell::decide)
   beyond_plan,             ///< a plan time before 0 or after the plan's end
   bad_distribution,        ///< weights negative, all zero or summing to more than 1
   out_of_memory,           ///< the propagation could not allocate its states

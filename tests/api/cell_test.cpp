@@ -49,6 +49,8 @@ TEST(CellApi, WhatItCannotPredictIsAHaltWithTheReason) {
   const auto outside = cell.decide({{50, 50, 0, 0}}, 1);
   EXPECT_TRUE(outside.halt);
   EXPECT_EQ(outside.reason, "person 0: outside the workspace at (50, 50)");
+  ASSERT_EQ(outside.people.size(), 1u);
+  EXPECT_EQ(outside.people[0].status, checker::PredictionStatus::outside_workspace);
   const auto jump = cell.decide({{1, 1, 20, 0}}, 1);
   EXPECT_TRUE(jump.halt);
   EXPECT_NE(jump.reason.find("beyond the abstraction's range"), std::string::npos) << jump.reason;
