@@ -36,6 +36,22 @@ void add_model_options(CLI::App& cmd, ModelOptions& options) {
       ->check(real_in(0, 1));
 }
 
+namespace {
+
+/// The model of a load, its errors printed (and its warnings too, unless `warnings` takes them).
+std::optional<models::Dtmc> reported(models::LoadResult result,
+                                     std::vector<models::FileIssue>* warnings) {
+  for (const auto& issue : result.issues) {
+    if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
+      warnings->push_back(issue);
+    else
+      std::cerr << models::format(issue);
+  }
+  return std::move(result.model);
+}
+
+}  // namespace
+
 std::optional<models::Dtmc> load_model(const ModelOptions& options,
                                        std::vector<models::FileIssue>* warnings) {
   std::filesystem::path tra = options.path;
@@ -51,14 +67,7 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
                    "--state-rewards and --trans-rewards apply to PRISM's .tra only\n";
       return std::nullopt;
     }
-    auto result = models::load_storm_drn(tra, build);
-    for (const auto& issue : result.issues) {
-      if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
-        warnings->push_back(issue);
-      else
-        std::cerr << models::format(issue);
-    }
-    return std::move(result.model);
+    return reported(models::load_storm_drn(tra, build), warnings);
   }
   if (!tra.has_extension() && !std::filesystem::exists(tra)) tra += ".tra";
   auto paths = models::sibling_paths(tra);
@@ -68,14 +77,7 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
     paths.state_rewards.assign(options.state_rewards.begin(), options.state_rewards.end());
     paths.transition_rewards.assign(options.trans_rewards.begin(), options.trans_rewards.end());
   }
-  auto result = models::load_prism_explicit(paths, build);
-  for (const auto& issue : result.issues) {
-    if (issue.severity == models::FileIssue::Severity::warning && warnings != nullptr)
-      warnings->push_back(issue);
-    else
-      std::cerr << models::format(issue);
-  }
-  return std::move(result.model);
+  return reported(models::load_prism_explicit(paths, build), warnings);
 }
 
 std::string format_number(double value) {
