@@ -14,6 +14,7 @@
 #endif
 
 #include "checker/detail/graph.hpp"
+#include "checker/detail/row_times.hpp"
 
 namespace hrisk::checker {
 
@@ -128,20 +129,10 @@ struct Csr {
   std::size_t work(int s) const { return static_cast<std::size_t>(outer[s + 1] - outer[s]) + 1; }
 };
 
-// Row s of P times x, summed in index order (the order every thread count keeps). It first
-// asks for the matrix's values and columns kStreamAhead bytes further on: the products stream
-// both arrays, and on these machines the prefetch saves 20-30 % of a product's time
-// (docs/benchmarks.md), while prefetching the gathered x entries saves nothing measurable.
-// (A prefetch never faults; the clamp keeps the address inside the arrays.)
-constexpr int kStreamAhead = 2048;
-
+// Row s of P times x, summed in index order (the order every thread count keeps), with the
+// stream prefetch of checker/detail/row_times.hpp.
 inline double row_times(const Csr& P, int s, const double* x) {
-  const int room = P.nnz - 1 - P.outer[s];
-  __builtin_prefetch(P.value + P.outer[s] + std::min(room, kStreamAhead / 8), 0, 0);
-  __builtin_prefetch(P.inner + P.outer[s] + std::min(room, kStreamAhead / 4), 0, 0);
-  double sum = 0.0;
-  for (int k = P.outer[s]; k < P.outer[s + 1]; ++k) sum += P.value[k] * x[P.inner[k]];
-  return sum;
+  return detail::row_times(P.outer, P.inner, P.value, P.nnz, s, x);
 }
 
 // Runs `steps` double-buffered steps over `count` items (rows): step(t, in, out, begin, end)

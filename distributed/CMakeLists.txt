@@ -2,6 +2,7 @@
 # executable. Only configured when the top level found PETSc and MPI (option HRISK_MPI).
 add_library(hrisk_distributed
   petsc.cpp
+  blocks.cpp
   import.cpp
   check.cpp
 )

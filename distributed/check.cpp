@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "checker/state_sets.hpp"
+#include "distributed/blocks.hpp"
 #include "properties/canonical.hpp"
 #include "properties/evaluate.hpp"
 
@@ -40,45 +41,25 @@ double all_reduce(double v, MPI_Op op, MPI_Comm comm) {
   return out;
 }
 
-/// The rows of the matrix as graphs: each rank's diagonal block (local columns) and
-/// off-diagonal block (ghost columns), the local predecessors within the diagonal block,
-/// and the scatter that brings the ghost columns' values.
+/// The rows of the matrix as graphs: each rank's diagonal block (local columns) with its
+/// local predecessors (the transpose of the block's pattern), and the off-diagonal block
+/// (ghost columns), whose reached states the ranks exchange.
 class Graph {
  public:
-  Graph(Mat P, MPI_Comm comm) : comm_(comm) {
-    ok(MatMPIAIJGetSeqAIJ(P, &diag_, &off_, &garray_), "MatMPIAIJGetSeqAIJ");
-    PetscBool done;
-    ok(MatGetRowIJ(diag_, 0, PETSC_FALSE, PETSC_FALSE, &rows_, &dia_, &dja_, &done), "MatGetRowIJ");
-    PetscInt off_rows;
-    ok(MatGetRowIJ(off_, 0, PETSC_FALSE, PETSC_FALSE, &off_rows, &oia_, &oja_, &done),
-       "MatGetRowIJ");
-    PetscInt ghost_count;
-    ok(MatGetSize(off_, nullptr, &ghost_count), "MatGetSize");
-    ghosts_ = ghost_count;
-    // Predecessors within the block: the transpose of its pattern.
-    const auto n = static_cast<std::size_t>(rows_);
+  Graph(Blocks& blocks, MPI_Comm comm) : blocks_(blocks), comm_(comm) {
+    const auto& d = blocks.diagonal();
+    const PetscInt rows = blocks.rows();
+    const auto n = static_cast<std::size_t>(rows);
     pred_start_.assign(n + 1, 0);
-    for (PetscInt k = 0; k < dia_[rows_]; ++k) ++pred_start_[static_cast<std::size_t>(dja_[k]) + 1];
+    for (PetscInt k = 0; k < d.outer[rows]; ++k)
+      ++pred_start_[static_cast<std::size_t>(d.inner[k]) + 1];
     for (std::size_t j = 0; j < n; ++j) pred_start_[j + 1] += pred_start_[j];
-    pred_.resize(static_cast<std::size_t>(dia_[rows_]));
+    pred_.resize(static_cast<std::size_t>(d.outer[rows]));
     std::vector<PetscInt> fill(pred_start_.begin(), pred_start_.end() - 1);
-    for (PetscInt s = 0; s < rows_; ++s)
-      for (PetscInt k = dia_[s]; k < dia_[s + 1]; ++k)
-        pred_[static_cast<std::size_t>(fill[static_cast<std::size_t>(dja_[k])]++)] = s;
-    ok(MatCreateVecs(P, global_.out(), nullptr), "MatCreateVecs");
-    ok(VecCreateSeq(PETSC_COMM_SELF, ghosts_, ghost_.out()), "VecCreateSeq");
-    ok(ISCreateGeneral(PETSC_COMM_SELF, ghosts_, garray_, PETSC_COPY_VALUES, ghost_is_.out()),
-       "ISCreateGeneral");
-    ok(VecScatterCreate(global_.get(), ghost_is_.get(), ghost_.get(), nullptr, scatter_.out()),
-       "VecScatterCreate");
-  }
-  Graph(const Graph&) = delete;
-  Graph& operator=(const Graph&) = delete;
-  ~Graph() {
-    PetscBool done;
-    MatRestoreRowIJ(diag_, 0, PETSC_FALSE, PETSC_FALSE, &rows_, &dia_, &dja_, &done);
-    PetscInt off_rows;
-    MatRestoreRowIJ(off_, 0, PETSC_FALSE, PETSC_FALSE, &off_rows, &oia_, &oja_, &done);
+    for (PetscInt s = 0; s < rows; ++s)
+      for (PetscInt k = d.outer[s]; k < d.outer[s + 1]; ++k)
+        pred_[static_cast<std::size_t>(fill[static_cast<std::size_t>(d.inner[k])]++)] = s;
+    global_ = blocks.vec();
   }
 
   /// The states in `through` with a path through `through` states to `targets` (and the
@@ -86,7 +67,8 @@ class Graph {
   /// ghost columns, until no rank finds a new state.
   std::vector<char> can_reach(const std::vector<char>& targets, const std::vector<char>& through,
                               std::size_t& rounds) {
-    const auto n = static_cast<std::size_t>(rows_);
+    const auto n = static_cast<std::size_t>(blocks_.rows());
+    const auto& off = blocks_.off_diagonal();
     std::vector<char> reach = targets;
     std::vector<PetscInt> queue;
     for (std::size_t s = 0; s < n; ++s)
@@ -109,38 +91,26 @@ class Graph {
       ok(VecGetArray(global_.get(), &g), "VecGetArray");
       for (std::size_t s = 0; s < n; ++s) g[s] = reach[s] ? 1.0 : 0.0;
       ok(VecRestoreArray(global_.get(), &g), "VecRestoreArray");
-      ok(VecScatterBegin(scatter_.get(), global_.get(), ghost_.get(), INSERT_VALUES,
-                         SCATTER_FORWARD),
-         "VecScatterBegin");
-      ok(VecScatterEnd(scatter_.get(), global_.get(), ghost_.get(), INSERT_VALUES, SCATTER_FORWARD),
-         "VecScatterEnd");
-      const PetscScalar* h;
-      ok(VecGetArrayRead(ghost_.get(), &h), "VecGetArrayRead");
+      const auto h = blocks_.gather(global_.get());
       for (std::size_t s = 0; s < n; ++s) {
         if (reach[s] || !through[s]) continue;
-        for (PetscInt k = oia_[s]; k < oia_[s + 1]; ++k)
-          if (h[oja_[k]] != 0.0) {
+        for (PetscInt k = off.outer[s]; k < off.outer[s + 1]; ++k)
+          if (h[static_cast<std::size_t>(off.inner[k])] != 0.0) {
             reach[s] = 1;
             queue.push_back(static_cast<PetscInt>(s));
             break;
           }
       }
-      ok(VecRestoreArrayRead(ghost_.get(), &h), "VecRestoreArrayRead");
       if (!any_rank(!queue.empty(), comm_)) break;
     }
     return reach;
   }
 
  private:
+  Blocks& blocks_;
   MPI_Comm comm_;
-  Mat diag_ = nullptr, off_ = nullptr;
-  const PetscInt* garray_ = nullptr;
-  PetscInt rows_ = 0, ghosts_ = 0;
-  const PetscInt *dia_ = nullptr, *dja_ = nullptr, *oia_ = nullptr, *oja_ = nullptr;
   std::vector<PetscInt> pred_start_, pred_;
-  VecHandle global_, ghost_;
-  IsHandle ghost_is_;
-  ScatterHandle scatter_;
+  VecHandle global_;
 };
 
 /// What until() computed.
@@ -489,48 +459,63 @@ class Engine {
     return x;
   }
 
+  Blocks& blocks() {
+    if (!blocks_) blocks_ = std::make_unique<Blocks>(P());
+    return *blocks_;
+  }
+
   /// P x.
-  Local multiply(const Local& x) const {
+  Local multiply(const Local& x) {
     auto in = vec(), out = vec();
     set(in.get(), x);
-    ok(MatMult(P(), in.get(), out.get()), "MatMult");
+    std::vector<PetscInt> all(local_);
+    for (std::size_t s = 0; s < local_; ++s) all[s] = static_cast<PetscInt>(s);
+    blocks().multiply(in.get(), all, out.get());
     return get(out.get());
   }
 
-  Local next(const Local& psi) const {
+  Local next(const Local& psi) {
     Local indicator(local_);
     for (std::size_t s = 0; s < local_; ++s) indicator[s] = psi[s] != 0 ? 1.0 : 0.0;
     return multiply(indicator);
   }
 
-  /// P(phi U[lower, upper] psi): upper - lower products over phi & !psi with psi fixed at 1,
-  /// then lower products over phi (checker/bounded_until.cpp).
+  /// P(phi U[lower, upper] psi): upper - lower products over the phi & !psi rows with the psi
+  /// rows fixed at 1 and the others at 0, then lower products over the phi rows with the
+  /// others at 0 (checker/bounded_until.cpp's two phases). Only the rows that change are
+  /// multiplied (Blocks::multiply), into two buffers that swap.
   Local bounded_until(const Local& phi, const Local& psi, std::size_t lower, std::size_t upper) {
-    auto x = vec(), y = vec(), active = vec(), goal = vec(), phi_mask = vec();
-    Local a(local_), g(local_), f(local_);
+    auto& B = blocks();
+    auto x = vec(), y = vec();
+    Local fixed(local_);
+    std::vector<PetscInt> active, in_phi, outside_phi;
     for (std::size_t s = 0; s < local_; ++s) {
-      g[s] = psi[s] != 0 ? 1.0 : 0.0;
-      a[s] = phi[s] != 0 && psi[s] == 0 ? 1.0 : 0.0;
-      f[s] = phi[s] != 0 ? 1.0 : 0.0;
+      const auto row = static_cast<PetscInt>(s);
+      fixed[s] = psi[s] != 0 ? 1.0 : 0.0;
+      if (phi[s] != 0 && psi[s] == 0) active.push_back(row);
+      (phi[s] != 0 ? in_phi : outside_phi).push_back(row);
     }
-    set(active.get(), a);
-    set(goal.get(), g);
-    set(phi_mask.get(), f);
-    ok(VecCopy(goal.get(), x.get()), "VecCopy");
+    set(x.get(), fixed);
+    set(y.get(), fixed);
     for (std::size_t t = 0; t < upper - lower; ++t) {
-      ok(MatMult(P(), x.get(), y.get()), "MatMult");
-      ok(VecPointwiseMult(x.get(), y.get(), active.get()), "VecPointwiseMult");
-      ok(VecAXPY(x.get(), 1.0, goal.get()), "VecAXPY");
+      B.multiply(x.get(), active, y.get());
+      std::swap(x, y);
     }
     for (std::size_t t = 0; t < lower; ++t) {
-      ok(MatMult(P(), x.get(), y.get()), "MatMult");
-      ok(VecPointwiseMult(x.get(), y.get(), phi_mask.get()), "VecPointwiseMult");
+      B.multiply(x.get(), in_phi, y.get());
+      if (t < 2) {  // each buffer's rows outside phi once: from psi's 1 to 0
+        PetscScalar* out;
+        ok(VecGetArray(y.get(), &out), "VecGetArray");
+        for (PetscInt s : outside_phi) out[s] = 0.0;
+        ok(VecRestoreArray(y.get(), &out), "VecRestoreArray");
+      }
+      std::swap(x, y);
     }
     return get(x.get());
   }
 
   Graph& graph() {
-    if (!graph_) graph_ = std::make_unique<Graph>(P(), comm_);
+    if (!graph_) graph_ = std::make_unique<Graph>(blocks(), comm_);
     return *graph_;
   }
 
@@ -737,6 +722,7 @@ class Engine {
   const CheckOptions& options_;
   MPI_Comm comm_;
   std::size_t local_;
+  std::unique_ptr<Blocks> blocks_;  // before graph_, which refers to it
   std::unique_ptr<Graph> graph_;
   std::string top_method_;
   std::size_t top_iterations_ = 0;
