@@ -532,22 +532,94 @@ std::optional<Diagnostic> first_error(const std::vector<Diagnostic>& issues) {
   return issues.front();
 }
 
-/// The `.lab` file, parsed whole by every rank as the serial reader parses it (n bits per
-/// label), each rank keeping its own rows.
-std::optional<Diagnostic> read_lab(std::string_view text, const std::string& file, Model& m,
-                                   std::vector<LocalLabel>& labels) {
-  std::vector<Diagnostic> issues;
-  models::detail::Reporter r{file, issues};
-  auto parsed = models::detail::parse_lab(text, static_cast<std::size_t>(m.num_states), r);
-  if (!parsed) return first_error(issues);
-  const auto first = static_cast<std::size_t>(m.first);
-  const auto local = static_cast<std::size_t>(m.local_size());
-  for (auto& [name, set] : *parsed) {
-    LocalLabel l{std::move(name), std::vector<char>(local, 0)};
-    for (std::size_t i = 0; i < local; ++i) l.states[i] = set[first + i] ? 1 : 0;
-    labels.push_back(std::move(l));
+/// The `.lab` file by byte ranges, as the `.tra`: every rank parses the header, then the
+/// whole lines of its own share of the body with the serial reader's line parser; the labels
+/// of states that another rank owns go to it in one MPI_Alltoallv. A rank holds its own rows'
+/// labels only (a byte a state a label). Errors are the serial reader's, located by the line
+/// in the file; the first in file order is reported.
+bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabel>& labels,
+              std::vector<Diagnostic>& issues, MPI_Comm comm) {
+  namespace md = models::detail;
+  const Ranks ranks(comm);
+  const std::string file = path.string();
+  MappedFile mapped;
+  {
+    std::optional<Diagnostic> error;
+    if (auto e = open_file(mapped, path)) error = error_at(file, 0, *e);
+    if (report_first(error, issues, comm)) return false;
   }
-  return std::nullopt;
+  const auto text = mapped.text();
+  const auto n = static_cast<std::size_t>(m.num_states);
+  const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
+  std::vector<Diagnostic> found;
+  md::Reporter r{file, found};
+  // The header: the same on every rank, and so is its error.
+  auto header = md::parse_lab_header(text, n, static_cast<double>(last - first) + 16, r);
+  if (report_first(first_error(found), issues, comm)) return false;
+
+  // This rank's lines: equal cuts of the body moved forward to line starts.
+  const std::size_t body = header->body, body_size = text.size() - body;
+  const auto start_of = [&](int rank) {
+    if (rank >= ranks.size) return text.size();
+    auto p = body + static_cast<std::size_t>(static_cast<double>(body_size) * rank / ranks.size);
+    while (p > body && p < text.size() && text[p - 1] != '\n') ++p;
+    return p;
+  };
+  const std::size_t begin = start_of(ranks.rank), end = start_of(ranks.rank + 1);
+  const auto own = text.substr(begin, end - begin);
+  const auto newlines = [](std::string_view t) {
+    return static_cast<std::uint64_t>(std::count(t.begin(), t.end(), '\n'));
+  };
+  const auto lines_before = newlines(text.substr(0, body)) + sum_before(newlines(own), comm);
+
+  for (const auto& name : header->names)
+    labels.push_back({name, std::vector<char>(last - first, 0)});
+  const auto firsts = all_gather(first, comm);
+  std::vector<std::vector<std::uint64_t>> outgoing(static_cast<std::size_t>(ranks.size));
+  md::parse_lab_lines(
+      own, lines_before, n, *header, r, [&](std::size_t s, const std::vector<std::size_t>& slots) {
+        if (s >= first && s < last) {
+          for (auto slot : slots) labels[slot].states[s - first] = 1;
+          return;
+        }
+        // The owner: the last rank whose rows start at or before s.
+        const auto owner = std::upper_bound(firsts.begin(), firsts.end(), s) - firsts.begin() - 1;
+        auto& to = outgoing[static_cast<std::size_t>(owner)];
+        for (auto slot : slots) to.insert(to.end(), {s, slot});
+      });
+  if (report_first(first_error(found), issues, comm)) return false;
+
+  // (state, slot) pairs to their owners.
+  std::vector<int> send_counts(outgoing.size()), recv_counts(outgoing.size());
+  std::vector<int> send_at(outgoing.size()), recv_at(outgoing.size());
+  std::vector<std::uint64_t> send;
+  for (std::size_t q = 0; q < outgoing.size(); ++q) {
+    send_at[q] = static_cast<int>(send.size());
+    send_counts[q] = static_cast<int>(outgoing[q].size());
+    send.insert(send.end(), outgoing[q].begin(), outgoing[q].end());
+  }
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm);
+  std::size_t received = 0;
+  for (std::size_t q = 0; q < outgoing.size(); ++q) {
+    recv_at[q] = static_cast<int>(received);
+    received += static_cast<std::size_t>(recv_counts[q]);
+  }
+  std::vector<std::uint64_t> recv(received);
+  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_UINT64_T, recv.data(),
+                recv_counts.data(), recv_at.data(), MPI_UINT64_T, comm);
+  for (std::size_t k = 0; k + 1 < recv.size(); k += 2)
+    labels[recv[k + 1]].states[recv[k] - first] = 1;
+
+  // "init" declared and carried by a state (reported by rank 0, at the header).
+  std::uint64_t init_states = 0;
+  for (const auto& l : labels)
+    if (l.name == "init")
+      init_states = static_cast<std::uint64_t>(std::count(l.states.begin(), l.states.end(), 1));
+  std::optional<Diagnostic> init_error;
+  if (auto problem = md::lab_init_problem(*header, sum_ranks(init_states, comm));
+      problem && ranks.rank == 0)
+    init_error = error_at(file, header->line, *problem);
+  return !report_first(init_error, issues, comm);
 }
 
 /// The `.sta` file, parsed whole by every rank as the serial reader parses it (8 bytes per
@@ -605,13 +677,7 @@ LoadResult load(const Paths& paths, const LoadOptions& options, MPI_Comm comm) {
 
   // Labels, then variables (the serial reader's order: their errors come before the rows').
   std::vector<LocalLabel> labels;
-  if (paths.lab && !read_side_file(
-                       *paths.lab,
-                       [&](std::string_view text, const std::string& f) {
-                         return read_lab(text, f, model, labels);
-                       },
-                       result.issues, comm))
-    return result;
+  if (paths.lab && !read_lab(*paths.lab, model, labels, result.issues, comm)) return result;
   if (paths.sta &&
       !read_side_file(
           *paths.sta,

@@ -821,17 +821,17 @@ bool read_tra(const MappedFile& file, const BuildOptions& options, std::size_t p
 
 }  // namespace
 
-std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std::size_t n,
-                                                      Reporter& r) {
+std::optional<detail::LabHeader> detail::parse_lab_header(std::string_view text, std::size_t n,
+                                                          double bytes_per_label, Reporter& r) {
   Lines lines(text);
   std::string_view line;
   if (!lines.next(line)) {
     r.error(0, "the file is empty; expected a header such as 0=\"init\" 1=\"deadlock\"");
     return std::nullopt;
   }
-  const std::size_t header_line = lines.number();
-  std::map<std::size_t, std::size_t> slot_of_index;  // label index in file -> slot
-  ParsedLabels labels;
+  LabHeader h;
+  h.line = lines.number();
+  h.body = text.size() - lines.rest().size();
   std::unordered_set<std::string> names;
   for (auto f = field(line); !f.empty(); f = field(line)) {
     auto eq = f.find('=');
@@ -840,32 +840,41 @@ std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std
     if (eq == std::string_view::npos || !parse_number(f.substr(0, eq), index) || name.size() < 2 ||
         name.front() != '"' || name.back() != '"' ||
         !is_identifier(name.substr(1, name.size() - 2))) {
-      r.error(header_line,
+      r.error(h.line,
               "expected a label declaration INDEX=\"NAME\" (e.g. 0=\"init\"), found " + quote(f));
       return std::nullopt;
     }
     std::string label(name.substr(1, name.size() - 2));
-    if (slot_of_index.count(index)) {
-      r.error(header_line, "label index " + std::to_string(index) + " is declared twice");
+    if (h.slot_of_index.count(index)) {
+      r.error(h.line, "label index " + std::to_string(index) + " is declared twice");
       return std::nullopt;
     }
     if (!names.insert(label).second) {  // a set: a header may declare 10^5 labels
-      r.error(header_line, "label \"" + label + "\" is declared twice");
+      r.error(h.line, "label \"" + label + "\" is declared twice");
       return std::nullopt;
     }
-    if (static_cast<double>(labels.size() + 1) * (static_cast<double>(n) / 8 + 16) >
+    if (static_cast<double>(h.names.size() + 1) * bytes_per_label >
         static_cast<double>(physical_memory())) {
-      r.error(header_line,
+      r.error(h.line,
               "the header declares more labels than fit in this machine's memory "
               "for " +
-                  std::to_string(n) + " states (" + std::to_string(labels.size() + 1) + " so far)");
+                  std::to_string(n) + " states (" + std::to_string(h.names.size() + 1) +
+                  " so far)");
       return std::nullopt;
     }
-    slot_of_index[index] = labels.size();
-    labels.emplace_back(std::move(label), StateSet(n, false));
+    h.slot_of_index[index] = h.names.size();
+    h.names.push_back(std::move(label));
   }
+  return h;
+}
+
+bool detail::parse_lab_lines(std::string_view text, std::size_t lines_before, std::size_t n,
+                             const LabHeader& h, Reporter& r, const LabLineSink& on_line) {
+  Lines lines(text);
+  std::string_view line;
+  std::vector<std::size_t> slots;
   while (lines.next(line)) {
-    const std::size_t ln = lines.number();
+    const std::size_t ln = lines_before + lines.number();
     auto colon = line.find(':');
     std::size_t s = 0;
     auto head = line.substr(0, colon);
@@ -873,42 +882,63 @@ std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std
     while (!head.empty() && is_blank(head.back())) head.remove_suffix(1);
     if (colon == std::string_view::npos || !parse_number(head, s)) {
       r.error(ln, "expected 'STATE: LABEL_INDEX ...', found " + quote(line));
-      return std::nullopt;
+      return false;
     }
     if (s >= n) {
       r.error(ln, "state index " + std::to_string(s) + " out of range: the model has " +
                       std::to_string(n) + " states (0.." + std::to_string(n - 1) + ")");
-      return std::nullopt;
+      return false;
     }
     auto rest = line.substr(colon + 1);
+    slots.clear();
     for (auto f = field(rest); !f.empty(); f = field(rest)) {
       std::size_t index = 0;
       if (!parse_number(f, index)) {
         r.error(ln, "expected a label index (a non-negative integer), found " + quote(f));
-        return std::nullopt;
+        return false;
       }
-      auto it = slot_of_index.find(index);
-      if (it == slot_of_index.end()) {
+      auto it = h.slot_of_index.find(index);
+      if (it == h.slot_of_index.end()) {
         r.error(ln, "label index " + std::to_string(index) +
-                        " was never declared in the header (line " + std::to_string(header_line) +
-                        ")");
-        return std::nullopt;
+                        " was never declared in the header (line " + std::to_string(h.line) + ")");
+        return false;
       }
-      labels[it->second].second[s] = true;
+      slots.push_back(it->second);
     }
+    on_line(s, slots);
   }
-  for (const auto& [name, set] : labels)
-    if (name == "init") {
-      if (count(set) == 0) {
-        r.error(header_line,
-                "no state carries the \"init\" label: the model has no initial states");
-        return std::nullopt;
-      }
-      return labels;
-    }
-  r.error(header_line,
-          "the header does not declare the \"init\" label: the model has no initial states");
+  return true;
+}
+
+std::optional<std::string> detail::lab_init_problem(const LabHeader& h, std::uint64_t init_states) {
+  if (std::find(h.names.begin(), h.names.end(), "init") == h.names.end())
+    return "the header does not declare the \"init\" label: the model has no initial states";
+  if (init_states == 0)
+    return "no state carries the \"init\" label: the model has no initial states";
   return std::nullopt;
+}
+
+std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std::size_t n,
+                                                      Reporter& r) {
+  auto h = parse_lab_header(text, n, static_cast<double>(n) / 8 + 16, r);
+  if (!h) return std::nullopt;
+  ParsedLabels labels;
+  for (const auto& name : h->names) labels.emplace_back(name, StateSet(n, false));
+  const auto lines_before = static_cast<std::size_t>(
+      std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(h->body), '\n'));
+  if (!parse_lab_lines(text.substr(h->body), lines_before, n, *h, r,
+                       [&](std::size_t s, const std::vector<std::size_t>& slots) {
+                         for (auto slot : slots) labels[slot].second[s] = true;
+                       }))
+    return std::nullopt;
+  std::uint64_t init_states = 0;
+  for (const auto& [name, set] : labels)
+    if (name == "init") init_states = count(set);
+  if (auto problem = lab_init_problem(*h, init_states)) {
+    r.error(h->line, *problem);
+    return std::nullopt;
+  }
+  return labels;
 }
 
 // Long because it is a sequence of located checks in file order (the header's variable names, then

@@ -7,6 +7,9 @@
 // row problems, so that both engines report a file's errors in the same words.
 
 #include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,6 +24,33 @@ namespace hrisk::models::detail {
 
 /// The labels of a `.lab` file in declaration order, each with its states (n bits each).
 using ParsedLabels = std::vector<std::pair<std::string, StateSet>>;
+
+/// A `.lab` file's header: the labels in declaration order and the slot of each index.
+struct LabHeader {
+  std::vector<std::string> names;
+  std::map<std::size_t, std::size_t> slot_of_index;  // label index in the file -> slot
+  std::size_t line = 0;                              // the header's line number
+  std::size_t body = 0;                              // the byte after the header line
+};
+
+/// Parses the header of a `.lab` file (its first line that is neither blank nor a comment)
+/// for a model of `n` states whose labels take `bytes_per_label` each (refused beyond the
+/// machine's memory). Reports the first error to `r`, then returns nothing.
+std::optional<LabHeader> parse_lab_header(std::string_view text, std::size_t n,
+                                          double bytes_per_label, Reporter& r);
+
+/// Called for each line of a `.lab` body: the state and the slots of its labels.
+using LabLineSink = std::function<void(std::size_t, const std::vector<std::size_t>&)>;
+
+/// Parses whole lines of a `.lab` body (`text`, preceded in the file by `lines_before`
+/// lines): each line's state and label indices, checked against `n` and the header. Reports
+/// the first error to `r` (located by its line in the file), then returns false.
+bool parse_lab_lines(std::string_view text, std::size_t lines_before, std::size_t n,
+                     const LabHeader& header, Reporter& r, const LabLineSink& on_line);
+
+/// What is wrong with a parsed `.lab` whose "init" label has `init_states` states: no
+/// "init" declared, or none carrying it (reported at the header's line), else nothing.
+std::optional<std::string> lab_init_problem(const LabHeader& header, std::uint64_t init_states);
 
 /// Parses a `.lab` file for a model of `n` states: the header's labels and the states
 /// listed for each. Reports the first error to `r` (then returns nothing), also a header

@@ -188,6 +188,89 @@ TEST(DistributedImport, ReportsLabAndStaErrorsAsTheSerialReader) {
   }
 }
 
+/// A `.lab` for `chain(100)` listing every state on its own line in `order` (the header on
+/// line 1): "init" on state 0, "odd" on the odd states, "high" on states >= 90.
+std::string chain_lab(const std::vector<int>& order) {
+  std::string out = "0=\"init\" 1=\"odd\" 2=\"high\"\n";
+  for (int s : order) {
+    out += std::to_string(s) + ":";
+    if (s == 0) out += " 0";
+    if (s % 2 == 1) out += " 1";
+    if (s >= 90) out += " 2";
+    out += "\n";
+  }
+  return out;
+}
+
+// Each rank reads its own byte range of the .lab: with the states listed backwards, the
+// states a rank reads are the other rank's rows and reach their owner by the exchange; the
+// labels, so the values, are the serial reader's.
+TEST(DistributedImport, ReadsTheLabByByteRangesInAnyStateOrder) {
+  std::vector<int> forward(100), backward;
+  for (int s = 0; s < 100; ++s) forward[static_cast<std::size_t>(s)] = s;
+  backward.assign(forward.rbegin(), forward.rend());
+  for (const auto* order : {&forward, &backward}) {
+    TempDir dir;
+    const auto tra = dir.write("m.tra", chain(100));
+    dir.write("m.lab", chain_lab(*order));
+    const auto props = dir.write("p.pctl",
+                                 "filter(count, \"odd\", true)\nfilter(count, \"high\" & "
+                                 "\"odd\", true)\nP=? [ F<=60 \"high\" ]\n"
+                                 "filter(sum, P=? [ X \"odd\" ], \"high\")\n");
+    const std::string args = tra.string() + " --props " + props.string() + " --json";
+    auto serial = testing::hrisk_apart("check --no-forward " + args, dir.path());
+    auto distributed = mpi(args, dir.path());
+    ASSERT_EQ(serial.exit_code, 0) << serial.err;
+    ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
+    const auto a = nlohmann::json::parse(serial.out)["results"];
+    const auto b = nlohmann::json::parse(distributed.out)["results"];
+    ASSERT_EQ(a.size(), 4u);
+    ASSERT_EQ(b.size(), 4u);
+    EXPECT_EQ(b[0]["value"].get<double>(), 50);
+    EXPECT_EQ(b[1]["value"].get<double>(), 5);
+    for (std::size_t i = 0; i < 4; ++i)
+      EXPECT_NEAR(a[i]["value"].get<double>(), b[i]["value"].get<double>(), 1e-12) << i;
+  }
+}
+
+// A bad .lab line that the last rank reads (line 92 of 101) is located by the ranks'
+// newline counts, in the serial reader's words; an "init" that no state carries is found
+// over all ranks and reported at the header.
+TEST(DistributedImport, ReportsTheBadLabLineOfTheLastRank) {
+  std::vector<int> order(100);
+  for (int s = 0; s < 100; ++s) order[static_cast<std::size_t>(s)] = s;
+  const auto lab = chain_lab(order);
+  const auto with_line = [&](std::size_t k, const std::string& text) {  // line k (1-based)
+    std::istringstream in(lab);
+    std::string out, line;
+    for (std::size_t ln = 1; std::getline(in, line); ++ln) out += (ln == k ? text : line) + "\n";
+    return out;
+  };
+  std::string no_init_state = lab;
+  no_init_state.replace(no_init_state.find("\n0: 0\n"), 6, "\n0:\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with_line(92, "90: 2 9"), ":92: error: label index 9 was never declared in the header"},
+      {with_line(92, "90 2"), ":92: error: expected 'STATE: LABEL_INDEX ...', found '90 2'"},
+      {with_line(92, "100: 2"), ":92: error: state index 100 out of range"},
+      {no_init_state, ":1: error: no state carries the \"init\" label"},
+  };
+  for (const auto& [text, expected] : cases) {
+    SCOPED_TRACE(expected);
+    TempDir dir;
+    const auto tra = dir.write("m.tra", chain(100));
+    const auto lab_file = dir.write("m.lab", text);
+    const std::string args =
+        tra.string() + " --props " + dir.write("p.pctl", "P=? [ F<=3 true ]\n").string();
+    auto serial = testing::hrisk_apart("check " + args, dir.path());
+    auto distributed = mpi(args, dir.path());
+    EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
+    EXPECT_EQ(distributed.out, "");
+    EXPECT_EQ(first_error(distributed.err).rfind(lab_file.string() + expected, 0), 0u)
+        << distributed.err;
+    EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
+  }
+}
+
 TEST(DistributedImport, RefusesRowsOutOfOrderAcrossRanks) {
   TempDir dir;
   // Rows 50.. first, then 0..49: the first rank reads rows 50.., the second rank's first row
