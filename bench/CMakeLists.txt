@@ -23,3 +23,6 @@ target_include_directories(hrisk_bench_import PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_executable(hrisk_bench_triad triad.cpp)
 target_link_libraries(hrisk_bench_triad PRIVATE OpenMP::OpenMP_CXX hrisk_warnings)
+
+add_executable(hrisk_bench_gather gather.cpp)
+target_link_libraries(hrisk_bench_gather PRIVATE hrisk_warnings)
