@@ -8,12 +8,10 @@ Blocks::Blocks(Mat P) : matrix_(P) {
   const PetscInt* garray = nullptr;
   ok(MatMPIAIJGetSeqAIJ(P, &diag_mat_, &off_mat_, &garray), "MatMPIAIJGetSeqAIJ");
   PetscBool done;
-  ok(MatGetRowIJ(diag_mat_, 0, PETSC_FALSE, PETSC_FALSE, &rows_, &diag_.outer, &diag_.inner,
-                 &done),
+  ok(MatGetRowIJ(diag_mat_, 0, PETSC_FALSE, PETSC_FALSE, &rows_, &diag_.outer, &diag_.inner, &done),
      "MatGetRowIJ");
   PetscInt off_rows;
-  ok(MatGetRowIJ(off_mat_, 0, PETSC_FALSE, PETSC_FALSE, &off_rows, &off_.outer, &off_.inner,
-                 &done),
+  ok(MatGetRowIJ(off_mat_, 0, PETSC_FALSE, PETSC_FALSE, &off_rows, &off_.outer, &off_.inner, &done),
      "MatGetRowIJ");
   ok(MatSeqAIJGetArrayRead(diag_mat_, &diag_.value), "MatSeqAIJGetArrayRead");
   ok(MatSeqAIJGetArrayRead(off_mat_, &off_.value), "MatSeqAIJGetArrayRead");
