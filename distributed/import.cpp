@@ -532,6 +532,84 @@ std::optional<Diagnostic> first_error(const std::vector<Diagnostic>& issues) {
   return issues.front();
 }
 
+/// Maps a side file (`.lab`, `.sta`) on every rank; false, with the failure reported, if a
+/// rank could not.
+bool open_side_file(MappedFile& mapped, const std::filesystem::path& path,
+                    std::vector<Diagnostic>& issues, MPI_Comm comm) {
+  std::optional<Diagnostic> error;
+  if (auto e = open_file(mapped, path)) error = error_at(path.string(), 0, *e);
+  return !report_first(error, issues, comm);
+}
+
+/// This rank's share of a side file's body (the text after the header line, from `body`):
+/// equal cuts moved forward to line starts, so whole lines; and the number of lines of the
+/// file before it (the header's and the earlier ranks', from their newline counts).
+struct OwnLines {
+  std::string_view text;
+  std::uint64_t lines_before = 0;
+};
+
+OwnLines own_lines(std::string_view text, std::size_t body, MPI_Comm comm) {
+  const Ranks ranks(comm);
+  const std::size_t body_size = text.size() - body;
+  const auto start_of = [&](int rank) {
+    if (rank >= ranks.size) return text.size();
+    auto p = body + static_cast<std::size_t>(static_cast<double>(body_size) * rank / ranks.size);
+    while (p > body && p < text.size() && text[p - 1] != '\n') ++p;
+    return p;
+  };
+  const std::size_t begin = start_of(ranks.rank), end = start_of(ranks.rank + 1);
+  const auto newlines = [](std::string_view t) {
+    return static_cast<std::uint64_t>(std::count(t.begin(), t.end(), '\n'));
+  };
+  OwnLines out{text.substr(begin, end - begin), 0};
+  out.lines_before = newlines(text.substr(0, body)) + sum_before(newlines(out.text), comm);
+  return out;
+}
+
+/// The rank that owns state s: the last whose rows start at or before it (`firsts` from
+/// all_gather; an empty rank shares its successor's first row).
+std::size_t owner_of(const std::vector<std::uint64_t>& firsts, std::uint64_t s) {
+  return static_cast<std::size_t>(std::upper_bound(firsts.begin(), firsts.end(), s) -
+                                  firsts.begin() - 1);
+}
+
+/// Sends outgoing[q] to rank q in one MPI_Alltoallv and returns what the ranks sent this
+/// one, in rank order. Nothing, on every rank, if a share is beyond MPI's int counts.
+template <typename T>
+std::optional<std::vector<T>> exchange(const std::vector<std::vector<T>>& outgoing,
+                                       MPI_Datatype type, MPI_Comm comm) {
+  const std::size_t size = outgoing.size();
+  bool too_big = false;
+  for (const auto& o : outgoing) too_big |= o.size() > std::numeric_limits<int>::max() / 2;
+  if (any_rank(too_big, comm)) return std::nullopt;
+  std::vector<int> send_counts(size), recv_counts(size), send_at(size), recv_at(size);
+  std::vector<T> send;
+  for (std::size_t q = 0; q < size; ++q) {
+    send_at[q] = static_cast<int>(send.size());
+    send_counts[q] = static_cast<int>(outgoing[q].size());
+    send.insert(send.end(), outgoing[q].begin(), outgoing[q].end());
+  }
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm);
+  std::size_t received = 0;
+  for (std::size_t q = 0; q < size; ++q) {
+    recv_at[q] = static_cast<int>(received);
+    received += static_cast<std::size_t>(recv_counts[q]);
+    if (received > static_cast<std::size_t>(std::numeric_limits<int>::max())) too_big = true;
+  }
+  if (any_rank(too_big, comm)) return std::nullopt;
+  std::vector<T> recv(received);
+  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), type, recv.data(),
+                recv_counts.data(), recv_at.data(), type, comm);
+  return recv;
+}
+
+Diagnostic too_much_to_exchange(const std::string& file) {
+  return error_at(file, 0,
+                  "more entries of this file belong to other ranks than one message can carry "
+                  "(2^31); run with more ranks");
+}
+
 /// The `.lab` file by byte ranges, as the `.tra`: every rank parses the header, then the
 /// whole lines of its own share of the body with the serial reader's line parser; the labels
 /// of states that another rank owns go to it in one MPI_Alltoallv. A rank holds its own rows'
@@ -543,11 +621,7 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   const Ranks ranks(comm);
   const std::string file = path.string();
   MappedFile mapped;
-  {
-    std::optional<Diagnostic> error;
-    if (auto e = open_file(mapped, path)) error = error_at(file, 0, *e);
-    if (report_first(error, issues, comm)) return false;
-  }
+  if (!open_side_file(mapped, path, issues, comm)) return false;
   const auto text = mapped.text();
   const auto n = static_cast<std::size_t>(m.num_states);
   const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
@@ -556,59 +630,32 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   // The header: the same on every rank, and so is its error.
   auto header = md::parse_lab_header(text, n, static_cast<double>(last - first) + 16, r);
   if (report_first(first_error(found), issues, comm)) return false;
-
-  // This rank's lines: equal cuts of the body moved forward to line starts.
-  const std::size_t body = header->body, body_size = text.size() - body;
-  const auto start_of = [&](int rank) {
-    if (rank >= ranks.size) return text.size();
-    auto p = body + static_cast<std::size_t>(static_cast<double>(body_size) * rank / ranks.size);
-    while (p > body && p < text.size() && text[p - 1] != '\n') ++p;
-    return p;
-  };
-  const std::size_t begin = start_of(ranks.rank), end = start_of(ranks.rank + 1);
-  const auto own = text.substr(begin, end - begin);
-  const auto newlines = [](std::string_view t) {
-    return static_cast<std::uint64_t>(std::count(t.begin(), t.end(), '\n'));
-  };
-  const auto lines_before = newlines(text.substr(0, body)) + sum_before(newlines(own), comm);
+  const auto own = own_lines(text, header->body, comm);
 
   for (const auto& name : header->names)
     labels.push_back({name, std::vector<char>(last - first, 0)});
   const auto firsts = all_gather(first, comm);
   std::vector<std::vector<std::uint64_t>> outgoing(static_cast<std::size_t>(ranks.size));
-  md::parse_lab_lines(
-      own, lines_before, n, *header, r, [&](std::size_t s, const std::vector<std::size_t>& slots) {
-        if (s >= first && s < last) {
-          for (auto slot : slots) labels[slot].states[s - first] = 1;
-          return;
-        }
-        // The owner: the last rank whose rows start at or before s.
-        const auto owner = std::upper_bound(firsts.begin(), firsts.end(), s) - firsts.begin() - 1;
-        auto& to = outgoing[static_cast<std::size_t>(owner)];
-        for (auto slot : slots) to.insert(to.end(), {s, slot});
-      });
+  md::parse_lab_lines(own.text, own.lines_before, n, *header, r,
+                      [&](std::size_t s, const std::vector<std::size_t>& slots) {
+                        if (s >= first && s < last) {
+                          for (auto slot : slots) labels[slot].states[s - first] = 1;
+                          return;
+                        }
+                        auto& to = outgoing[owner_of(firsts, s)];
+                        for (auto slot : slots) to.insert(to.end(), {s, slot});
+                      });
   if (report_first(first_error(found), issues, comm)) return false;
 
   // (state, slot) pairs to their owners.
-  std::vector<int> send_counts(outgoing.size()), recv_counts(outgoing.size());
-  std::vector<int> send_at(outgoing.size()), recv_at(outgoing.size());
-  std::vector<std::uint64_t> send;
-  for (std::size_t q = 0; q < outgoing.size(); ++q) {
-    send_at[q] = static_cast<int>(send.size());
-    send_counts[q] = static_cast<int>(outgoing[q].size());
-    send.insert(send.end(), outgoing[q].begin(), outgoing[q].end());
+  auto received = exchange(outgoing, MPI_UINT64_T, comm);
+  if (!received) {
+    report_first(ranks.rank == 0 ? std::optional(too_much_to_exchange(file)) : std::nullopt, issues,
+                 comm);
+    return false;
   }
-  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm);
-  std::size_t received = 0;
-  for (std::size_t q = 0; q < outgoing.size(); ++q) {
-    recv_at[q] = static_cast<int>(received);
-    received += static_cast<std::size_t>(recv_counts[q]);
-  }
-  std::vector<std::uint64_t> recv(received);
-  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), MPI_UINT64_T, recv.data(),
-                recv_counts.data(), recv_at.data(), MPI_UINT64_T, comm);
-  for (std::size_t k = 0; k + 1 < recv.size(); k += 2)
-    labels[recv[k + 1]].states[recv[k] - first] = 1;
+  for (std::size_t k = 0; k + 1 < received->size(); k += 2)
+    labels[(*received)[k + 1]].states[(*received)[k] - first] = 1;
 
   // "init" declared and carried by a state (reported by rank 0, at the header).
   std::uint64_t init_states = 0;
@@ -622,37 +669,142 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   return !report_first(init_error, issues, comm);
 }
 
-/// The `.sta` file, parsed whole by every rank as the serial reader parses it (8 bytes per
-/// state per variable), each rank keeping its own rows' values.
-std::optional<Diagnostic> read_sta(std::string_view text, const std::string& file, Model& m) {
-  std::vector<Diagnostic> issues;
-  models::detail::Reporter r{file, issues};
-  auto parsed = models::detail::parse_sta(text, static_cast<std::size_t>(m.num_states), r);
-  if (!parsed) return first_error(issues);
-  const auto first = static_cast<std::ptrdiff_t>(m.first);
-  for (auto& v : *parsed) {
-    using Type = models::StateVariable::Type;
-    const auto type = v.type == Type::real      ? LocalVariable::Type::real
-                      : v.type == Type::boolean ? LocalVariable::Type::boolean
-                                                : LocalVariable::Type::integer;
-    m.variables.push_back(
-        {std::move(v.name), type,
-         std::vector<double>(v.values.begin() + first, v.values.begin() + first + m.local_size())});
-  }
-  return std::nullopt;
-}
+/// The `.sta` file by byte ranges: every rank parses the header, then the whole lines of its
+/// share with the serial reader's line parser (models/detail/prism_explicit_parts.hpp), and
+/// sends each line's state, line number and values to the state's owner (one MPI_Alltoallv).
+/// The checks that need the other lines are made over all ranks: a state listed twice by its
+/// owner, a column's booleans and numbers mixed from each kind's first position in the file
+/// (an MPI_Allreduce), the states missing by a sum. Every check has a position in the file
+/// (line, then the order within the line that the serial reader checks in), and the least
+/// position over the ranks is the error reported: the serial reader's first error, in its
+/// words. A rank holds its own rows' values only (8 bytes a state a variable).
+bool read_sta(const std::filesystem::path& path, Model& m, std::vector<Diagnostic>& issues,
+              MPI_Comm comm) {
+  namespace md = models::detail;
+  const Ranks ranks(comm);
+  const std::string file = path.string();
+  MappedFile mapped;
+  if (!open_side_file(mapped, path, issues, comm)) return false;
+  const auto text = mapped.text();
+  const auto n = static_cast<std::size_t>(m.num_states);
+  const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
+  std::vector<Diagnostic> found;
+  md::Reporter r{file, found};
+  auto header = md::parse_sta_header(text, r);
+  if (report_first(first_error(found), issues, comm)) return false;
+  const std::size_t k = header->names.size();
+  const auto own = own_lines(text, header->body, comm);
 
-/// Opens a side file on every rank; the first rank's failure, if any, reported.
-template <typename Read>
-bool read_side_file(const std::filesystem::path& path, Read&& read, std::vector<Diagnostic>& issues,
-                    MPI_Comm comm) {
-  MappedFile file;
+  // Positions: line * slots + the order within the line; kNone: no such check.
+  const std::uint64_t slots = md::sta_value_order(k) + 2;
+  constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
+  const auto position = [&](std::uint64_t ln, std::size_t order) { return ln * slots + order; };
+  struct Candidate {
+    std::uint64_t position = kNone;
+    std::string message;
+    void offer(std::uint64_t p, std::string text) {
+      if (p < position) position = p, message = std::move(text);
+    }
+  } mine;
+  std::vector<std::uint64_t> first_boolean(k, kNone), first_number(k, kNone), any_real(k, 0);
+
+  // Records (state, line, k values) for the owners, this rank's own among them.
+  const std::size_t record = 2 + k;
+  const auto firsts = all_gather(first, comm);
+  std::vector<std::vector<double>> outgoing(static_cast<std::size_t>(ranks.size));
+  md::Lines lines(own.text);
+  std::string_view line;
+  while (lines.next(line)) {
+    const auto ln = own.lines_before + lines.number();
+    auto parsed = md::parse_sta_line(line, n, *header);
+    if (!parsed.has_state) {
+      mine.offer(position(ln, parsed.error_order), std::move(*parsed.error));
+      break;
+    }
+    for (std::size_t v = 0; v < parsed.kinds.size(); ++v) {
+      const auto at = position(ln, md::sta_value_order(v) + 1);
+      auto& first_of_kind =
+          parsed.kinds[v] == md::StaKind::boolean ? first_boolean[v] : first_number[v];
+      first_of_kind = std::min(first_of_kind, at);
+      if (parsed.kinds[v] == md::StaKind::real) any_real[v] = 1;
+    }
+    parsed.values.resize(k, 0.0);  // a line with an error: its state still counts as listed
+    auto& to = outgoing[owner_of(firsts, parsed.state)];
+    to.push_back(static_cast<double>(parsed.state));
+    to.push_back(static_cast<double>(ln));
+    to.insert(to.end(), parsed.values.begin(), parsed.values.end());
+    if (parsed.error) {
+      mine.offer(position(ln, parsed.error_order), std::move(*parsed.error));
+      break;
+    }
+  }
+  const std::uint64_t lines_to_end = own.lines_before + lines.number();
+
+  auto received = exchange(outgoing, MPI_DOUBLE, comm);
+  if (!received) {
+    report_first(ranks.rank == 0 ? std::optional(too_much_to_exchange(file)) : std::nullopt, issues,
+                 comm);
+    return false;
+  }
+  // The owner's checks: each state once (the second listing is the error).
+  const std::size_t local = last - first;
+  std::vector<std::uint64_t> listed_at(local, kNone);  // the first listing's line
+  std::vector<double> values(local * k, 0.0);
+  std::uint64_t listed = 0;
+  for (std::size_t at = 0; at + record <= received->size(); at += record) {
+    const auto s = static_cast<std::size_t>((*received)[at]) - first;
+    const auto ln = static_cast<std::uint64_t>((*received)[at + 1]);
+    if (listed_at[s] == kNone) {
+      ++listed;
+    } else {
+      // Two listings: the later one is at fault.
+      mine.offer(position(std::max(ln, listed_at[s]), 0), md::sta_listed_twice_message(first + s));
+      if (ln > listed_at[s]) continue;
+    }
+    listed_at[s] = ln;
+    std::copy_n(received->begin() + static_cast<std::ptrdiff_t>(at + 2), k,
+                values.begin() + static_cast<std::ptrdiff_t>(s * k));
+  }
+  // Columns: the first kind in the file is the column's; the other kind's first value mixes.
+  MPI_Allreduce(MPI_IN_PLACE, first_boolean.data(), static_cast<int>(k), MPI_UINT64_T, MPI_MIN,
+                comm);
+  MPI_Allreduce(MPI_IN_PLACE, first_number.data(), static_cast<int>(k), MPI_UINT64_T, MPI_MIN,
+                comm);
+  MPI_Allreduce(MPI_IN_PLACE, any_real.data(), static_cast<int>(k), MPI_UINT64_T, MPI_MAX, comm);
+  if (ranks.rank == 0)
+    for (std::size_t v = 0; v < k; ++v)
+      if (first_boolean[v] != kNone && first_number[v] != kNone)
+        mine.offer(std::max(first_boolean[v], first_number[v]),
+                   md::sta_mixed_message(header->names[v]));
+
+  std::uint64_t least = mine.position;
+  MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_UINT64_T, MPI_MIN, comm);
   std::optional<Diagnostic> error;
-  if (auto e = open_file(file, path))
-    error = error_at(path.string(), 0, *e);
-  else
-    error = read(file.text(), path.string());
-  return !report_first(error, issues, comm);
+  if (least != kNone) {
+    if (mine.position == least) error = error_at(file, least / slots, mine.message);
+  } else {
+    // Every state listed: the lowest missing one, at the end of the file.
+    std::uint64_t missing = kNone;
+    for (std::size_t s = 0; s < local && missing == kNone; ++s)
+      if (listed_at[s] == kNone) missing = first + s;
+    MPI_Allreduce(MPI_IN_PLACE, &missing, 1, MPI_UINT64_T, MPI_MIN, comm);
+    std::uint64_t end_line = lines_to_end;
+    MPI_Allreduce(MPI_IN_PLACE, &end_line, 1, MPI_UINT64_T, MPI_MAX, comm);
+    const auto total = sum_ranks(listed, comm);
+    if (missing != kNone && ranks.rank == 0)
+      error = error_at(file, end_line, md::sta_missing_message(total, n, missing));
+  }
+  if (report_first(error, issues, comm)) return false;
+
+  for (std::size_t v = 0; v < k; ++v) {
+    const auto type = first_boolean[v] != kNone ? LocalVariable::Type::boolean
+                      : any_real[v] != 0        ? LocalVariable::Type::real
+                                                : LocalVariable::Type::integer;
+    LocalVariable var{header->names[v], type, std::vector<double>(local)};
+    for (std::size_t s = 0; s < local; ++s) var.values[s] = values[s * k + v];
+    m.variables.push_back(std::move(var));
+  }
+  return true;
 }
 
 }  // namespace
@@ -678,12 +830,7 @@ LoadResult load(const Paths& paths, const LoadOptions& options, MPI_Comm comm) {
   // Labels, then variables (the serial reader's order: their errors come before the rows').
   std::vector<LocalLabel> labels;
   if (paths.lab && !read_lab(*paths.lab, model, labels, result.issues, comm)) return result;
-  if (paths.sta &&
-      !read_side_file(
-          *paths.sta,
-          [&](std::string_view text, const std::string& f) { return read_sta(text, f, model); },
-          result.issues, comm))
-    return result;
+  if (paths.sta && !read_sta(*paths.sta, model, result.issues, comm)) return result;
   if (tra.row_problem) {
     for (auto& d : tra.row_problems) result.issues.push_back(std::move(d));
     return result;

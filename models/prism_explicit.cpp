@@ -941,118 +941,163 @@ std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std
   return labels;
 }
 
-// Long because it is a sequence of located checks in file order (the header's variable names, then
-// per line the state index, its range, repeats, the tuple and each value's kind), each failing with
-// one Reporter error at the line at fault.
-std::optional<std::vector<StateVariable>> detail::parse_sta(std::string_view text, std::size_t n,
-                                                            Reporter& r) {
+namespace {
+std::string_view strip_blanks(std::string_view s) {
+  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
+  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
+  return s;
+}
+}  // namespace
+
+std::optional<detail::StaHeader> detail::parse_sta_header(std::string_view text, Reporter& r) {
   Lines lines(text);
   std::string_view line;
   if (!lines.next(line)) {
     r.error(0, "the file is empty; expected a header naming the variables, e.g. (x,y)");
     return std::nullopt;
   }
-  const std::size_t header_line = lines.number();
-  auto strip = [](std::string_view s) {
-    while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-    while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-    return s;
-  };
-  line = strip(line);
+  StaHeader h;
+  h.line = lines.number();
+  h.body = text.size() - lines.rest().size();
+  line = strip_blanks(line);
   if (line.size() < 2 || line.front() != '(' || line.back() != ')') {
-    r.error(
-        header_line,
-        "expected a header naming the variables in parentheses, e.g. (x,y), found " + quote(line));
+    r.error(h.line, "expected a header naming the variables in parentheses, e.g. (x,y), found " +
+                        quote(line));
     return std::nullopt;
   }
-  std::vector<StateVariable> vars;
   auto inner = line.substr(1, line.size() - 2);
   while (true) {
     auto comma = inner.find(',');
-    auto name = strip(inner.substr(0, comma));
+    auto name = strip_blanks(inner.substr(0, comma));
     if (!is_identifier(name)) {
-      r.error(header_line, "expected a variable name, found " + quote(name));
+      r.error(h.line, "expected a variable name, found " + quote(name));
       return std::nullopt;
     }
-    vars.push_back({std::string(name), StateVariable::Type::integer, std::vector<double>(n, 0.0)});
+    h.names.emplace_back(name);
     if (comma == std::string_view::npos) break;
     inner.remove_prefix(comma + 1);
   }
-  std::vector<int> kind(vars.size(), -1);  // -1 unseen, 0 int, 1 real, 2 bool
+  return h;
+}
+
+detail::StaLine detail::parse_sta_line(std::string_view line, std::size_t n, const StaHeader& h) {
+  StaLine out;
+  const std::size_t k = h.names.size();
+  auto fail = [&](std::size_t order, std::string message) {
+    out.error = std::move(message);
+    out.error_order = order;
+    return out;
+  };
+  auto colon = line.find(':');
+  if (colon == std::string_view::npos ||
+      !parse_number(strip_blanks(line.substr(0, colon)), out.state))
+    return fail(0, "expected 'STATE:(VALUE,...)', found " + quote(line));
+  if (out.state >= n)
+    return fail(0, "state index " + std::to_string(out.state) + " out of range: the model has " +
+                       std::to_string(n) + " states (0.." + std::to_string(n - 1) + ")");
+  out.has_state = true;
+  auto tuple = strip_blanks(line.substr(colon + 1));
+  if (tuple.size() < 2 || tuple.front() != '(' || tuple.back() != ')')
+    return fail(1, "expected the values in parentheses, e.g. (1,2), found " + quote(tuple));
+  tuple = tuple.substr(1, tuple.size() - 2);
+  for (std::size_t v = 0; v < k; ++v) {
+    auto comma = tuple.find(',');
+    if ((comma == std::string_view::npos) != (v + 1 == k))
+      return fail(sta_value_order(v), "expected " + std::to_string(k) +
+                                          " values, as the header (line " + std::to_string(h.line) +
+                                          ") names");
+    auto tok = strip_blanks(tuple.substr(0, comma));
+    tuple.remove_prefix(comma == std::string_view::npos ? tuple.size() : comma + 1);
+    double value = 0;
+    std::int64_t iv = 0;
+    StaKind kind;
+    if (tok == "true" || tok == "false") {
+      kind = StaKind::boolean;
+      value = tok == "true" ? 1.0 : 0.0;
+    } else if (parse_number(tok, iv)) {
+      kind = StaKind::integer;
+      value = static_cast<double>(iv);
+    } else if (parse_number(tok, value) && std::isfinite(value)) {
+      kind = StaKind::real;
+    } else {
+      return fail(sta_value_order(v),
+                  "expected a value (integer, number, true or false) for variable " + h.names[v] +
+                      ", found " + quote(tok));
+    }
+    out.values.push_back(value);
+    out.kinds.push_back(kind);
+  }
+  return out;
+}
+
+std::string detail::sta_listed_twice_message(std::size_t state) {
+  return "state " + std::to_string(state) + " is listed twice";
+}
+
+std::string detail::sta_mixed_message(const std::string& variable) {
+  return "variable " + variable + " mixes boolean and numeric values";
+}
+
+std::string detail::sta_missing_message(std::size_t listed, std::size_t n, std::size_t missing) {
+  return "the file lists " + std::to_string(listed) + " of the model's " + std::to_string(n) +
+         " states; state " + std::to_string(missing) + " has no values";
+}
+
+// The serial reader: the lines in file order, each checked as parse_sta_line checks it, then
+// against the lines before it (a state listed twice, a column's booleans and numbers mixed),
+// failing with one Reporter error at the line at fault.
+std::optional<std::vector<StateVariable>> detail::parse_sta(std::string_view text, std::size_t n,
+                                                            Reporter& r) {
+  auto h = parse_sta_header(text, r);
+  if (!h) return std::nullopt;
+  const std::size_t k = h->names.size();
+  std::vector<StateVariable> vars;
+  for (const auto& name : h->names)
+    vars.push_back({name, StateVariable::Type::integer, std::vector<double>(n, 0.0)});
+  std::vector<std::optional<StaKind>> kind(k);  // the column's first value's kind; real wins
   std::vector<bool> seen(n, false);
   std::size_t seen_count = 0;
+  Lines lines(text.substr(h->body));
+  const std::size_t before = h->line;
+  std::string_view line;
   while (lines.next(line)) {
-    const std::size_t ln = lines.number();
-    auto colon = line.find(':');
-    std::size_t s = 0;
-    if (colon == std::string_view::npos || !parse_number(strip(line.substr(0, colon)), s)) {
-      r.error(ln, "expected 'STATE:(VALUE,...)', found " + quote(line));
+    const std::size_t ln = before + lines.number();
+    auto parsed = parse_sta_line(line, n, *h);
+    if (!parsed.has_state) {
+      r.error(ln, *parsed.error);
       return std::nullopt;
     }
-    if (s >= n) {
-      r.error(ln, "state index " + std::to_string(s) + " out of range: the model has " +
-                      std::to_string(n) + " states (0.." + std::to_string(n - 1) + ")");
+    if (seen[parsed.state]) {
+      r.error(ln, sta_listed_twice_message(parsed.state));
       return std::nullopt;
     }
-    if (seen[s]) {
-      r.error(ln, "state " + std::to_string(s) + " is listed twice");
-      return std::nullopt;
-    }
-    auto tuple = strip(line.substr(colon + 1));
-    if (tuple.size() < 2 || tuple.front() != '(' || tuple.back() != ')') {
-      r.error(ln, "expected the values in parentheses, e.g. (1,2), found " + quote(tuple));
-      return std::nullopt;
-    }
-    tuple = tuple.substr(1, tuple.size() - 2);
-    for (std::size_t v = 0; v < vars.size(); ++v) {
-      auto comma = tuple.find(',');
-      if ((comma == std::string_view::npos) != (v + 1 == vars.size())) {
-        r.error(ln, "expected " + std::to_string(vars.size()) + " values, as the header (line " +
-                        std::to_string(header_line) + ") names");
+    for (std::size_t v = 0; v < parsed.kinds.size(); ++v) {
+      const auto kv = parsed.kinds[v];
+      if (!kind[v] || (*kind[v] == StaKind::integer && kv == StaKind::real)) {
+        kind[v] = kv;
+      } else if ((*kind[v] == StaKind::boolean) != (kv == StaKind::boolean)) {
+        r.error(ln, sta_mixed_message(vars[v].name));
         return std::nullopt;
       }
-      auto tok = strip(tuple.substr(0, comma));
-      tuple.remove_prefix(comma == std::string_view::npos ? tuple.size() : comma + 1);
-      int k;
-      double value = 0;
-      std::int64_t iv = 0;
-      if (tok == "true" || tok == "false") {
-        k = 2;
-        value = tok == "true" ? 1.0 : 0.0;
-      } else if (parse_number(tok, iv)) {
-        k = 0;
-        value = static_cast<double>(iv);
-      } else if (parse_number(tok, value) && std::isfinite(value)) {
-        k = 1;
-      } else {
-        r.error(ln, "expected a value (integer, number, true or false) for variable " +
-                        vars[v].name + ", found " + quote(tok));
-        return std::nullopt;
-      }
-      if (kind[v] == -1 || (kind[v] == 0 && k == 1)) {
-        kind[v] = k;
-      } else if ((kind[v] == 2) != (k == 2)) {
-        r.error(ln, "variable " + vars[v].name + " mixes boolean and numeric values");
-        return std::nullopt;
-      } else if (kind[v] == 1 && k == 0) {
-        // an integer-looking value in a real column is fine
-      }
-      vars[v].values[s] = value;
+      vars[v].values[parsed.state] = parsed.values[v];
     }
-    seen[s] = true;
+    if (parsed.error) {
+      r.error(ln, *parsed.error);
+      return std::nullopt;
+    }
+    seen[parsed.state] = true;
     ++seen_count;
   }
   if (seen_count != n) {
     auto missing = std::find(seen.begin(), seen.end(), false) - seen.begin();
-    r.error(lines.number(), "the file lists " + std::to_string(seen_count) + " of the model's " +
-                                std::to_string(n) + " states; state " + std::to_string(missing) +
-                                " has no values");
+    r.error(before + lines.number(),
+            sta_missing_message(seen_count, n, static_cast<std::size_t>(missing)));
     return std::nullopt;
   }
-  for (std::size_t v = 0; v < vars.size(); ++v)
-    vars[v].type = kind[v] == 1   ? StateVariable::Type::real
-                   : kind[v] == 2 ? StateVariable::Type::boolean
-                                  : StateVariable::Type::integer;
+  for (std::size_t v = 0; v < k; ++v)
+    vars[v].type = kind[v] == StaKind::real      ? StateVariable::Type::real
+                   : kind[v] == StaKind::boolean ? StateVariable::Type::boolean
+                                                 : StateVariable::Type::integer;
   return vars;
 }
 

@@ -57,6 +57,43 @@ std::optional<std::string> lab_init_problem(const LabHeader& header, std::uint64
 /// without "init" or an "init" no state carries.
 std::optional<ParsedLabels> parse_lab(std::string_view text, std::size_t n, Reporter& r);
 
+/// A `.sta` file's header: the variables' names in order.
+struct StaHeader {
+  std::vector<std::string> names;
+  std::size_t line = 0;  // the header's line number
+  std::size_t body = 0;  // the byte after the header line
+};
+
+/// Parses the header of a `.sta` file (its first line that is neither blank nor a comment).
+/// Reports the first error to `r`, then returns nothing.
+std::optional<StaHeader> parse_sta_header(std::string_view text, Reporter& r);
+
+enum class StaKind { integer, real, boolean };
+
+/// One `.sta` line `STATE:(VALUE,...)` parsed as far as it goes: the state (if its index
+/// parsed and is below n), the values and kinds up to the first bad one, and the first
+/// error. `error_order` places the error within the line among the checks that need the
+/// other lines (a state listed twice: 0, after the state's own errors; a column's kinds
+/// mixed at value v: sta_value_order(v) + 1): the file's first error is the least
+/// (line, order).
+struct StaLine {
+  std::size_t state = 0;
+  bool has_state = false;
+  std::vector<double> values;
+  std::vector<StaKind> kinds;
+  std::optional<std::string> error;
+  std::size_t error_order = 0;
+};
+StaLine parse_sta_line(std::string_view line, std::size_t n, const StaHeader& header);
+
+/// The order within a line of the checks of value v (sta_value_order(v) + 1: its kind
+/// against the column's).
+inline std::size_t sta_value_order(std::size_t v) { return 2 + 2 * v; }
+
+std::string sta_listed_twice_message(std::size_t state);
+std::string sta_mixed_message(const std::string& variable);
+std::string sta_missing_message(std::size_t listed, std::size_t n, std::size_t missing);
+
 /// Parses a `.sta` file for a model of `n` states: the header's variables in order, each
 /// with its kind and its value in every state (8 bytes a state). Reports the first error to
 /// `r` (then returns nothing), also a state without values.

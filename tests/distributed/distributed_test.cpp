@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -266,6 +267,98 @@ TEST(DistributedImport, ReportsTheBadLabLineOfTheLastRank) {
     EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
     EXPECT_EQ(distributed.out, "");
     EXPECT_EQ(first_error(distributed.err).rfind(lab_file.string() + expected, 0), 0u)
+        << distributed.err;
+    EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
+  }
+}
+
+/// A `.sta` for `chain(100)` with the states in `order` (the header on line 1): x = s (an
+/// integer), r = s / 4 (a real), b = s odd.
+std::string chain_sta(const std::vector<int>& order) {
+  std::string out = "(x,r,b)\n";
+  for (int s : order)
+    out += std::to_string(s) + ":(" + std::to_string(s) + "," + std::to_string(s / 4.0) + "," +
+           (s % 2 == 1 ? "true" : "false") + ")\n";
+  return out;
+}
+
+// Each rank reads its own byte range of the .sta: with the states listed backwards, every
+// value a rank reads belongs to the other rank; the values and the variables' types are the
+// serial reader's.
+TEST(DistributedImport, ReadsTheStaByByteRangesInAnyStateOrder) {
+  std::vector<int> forward(100), backward;
+  for (int s = 0; s < 100; ++s) forward[static_cast<std::size_t>(s)] = s;
+  backward.assign(forward.rbegin(), forward.rend());
+  for (const auto* order : {&forward, &backward}) {
+    TempDir dir;
+    const auto tra = dir.write("m.tra", chain(100));
+    dir.write("m.sta", chain_sta(*order));
+    const auto props = dir.write("p.pctl",
+                                 "filter(sum, x, true)\nfilter(sum, r, x > 50)\n"
+                                 "filter(count, b & x >= 90, true)\nP=? [ F<=60 x = 97 & b ]\n");
+    const std::string args = tra.string() + " --props " + props.string() + " --json";
+    auto serial = testing::hrisk_apart("check --no-forward " + args, dir.path());
+    auto distributed = mpi(args, dir.path());
+    ASSERT_EQ(serial.exit_code, 0) << serial.err;
+    ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
+    const auto a = nlohmann::json::parse(serial.out)["results"];
+    const auto b = nlohmann::json::parse(distributed.out)["results"];
+    ASSERT_EQ(a.size(), 4u);
+    ASSERT_EQ(b.size(), 4u);
+    EXPECT_EQ(b[0]["value"].get<double>(), 4950);
+    EXPECT_EQ(b[2]["value"].get<double>(), 5);
+    for (std::size_t i = 0; i < 4; ++i)
+      EXPECT_NEAR(a[i]["value"].get<double>(), b[i]["value"].get<double>(), 1e-12) << i;
+  }
+}
+
+// The .sta checks that need other lines than the one at fault, made across the ranks: a
+// state listed twice (its first listing in the first rank's range, the second in the last
+// rank's), booleans and numbers mixed in a column, states missing, and the order of the
+// checks within a line and between ranks: the error is the serial reader's first, word for
+// word, at the same line.
+TEST(DistributedImport, ReportsStaErrorsFoundAcrossRanksAsTheSerialReader) {
+  std::vector<int> order(100);
+  for (int s = 0; s < 100; ++s) order[static_cast<std::size_t>(s)] = s;
+  const auto sta = chain_sta(order);
+  const auto with_lines = [&](std::map<std::size_t, std::string> replaced) {
+    std::istringstream in(sta);
+    std::string out, line;
+    for (std::size_t ln = 1; std::getline(in, line); ++ln) {
+      auto it = replaced.find(ln);
+      if (it == replaced.end())
+        out += line + "\n";
+      else if (!it->second.empty())
+        out += it->second + "\n";
+    }
+    return out;
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with_lines({{95, "10:(10,2.5,false)"}}), ":95: error: state 10 is listed twice"},
+      {with_lines({{95, "10:(oops"}}), ":95: error: state 10 is listed twice"},
+      {with_lines({{12, "93:(93,23.25,true)"}}), ":95: error: state 93 is listed twice"},
+      {with_lines({{95, "93:(93,23.25,1)"}}), ":95: error: variable b mixes boolean and numeric"},
+      {with_lines({{95, "93:(true,23.25,1)"}}), ":95: error: variable x mixes boolean and numeric"},
+      {with_lines({{95, "93:(93,23.25,true,4)"}}), ":95: error: expected 3 values"},
+      {with_lines({{30, "28:(28,7,x)"}, {95, "10:(10,2.5,false)"}}),
+       ":30: error: expected a value"},
+      {with_lines({{50, ""}}),
+       ":100: error: the file lists 99 of the model's 100 states; state 48"},
+      {with_lines({{50, ""}, {101, ""}}),
+       ":99: error: the file lists 98 of the model's 100 states"},
+  };
+  for (const auto& [text, expected] : cases) {
+    SCOPED_TRACE(expected);
+    TempDir dir;
+    const auto tra = dir.write("m.tra", chain(100));
+    const auto sta_file = dir.write("m.sta", text);
+    const std::string args =
+        tra.string() + " --props " + dir.write("p.pctl", "P=? [ F<=3 true ]\n").string();
+    auto serial = testing::hrisk_apart("check " + args, dir.path());
+    auto distributed = mpi(args, dir.path());
+    EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
+    EXPECT_EQ(distributed.out, "");
+    EXPECT_EQ(first_error(distributed.err).rfind(sta_file.string() + expected, 0), 0u)
         << distributed.err;
     EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
   }
