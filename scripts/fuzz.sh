@@ -88,7 +88,7 @@ PY
   fi
   dirs=("$corpus" "$seeds")
   [ -d "fuzz/seeds/$h" ] && dirs+=("fuzz/seeds/$h")
-  before=$(ls -p "$findings" | grep -vc / || true)
+  stamp=$(mktemp)  # findings are the files written into $findings after it (and kept)
   log=build-san/fuzz-$h.log
   TIMEFORMAT='%R %U %S'
   set +e
@@ -117,7 +117,8 @@ PY
     fi
   done
   [ "$unconfirmed" -gt 0 ] && [ "$rc" -ne 0 ] && grep -q 'libFuzzer: timeout' "$log" && rc=0
-  found=$(($(ls -p "$findings" | grep -vc / || true) - before))
+  found=$(find "$findings" -maxdepth 1 -type f -newer "$stamp" | wc -l)
+  rm -f "$stamp"
   cpu=$(echo "$user $sys" | awk '{printf "%.0f", $1 + $2}')
   line=$(printf '%-14s %6ss wall %6ss cpu  execs %-10s cov %-6s ft %-7s corpus %-10s findings %s' \
     "$h" "${real%.*}" "$cpu" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$found")
