@@ -543,13 +543,15 @@ bool open_side_file(MappedFile& mapped, const std::filesystem::path& path,
 
 /// This rank's share of a side file's body (the text after the header line, from `body`):
 /// equal cuts moved forward to line starts, so whole lines; and the number of lines of the
-/// file before it (the header's and the earlier ranks', from their newline counts).
+/// file before it: the header's line number (the serial readers count on from it) plus the
+/// earlier ranks' newlines.
 struct OwnLines {
   std::string_view text;
   std::uint64_t lines_before = 0;
 };
 
-OwnLines own_lines(std::string_view text, std::size_t body, MPI_Comm comm) {
+OwnLines own_lines(std::string_view text, std::size_t body, std::size_t header_line,
+                   MPI_Comm comm) {
   const Ranks ranks(comm);
   const std::size_t body_size = text.size() - body;
   const auto start_of = [&](int rank) {
@@ -563,7 +565,7 @@ OwnLines own_lines(std::string_view text, std::size_t body, MPI_Comm comm) {
     return static_cast<std::uint64_t>(std::count(t.begin(), t.end(), '\n'));
   };
   OwnLines out{text.substr(begin, end - begin), 0};
-  out.lines_before = newlines(text.substr(0, body)) + sum_before(newlines(out.text), comm);
+  out.lines_before = header_line + sum_before(newlines(out.text), comm);
   return out;
 }
 
@@ -574,40 +576,48 @@ std::size_t owner_of(const std::vector<std::uint64_t>& firsts, std::uint64_t s) 
                                   firsts.begin() - 1);
 }
 
-/// Sends outgoing[q] to rank q in one MPI_Alltoallv and returns what the ranks sent this
-/// one, in rank order. Nothing, on every rank, if a share is beyond MPI's int counts.
+/// Sends outgoing[q] to rank q in one MPI_Alltoallv and returns this rank's own share
+/// followed by what the other ranks sent it, in rank order. Nothing, on every rank, if a
+/// count or offset of the message would exceed MPI's int (2^31 - 1 values).
 template <typename T>
-std::optional<std::vector<T>> exchange(const std::vector<std::vector<T>>& outgoing,
-                                       MPI_Datatype type, MPI_Comm comm) {
-  const std::size_t size = outgoing.size();
-  bool too_big = false;
-  for (const auto& o : outgoing) too_big |= o.size() > std::numeric_limits<int>::max() / 2;
-  if (any_rank(too_big, comm)) return std::nullopt;
-  std::vector<int> send_counts(size), recv_counts(size), send_at(size), recv_at(size);
+std::optional<std::vector<T>> exchange(std::vector<std::vector<T>>& outgoing, MPI_Datatype type,
+                                       MPI_Comm comm) {
+  const Ranks ranks(comm);
+  const std::size_t size = outgoing.size(), self = static_cast<std::size_t>(ranks.rank);
+  constexpr auto kMax = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  std::size_t total = 0;
+  for (std::size_t q = 0; q < size; ++q)
+    if (q != self) total += outgoing[q].size();
+  if (any_rank(total > kMax, comm)) return std::nullopt;
+  std::vector<int> send_counts(size, 0), recv_counts(size), send_at(size), recv_at(size);
   std::vector<T> send;
+  send.reserve(total);
   for (std::size_t q = 0; q < size; ++q) {
     send_at[q] = static_cast<int>(send.size());
+    if (q == self) continue;
     send_counts[q] = static_cast<int>(outgoing[q].size());
     send.insert(send.end(), outgoing[q].begin(), outgoing[q].end());
+    std::vector<T>().swap(outgoing[q]);
   }
   MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, comm);
   std::size_t received = 0;
   for (std::size_t q = 0; q < size; ++q) {
-    recv_at[q] = static_cast<int>(received);
+    recv_at[q] = static_cast<int>(std::min(received, kMax));
     received += static_cast<std::size_t>(recv_counts[q]);
-    if (received > static_cast<std::size_t>(std::numeric_limits<int>::max())) too_big = true;
   }
-  if (any_rank(too_big, comm)) return std::nullopt;
-  std::vector<T> recv(received);
-  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), type, recv.data(),
+  if (any_rank(received > kMax, comm)) return std::nullopt;
+  std::vector<T> out = std::move(outgoing[self]);
+  const std::size_t mine = out.size();
+  out.resize(mine + received);
+  MPI_Alltoallv(send.data(), send_counts.data(), send_at.data(), type, out.data() + mine,
                 recv_counts.data(), recv_at.data(), type, comm);
-  return recv;
+  return out;
 }
 
 Diagnostic too_much_to_exchange(const std::string& file) {
   return error_at(file, 0,
-                  "more entries of this file belong to other ranks than one message can carry "
-                  "(2^31); run with more ranks");
+                  "more values of this file go from one rank to the others (or to one rank "
+                  "from them) than one MPI message can carry (2^31 - 1); run with more ranks");
 }
 
 /// The `.lab` file by byte ranges, as the `.tra`: every rank parses the header, then the
@@ -627,10 +637,13 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
   std::vector<Diagnostic> found;
   md::Reporter r{file, found};
-  // The header: the same on every rank, and so is its error.
-  auto header = md::parse_lab_header(text, n, static_cast<double>(last - first) + 16, r);
+  // The header: the same on every rank, and so is its error (the memory check takes the
+  // largest rank's rows: a byte a state a label).
+  std::uint64_t widest = last - first;
+  MPI_Allreduce(MPI_IN_PLACE, &widest, 1, MPI_UINT64_T, MPI_MAX, comm);
+  auto header = md::parse_lab_header(text, n, static_cast<double>(widest) + 16, r);
   if (report_first(first_error(found), issues, comm)) return false;
-  const auto own = own_lines(text, header->body, comm);
+  const auto own = own_lines(text, header->body, header->line, comm);
 
   for (const auto& name : header->names)
     labels.push_back({name, std::vector<char>(last - first, 0)});
@@ -693,7 +706,7 @@ bool read_sta(const std::filesystem::path& path, Model& m, std::vector<Diagnosti
   auto header = md::parse_sta_header(text, r);
   if (report_first(first_error(found), issues, comm)) return false;
   const std::size_t k = header->names.size();
-  const auto own = own_lines(text, header->body, comm);
+  const auto own = own_lines(text, header->body, header->line, comm);
 
   // Positions: line * slots + the order within the line; kNone: no such check.
   const std::uint64_t slots = md::sta_value_order(k) + 2;

@@ -924,9 +924,7 @@ std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std
   if (!h) return std::nullopt;
   ParsedLabels labels;
   for (const auto& name : h->names) labels.emplace_back(name, StateSet(n, false));
-  const auto lines_before = static_cast<std::size_t>(
-      std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(h->body), '\n'));
-  if (!parse_lab_lines(text.substr(h->body), lines_before, n, *h, r,
+  if (!parse_lab_lines(text.substr(h->body), h->line, n, *h, r,
                        [&](std::size_t s, const std::vector<std::size_t>& slots) {
                          for (auto slot : slots) labels[slot].second[s] = true;
                        }))

@@ -346,6 +346,8 @@ TEST(DistributedImport, ReportsStaErrorsFoundAcrossRanksAsTheSerialReader) {
        ":100: error: the file lists 99 of the model's 100 states; state 48"},
       {with_lines({{50, ""}, {101, ""}}),
        ":99: error: the file lists 98 of the model's 100 states"},
+      // Only the header, without a newline: the serial reader counts from the header's line.
+      {"(x,r,b)", ":1: error: the file lists 0 of the model's 100 states; state 0 has no values"},
   };
   for (const auto& [text, expected] : cases) {
     SCOPED_TRACE(expected);
