@@ -189,6 +189,25 @@ TEST(DistributedImport, ReportsLabAndStaErrorsAsTheSerialReader) {
   }
 }
 
+/// PROPS checked on TRA by `hrisk check --no-forward` and by hrisk-mpi: both succeed with
+/// `count` results of the same values (to 1e-12). Returns hrisk-mpi's results (empty if not).
+nlohmann::json values_as_serial(const TempDir& dir, const std::filesystem::path& tra,
+                                const std::filesystem::path& props, std::size_t count) {
+  const std::string args = tra.string() + " --props " + props.string() + " --json";
+  auto serial = testing::hrisk_apart("check --no-forward " + args, dir.path());
+  auto distributed = mpi(args, dir.path());
+  EXPECT_EQ(serial.exit_code, 0) << serial.err;
+  EXPECT_EQ(distributed.exit_code, 0) << distributed.err;
+  if (serial.exit_code != 0 || distributed.exit_code != 0) return nlohmann::json::array();
+  const auto a = nlohmann::json::parse(serial.out)["results"];
+  const auto b = nlohmann::json::parse(distributed.out)["results"];
+  EXPECT_EQ(a.size(), count);
+  if (a.size() != count || b.size() != count) return nlohmann::json::array();
+  for (std::size_t i = 0; i < count; ++i)
+    EXPECT_NEAR(a[i]["value"].get<double>(), b[i]["value"].get<double>(), 1e-12) << i;
+  return b;
+}
+
 /// A `.lab` for `chain(100)` listing every state on its own line in `order` (the header on
 /// line 1): "init" on state 0, "odd" on the odd states, "high" on states >= 90.
 std::string chain_lab(const std::vector<int>& order) {
@@ -218,19 +237,10 @@ TEST(DistributedImport, ReadsTheLabByByteRangesInAnyStateOrder) {
                                  "filter(count, \"odd\", true)\nfilter(count, \"high\" & "
                                  "\"odd\", true)\nP=? [ F<=60 \"high\" ]\n"
                                  "filter(sum, P=? [ X \"odd\" ], \"high\")\n");
-    const std::string args = tra.string() + " --props " + props.string() + " --json";
-    auto serial = testing::hrisk_apart("check --no-forward " + args, dir.path());
-    auto distributed = mpi(args, dir.path());
-    ASSERT_EQ(serial.exit_code, 0) << serial.err;
-    ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
-    const auto a = nlohmann::json::parse(serial.out)["results"];
-    const auto b = nlohmann::json::parse(distributed.out)["results"];
-    ASSERT_EQ(a.size(), 4u);
+    const auto b = values_as_serial(dir, tra, props, 4);
     ASSERT_EQ(b.size(), 4u);
     EXPECT_EQ(b[0]["value"].get<double>(), 50);
     EXPECT_EQ(b[1]["value"].get<double>(), 5);
-    for (std::size_t i = 0; i < 4; ++i)
-      EXPECT_NEAR(a[i]["value"].get<double>(), b[i]["value"].get<double>(), 1e-12) << i;
   }
 }
 
@@ -296,19 +306,10 @@ TEST(DistributedImport, ReadsTheStaByByteRangesInAnyStateOrder) {
     const auto props = dir.write("p.pctl",
                                  "filter(sum, x, true)\nfilter(sum, r, x > 50)\n"
                                  "filter(count, b & x >= 90, true)\nP=? [ F<=60 x = 97 & b ]\n");
-    const std::string args = tra.string() + " --props " + props.string() + " --json";
-    auto serial = testing::hrisk_apart("check --no-forward " + args, dir.path());
-    auto distributed = mpi(args, dir.path());
-    ASSERT_EQ(serial.exit_code, 0) << serial.err;
-    ASSERT_EQ(distributed.exit_code, 0) << distributed.err;
-    const auto a = nlohmann::json::parse(serial.out)["results"];
-    const auto b = nlohmann::json::parse(distributed.out)["results"];
-    ASSERT_EQ(a.size(), 4u);
+    const auto b = values_as_serial(dir, tra, props, 4);
     ASSERT_EQ(b.size(), 4u);
     EXPECT_EQ(b[0]["value"].get<double>(), 4950);
     EXPECT_EQ(b[2]["value"].get<double>(), 5);
-    for (std::size_t i = 0; i < 4; ++i)
-      EXPECT_NEAR(a[i]["value"].get<double>(), b[i]["value"].get<double>(), 1e-12) << i;
   }
 }
 
