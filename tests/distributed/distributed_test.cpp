@@ -189,6 +189,46 @@ TEST(DistributedImport, ReportsLabAndStaErrorsAsTheSerialReader) {
   }
 }
 
+/// The states of `chain(100)` in order, or backwards.
+std::vector<int> chain_states(bool backward) {
+  std::vector<int> order(100);
+  for (int s = 0; s < 100; ++s) order[static_cast<std::size_t>(s)] = backward ? 99 - s : s;
+  return order;
+}
+
+/// `text` with the lines numbered in `replaced` (1-based) replaced, or dropped when empty.
+std::string replace_lines(const std::string& text,
+                          const std::map<std::size_t, std::string>& replaced) {
+  std::istringstream in(text);
+  std::string out, line;
+  for (std::size_t ln = 1; std::getline(in, line); ++ln) {
+    auto it = replaced.find(ln);
+    if (it == replaced.end())
+      out += line + "\n";
+    else if (!it->second.empty())
+      out += it->second + "\n";
+  }
+  return out;
+}
+
+/// `chain(100)` with the side file `name` holding `text`: hrisk-mpi fails, printing nothing,
+/// with the first error `FILE` + `expected` (a prefix), the same as `hrisk check`'s.
+void expect_serial_error(const std::string& name, const std::string& text,
+                         const std::string& expected) {
+  SCOPED_TRACE(expected);
+  TempDir dir;
+  const auto tra = dir.write("m.tra", chain(100));
+  const auto side = dir.write(name, text);
+  const std::string args =
+      tra.string() + " --props " + dir.write("p.pctl", "P=? [ F<=3 true ]\n").string();
+  auto serial = testing::hrisk_apart("check " + args, dir.path());
+  auto distributed = mpi(args, dir.path());
+  EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
+  EXPECT_EQ(distributed.out, "");
+  EXPECT_EQ(first_error(distributed.err).rfind(side.string() + expected, 0), 0u) << distributed.err;
+  EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
+}
+
 /// PROPS checked on TRA by `hrisk check --no-forward` and by hrisk-mpi: both succeed with
 /// `count` results of the same values (to 1e-12). Returns hrisk-mpi's results (empty if not).
 nlohmann::json values_as_serial(const TempDir& dir, const std::filesystem::path& tra,
@@ -226,9 +266,7 @@ std::string chain_lab(const std::vector<int>& order) {
 // states a rank reads are the other rank's rows and reach their owner by the exchange; the
 // labels, so the values, are the serial reader's.
 TEST(DistributedImport, ReadsTheLabByByteRangesInAnyStateOrder) {
-  std::vector<int> forward(100), backward;
-  for (int s = 0; s < 100; ++s) forward[static_cast<std::size_t>(s)] = s;
-  backward.assign(forward.rbegin(), forward.rend());
+  const auto forward = chain_states(false), backward = chain_states(true);
   for (const auto* order : {&forward, &backward}) {
     TempDir dir;
     const auto tra = dir.write("m.tra", chain(100));
@@ -248,14 +286,10 @@ TEST(DistributedImport, ReadsTheLabByByteRangesInAnyStateOrder) {
 // newline counts, in the serial reader's words; an "init" that no state carries is found
 // over all ranks and reported at the header.
 TEST(DistributedImport, ReportsTheBadLabLineOfTheLastRank) {
-  std::vector<int> order(100);
-  for (int s = 0; s < 100; ++s) order[static_cast<std::size_t>(s)] = s;
+  const auto order = chain_states(false);
   const auto lab = chain_lab(order);
-  const auto with_line = [&](std::size_t k, const std::string& text) {  // line k (1-based)
-    std::istringstream in(lab);
-    std::string out, line;
-    for (std::size_t ln = 1; std::getline(in, line); ++ln) out += (ln == k ? text : line) + "\n";
-    return out;
+  const auto with_line = [&](std::size_t k, const std::string& text) {
+    return replace_lines(lab, {{k, text}});
   };
   std::string no_init_state = lab;
   no_init_state.replace(no_init_state.find("\n0: 0\n"), 6, "\n0:\n");
@@ -265,21 +299,7 @@ TEST(DistributedImport, ReportsTheBadLabLineOfTheLastRank) {
       {with_line(92, "100: 2"), ":92: error: state index 100 out of range"},
       {no_init_state, ":1: error: no state carries the \"init\" label"},
   };
-  for (const auto& [text, expected] : cases) {
-    SCOPED_TRACE(expected);
-    TempDir dir;
-    const auto tra = dir.write("m.tra", chain(100));
-    const auto lab_file = dir.write("m.lab", text);
-    const std::string args =
-        tra.string() + " --props " + dir.write("p.pctl", "P=? [ F<=3 true ]\n").string();
-    auto serial = testing::hrisk_apart("check " + args, dir.path());
-    auto distributed = mpi(args, dir.path());
-    EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
-    EXPECT_EQ(distributed.out, "");
-    EXPECT_EQ(first_error(distributed.err).rfind(lab_file.string() + expected, 0), 0u)
-        << distributed.err;
-    EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
-  }
+  for (const auto& [text, expected] : cases) expect_serial_error("m.lab", text, expected);
 }
 
 /// A `.sta` for `chain(100)` with the states in `order` (the header on line 1): x = s (an
@@ -296,9 +316,7 @@ std::string chain_sta(const std::vector<int>& order) {
 // value a rank reads belongs to the other rank; the values and the variables' types are the
 // serial reader's.
 TEST(DistributedImport, ReadsTheStaByByteRangesInAnyStateOrder) {
-  std::vector<int> forward(100), backward;
-  for (int s = 0; s < 100; ++s) forward[static_cast<std::size_t>(s)] = s;
-  backward.assign(forward.rbegin(), forward.rend());
+  const auto forward = chain_states(false), backward = chain_states(true);
   for (const auto* order : {&forward, &backward}) {
     TempDir dir;
     const auto tra = dir.write("m.tra", chain(100));
@@ -319,20 +337,10 @@ TEST(DistributedImport, ReadsTheStaByByteRangesInAnyStateOrder) {
 // checks within a line and between ranks: the error is the serial reader's first, word for
 // word, at the same line.
 TEST(DistributedImport, ReportsStaErrorsFoundAcrossRanksAsTheSerialReader) {
-  std::vector<int> order(100);
-  for (int s = 0; s < 100; ++s) order[static_cast<std::size_t>(s)] = s;
+  const auto order = chain_states(false);
   const auto sta = chain_sta(order);
-  const auto with_lines = [&](std::map<std::size_t, std::string> replaced) {
-    std::istringstream in(sta);
-    std::string out, line;
-    for (std::size_t ln = 1; std::getline(in, line); ++ln) {
-      auto it = replaced.find(ln);
-      if (it == replaced.end())
-        out += line + "\n";
-      else if (!it->second.empty())
-        out += it->second + "\n";
-    }
-    return out;
+  const auto with_lines = [&](const std::map<std::size_t, std::string>& replaced) {
+    return replace_lines(sta, replaced);
   };
   const std::vector<std::pair<std::string, std::string>> cases = {
       {with_lines({{95, "10:(10,2.5,false)"}}), ":95: error: state 10 is listed twice"},
@@ -350,21 +358,7 @@ TEST(DistributedImport, ReportsStaErrorsFoundAcrossRanksAsTheSerialReader) {
       // Only the header, without a newline: the serial reader counts from the header's line.
       {"(x,r,b)", ":1: error: the file lists 0 of the model's 100 states; state 0 has no values"},
   };
-  for (const auto& [text, expected] : cases) {
-    SCOPED_TRACE(expected);
-    TempDir dir;
-    const auto tra = dir.write("m.tra", chain(100));
-    const auto sta_file = dir.write("m.sta", text);
-    const std::string args =
-        tra.string() + " --props " + dir.write("p.pctl", "P=? [ F<=3 true ]\n").string();
-    auto serial = testing::hrisk_apart("check " + args, dir.path());
-    auto distributed = mpi(args, dir.path());
-    EXPECT_EQ(distributed.exit_code, 1) << distributed.err;
-    EXPECT_EQ(distributed.out, "");
-    EXPECT_EQ(first_error(distributed.err).rfind(sta_file.string() + expected, 0), 0u)
-        << distributed.err;
-    EXPECT_EQ(first_error(distributed.err), first_error(serial.err));
-  }
+  for (const auto& [text, expected] : cases) expect_serial_error("m.sta", text, expected);
 }
 
 TEST(DistributedImport, RefusesRowsOutOfOrderAcrossRanks) {
