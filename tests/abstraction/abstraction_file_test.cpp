@@ -1,11 +1,10 @@
-// The .hra file: round trip, load time, every refusal with its exact message, the XXH3-64
-// checksums of version 4 (against xxHash's published values and xxhsum), and the version 3
-// files written before it.
+// The .hra file: round trip, every refusal with its exact message, the XXH3-64 checksums of
+// version 4 (against xxHash's published values and xxhsum), and the version 3 files written
+// before it. Its load time is a benchmark (bench/abstraction_bench.cpp, BM_Load5cm).
 #include <unistd.h>
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -101,15 +100,6 @@ TEST_F(AbstractionFile, RoundTripKeepsEveryTable) {
   EXPECT_EQ(abstraction_bytes(*abs_), abstraction_bytes(b));
 }
 
-TEST_F(AbstractionFile, LoadsInMilliseconds) {
-  ASSERT_FALSE(save_abstraction(*abs_, path_));
-  const auto t0 = std::chrono::steady_clock::now();
-  const AbstractionLoad l = load_abstraction(path_);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  ASSERT_TRUE(l.abstraction);
-  EXPECT_LT(s, 0.1);
-}
-
 TEST_F(AbstractionFile, MissingFile) {
   const AbstractionLoad l = load_abstraction(path_ + ".missing");
   EXPECT_EQ(l.error,
@@ -163,6 +153,76 @@ TEST_F(AbstractionFile, CorruptionIsRefused) {
   write(magic);
   EXPECT_EQ(load_abstraction(path_).error,
             path_ + ": error: not an hrisk abstraction file (bad magic)");
+}
+
+// A version 4 file with one field changed and both checksums made right again, so that the
+// change reaches the header's consistency checks and the tables (what fuzz_abstraction does).
+template <class T>
+std::string with_field(std::string bytes, std::size_t at, T value) {
+  std::memcpy(bytes.data() + at, &value, sizeof value);
+  const std::uint64_t payload = file_checksum(std::string_view(bytes).substr(kPayloadAt));
+  std::memcpy(bytes.data() + kPayloadChecksumAt, &payload, sizeof payload);
+  const std::uint64_t header = file_checksum(std::string_view(bytes).substr(0, kHeaderChecksumAt));
+  std::memcpy(bytes.data() + kHeaderChecksumAt, &header, sizeof header);
+  return bytes;
+}
+
+std::string parse_error(const std::string& bytes) {
+  const AbstractionLoad l = parse_abstraction("a.hra", bytes);
+  EXPECT_FALSE(l.abstraction);
+  return l.error;
+}
+
+// The header's counts (docs/file-formats.md): grid radii, pdfs, then the table sizes.
+constexpr std::size_t kNvAt = 64, kStandingPdfAt = 76, kNumPdfsAt = 72, kSpeedEdgesAt = 80,
+                      kCellPdfAt = 104, kKernelOfAt = 112, kKernelsAt = 120, kSuccessorsAt = 128;
+
+TEST_F(AbstractionFile, InconsistentHeaderIsRefused) {
+  const std::string bytes = abstraction_bytes(*abs_);
+  const std::string sizes = "a.hra: error: inconsistent header: table sizes do not add up";
+  const auto count = [&](std::size_t at) { return read_at<std::uint64_t>(bytes, at); };
+  EXPECT_EQ(parse_error(with_field(bytes, kSuccessorsAt, count(kSuccessorsAt) + 1)), sizes);
+  EXPECT_EQ(parse_error(with_field(bytes, kCellPdfAt, count(kCellPdfAt) + 2)), sizes);
+  EXPECT_EQ(
+      parse_error(with_field(bytes, kStandingPdfAt, read_at<std::uint32_t>(bytes, kNumPdfsAt))),
+      sizes);
+  EXPECT_EQ(parse_error(with_field(bytes, kNvAt, read_at<std::int32_t>(bytes, kNvAt) + 1)),
+            "a.hra: error: inconsistent header: the grid radii do not match dx, dt and the bounds");
+  // Counts whose byte sizes wrap around 2^64 to the true sum: 2^61 more kernels (24 bytes
+  // each) or 2^60 more successors (16 bytes each) would announce tables far past the file
+  // (fuzz_abstraction found the first, with the offsets table left empty).
+  EXPECT_EQ(parse_error(with_field(bytes, kKernelsAt, count(kKernelsAt) + (1ULL << 61))), sizes);
+  EXPECT_EQ(parse_error(with_field(bytes, kSuccessorsAt, count(kSuccessorsAt) + (1ULL << 60))),
+            sizes);
+  EXPECT_EQ(parse_error(with_field(bytes, kKernelsAt, ~0ULL)), sizes);
+  EXPECT_EQ(parse_error(with_field(bytes, kSpeedEdgesAt, count(kSpeedEdgesAt) + (1ULL << 61))),
+            sizes);
+}
+
+TEST_F(AbstractionFile, OutOfRangeTableEntriesAreRefused) {
+  const std::string bytes = abstraction_bytes(*abs_);
+  const auto count = [&](std::size_t at) { return read_at<std::uint64_t>(bytes, at); };
+  const auto padded = [](std::uint64_t n) { return (n + 7) / 8 * 8; };
+  // The payload's tables in order: the three edge lists (8 bytes an entry), the cell pdfs and
+  // the kernel of each class (4 bytes, padded to 8), then the successor offsets.
+  const std::size_t cell_pdf = kPayloadAt + 8 * (count(kSpeedEdgesAt) + count(kSpeedEdgesAt + 8) +
+                                                 count(kSpeedEdgesAt + 16));
+  const std::size_t kernel_of = cell_pdf + padded(4 * count(kCellPdfAt));
+  const std::size_t offsets = kernel_of + padded(4 * count(kKernelOfAt));
+  EXPECT_EQ(parse_error(with_field(bytes, cell_pdf, read_at<std::uint32_t>(bytes, kNumPdfsAt))),
+            "a.hra: error: inconsistent tables: a pdf index is out of range");
+  const auto kernels = static_cast<std::int32_t>(count(kKernelsAt));
+  EXPECT_EQ(parse_error(with_field(bytes, kernel_of, kernels)),
+            "a.hra: error: inconsistent tables: a kernel index is out of range");
+  EXPECT_EQ(parse_error(with_field(bytes, kernel_of, std::int32_t{-2})),
+            "a.hra: error: inconsistent tables: a kernel index is out of range");
+  const std::string offsets_error = "a.hra: error: inconsistent tables: successor offsets";
+  EXPECT_EQ(parse_error(with_field(bytes, offsets, std::uint64_t{1})), offsets_error);
+  EXPECT_EQ(parse_error(with_field(bytes, offsets + 8, count(kSuccessorsAt) + 1)), offsets_error);
+  // The file itself, untouched but re-checksummed, still loads.
+  EXPECT_TRUE(
+      parse_abstraction("a.hra", with_field(bytes, kNvAt, read_at<std::int32_t>(bytes, kNvAt)))
+          .abstraction);
 }
 
 // xxHash's own sanity check (cli/xsum_sanity_check.c, XSUM_XXH3_testdata, seed 0) over its
