@@ -532,14 +532,33 @@ std::optional<Diagnostic> first_error(const std::vector<Diagnostic>& issues) {
   return issues.front();
 }
 
-/// Maps a side file (`.lab`, `.sta`) on every rank; false, with the failure reported, if a
-/// rank could not.
-bool open_side_file(MappedFile& mapped, const std::filesystem::path& path,
-                    std::vector<Diagnostic>& issues, MPI_Comm comm) {
-  std::optional<Diagnostic> error;
-  if (auto e = open_file(mapped, path)) error = error_at(path.string(), 0, *e);
-  return !report_first(error, issues, comm);
-}
+/// A side file (`.lab`, `.sta`) as read_lab and read_sta start from it: this rank's rows, the
+/// file mapped, and the reporter that the serial readers' parsers write their errors to (into
+/// `found`; it refers to it, so a SideFile stays where it is made).
+struct SideFile {
+  SideFile(const std::filesystem::path& path, const Model& m)
+      : file(path.string()),
+        n(static_cast<std::size_t>(m.num_states)),
+        first(static_cast<std::size_t>(m.first)),
+        last(static_cast<std::size_t>(m.last)) {}
+  SideFile(const SideFile&) = delete;
+  SideFile& operator=(const SideFile&) = delete;
+
+  /// Maps the file on every rank; false, with the failure reported, if a rank could not.
+  bool open(const std::filesystem::path& path, std::vector<Diagnostic>& issues, MPI_Comm comm) {
+    std::optional<Diagnostic> error;
+    if (auto e = open_file(mapped, path)) error = error_at(file, 0, *e);
+    text = mapped.text();
+    return !report_first(error, issues, comm);
+  }
+
+  std::string file;
+  std::size_t n, first, last;
+  MappedFile mapped;
+  std::string_view text;
+  std::vector<Diagnostic> found;
+  models::detail::Reporter reporter{file, found};
+};
 
 /// This rank's share of a side file's body (the text after the header line, from `body`):
 /// equal cuts moved forward to line starts, so whole lines; and the number of lines of the
@@ -614,10 +633,20 @@ std::optional<std::vector<T>> exchange(std::vector<std::vector<T>>& outgoing, MP
   return out;
 }
 
-Diagnostic too_much_to_exchange(const std::string& file) {
-  return error_at(file, 0,
-                  "more values of this file go from one rank to the others (or to one rank "
-                  "from them) than one MPI message can carry (2^31 - 1); run with more ranks");
+/// exchange(), with its failure reported (by rank 0, for the file) when it fails.
+template <typename T>
+std::optional<std::vector<T>> exchange_or_report(std::vector<std::vector<T>>& outgoing,
+                                                 MPI_Datatype type, const std::string& file,
+                                                 std::vector<Diagnostic>& issues, MPI_Comm comm) {
+  auto received = exchange(outgoing, type, comm);
+  if (received) return received;
+  std::optional<Diagnostic> error;
+  if (Ranks(comm).rank == 0)
+    error = error_at(file, 0,
+                     "more values of this file go from one rank to the others (or to one rank "
+                     "from them) than one MPI message can carry (2^31 - 1); run with more ranks");
+  report_first(error, issues, comm);
+  return std::nullopt;
 }
 
 /// The `.lab` file by byte ranges, as the `.tra`: every rank parses the header, then the
@@ -629,14 +658,13 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
               std::vector<Diagnostic>& issues, MPI_Comm comm) {
   namespace md = models::detail;
   const Ranks ranks(comm);
-  const std::string file = path.string();
-  MappedFile mapped;
-  if (!open_side_file(mapped, path, issues, comm)) return false;
-  const auto text = mapped.text();
-  const auto n = static_cast<std::size_t>(m.num_states);
-  const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
-  std::vector<Diagnostic> found;
-  md::Reporter r{file, found};
+  SideFile f(path, m);
+  if (!f.open(path, issues, comm)) return false;
+  const std::string& file = f.file;
+  const std::string_view text = f.text;
+  const auto n = f.n, first = f.first, last = f.last;
+  auto& found = f.found;
+  auto& r = f.reporter;
   // The header: the same on every rank, and so is its error (the memory check takes the
   // largest rank's rows: a byte a state a label).
   std::uint64_t widest = last - first;
@@ -661,12 +689,8 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   if (report_first(first_error(found), issues, comm)) return false;
 
   // (state, slot) pairs to their owners.
-  auto received = exchange(outgoing, MPI_UINT64_T, comm);
-  if (!received) {
-    report_first(ranks.rank == 0 ? std::optional(too_much_to_exchange(file)) : std::nullopt, issues,
-                 comm);
-    return false;
-  }
+  auto received = exchange_or_report(outgoing, MPI_UINT64_T, file, issues, comm);
+  if (!received) return false;
   for (std::size_t k = 0; k + 1 < received->size(); k += 2)
     labels[(*received)[k + 1]].states[(*received)[k] - first] = 1;
 
@@ -695,18 +719,14 @@ bool read_sta(const std::filesystem::path& path, Model& m, std::vector<Diagnosti
               MPI_Comm comm) {
   namespace md = models::detail;
   const Ranks ranks(comm);
-  const std::string file = path.string();
-  MappedFile mapped;
-  if (!open_side_file(mapped, path, issues, comm)) return false;
-  const auto text = mapped.text();
-  const auto n = static_cast<std::size_t>(m.num_states);
-  const auto first = static_cast<std::size_t>(m.first), last = static_cast<std::size_t>(m.last);
-  std::vector<Diagnostic> found;
-  md::Reporter r{file, found};
-  auto header = md::parse_sta_header(text, r);
-  if (report_first(first_error(found), issues, comm)) return false;
+  SideFile f(path, m);
+  if (!f.open(path, issues, comm)) return false;
+  auto header = md::parse_sta_header(f.text, f.reporter);
+  if (report_first(first_error(f.found), issues, comm)) return false;
+  const std::string& file = f.file;
+  const auto n = f.n, first = f.first, last = f.last;
   const std::size_t k = header->names.size();
-  const auto own = own_lines(text, header->body, header->line, comm);
+  const auto own = own_lines(f.text, header->body, header->line, comm);
 
   // Positions: line * slots + the order within the line; kNone: no such check.
   const std::uint64_t slots = md::sta_value_order(k) + 2;
@@ -753,12 +773,8 @@ bool read_sta(const std::filesystem::path& path, Model& m, std::vector<Diagnosti
   }
   const std::uint64_t lines_to_end = own.lines_before + lines.number();
 
-  auto received = exchange(outgoing, MPI_DOUBLE, comm);
-  if (!received) {
-    report_first(ranks.rank == 0 ? std::optional(too_much_to_exchange(file)) : std::nullopt, issues,
-                 comm);
-    return false;
-  }
+  auto received = exchange_or_report(outgoing, MPI_DOUBLE, file, issues, comm);
+  if (!received) return false;
   // The owner's checks: each state once (the second listing is the error).
   const std::size_t local = last - first;
   std::vector<std::uint64_t> listed_at(local, kNone);  // the first listing's line
