@@ -105,12 +105,13 @@ PY
   corp=$(echo "$stat" | sed -n 's/.*corp: \([0-9]*\/[0-9a-zA-Z]*\).*/\1/p')
   # libFuzzer's timeout and slow-unit limits are wall time: on a loaded machine (a build beside
   # a niced fuzzer, or a fuzzer stopped with SIGSTOP) an input can pass them without being slow.
-  # A timeout or slow unit counts only if the input alone, rerun now, takes more than 5 s again;
-  # otherwise it moves to unconfirmed/ and is reported so.
+  # A timeout or slow unit counts only if the input alone, rerun now, takes more than 5 s of CPU
+  # again (a CPU-time limit, which a busy or stopped machine does not reach early; the wall
+  # limit only ends a rerun that hangs); otherwise it moves to unconfirmed/ and is reported so.
   unconfirmed=0
   for t in "$findings"/timeout-* "$findings"/slow-unit-*; do
     [ -f "$t" ] || continue
-    if timeout 5 "build-san/fuzz/fuzz_$h" "$t" > /dev/null 2>&1; then
+    if (ulimit -t 5 && timeout 300 "build-san/fuzz/fuzz_$h" "$t" > /dev/null 2>&1); then
       mkdir -p "$findings/unconfirmed"
       mv "$t" "$findings/unconfirmed/"
       unconfirmed=$((unconfirmed + 1))
