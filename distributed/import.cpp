@@ -536,8 +536,9 @@ std::optional<Diagnostic> first_error(const std::vector<Diagnostic>& issues) {
 /// file mapped, and the reporter that the serial readers' parsers write their errors to (into
 /// `found`; it refers to it, so a SideFile stays where it is made).
 struct SideFile {
-  SideFile(const std::filesystem::path& path, const Model& m)
-      : file(path.string()),
+  SideFile(const std::filesystem::path& at, const Model& m)
+      : path(at),
+        file(at.string()),
         n(static_cast<std::size_t>(m.num_states)),
         first(static_cast<std::size_t>(m.first)),
         last(static_cast<std::size_t>(m.last)) {}
@@ -545,13 +546,14 @@ struct SideFile {
   SideFile& operator=(const SideFile&) = delete;
 
   /// Maps the file on every rank; false, with the failure reported, if a rank could not.
-  bool open(const std::filesystem::path& path, std::vector<Diagnostic>& issues, MPI_Comm comm) {
+  bool open(std::vector<Diagnostic>& issues, MPI_Comm comm) {
     std::optional<Diagnostic> error;
     if (auto e = open_file(mapped, path)) error = error_at(file, 0, *e);
     text = mapped.text();
     return !report_first(error, issues, comm);
   }
 
+  std::filesystem::path path;
   std::string file;
   std::size_t n, first, last;
   MappedFile mapped;
@@ -659,7 +661,7 @@ bool read_lab(const std::filesystem::path& path, Model& m, std::vector<LocalLabe
   namespace md = models::detail;
   const Ranks ranks(comm);
   SideFile f(path, m);
-  if (!f.open(path, issues, comm)) return false;
+  if (!f.open(issues, comm)) return false;
   const std::string& file = f.file;
   const std::string_view text = f.text;
   const auto n = f.n, first = f.first, last = f.last;
@@ -720,7 +722,7 @@ bool read_sta(const std::filesystem::path& path, Model& m, std::vector<Diagnosti
   namespace md = models::detail;
   const Ranks ranks(comm);
   SideFile f(path, m);
-  if (!f.open(path, issues, comm)) return false;
+  if (!f.open(issues, comm)) return false;
   auto header = md::parse_sta_header(f.text, f.reporter);
   if (report_first(first_error(f.found), issues, comm)) return false;
   const std::string& file = f.file;
