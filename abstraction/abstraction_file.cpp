@@ -208,19 +208,18 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
   if (!grid) return fail("inconsistent header: " + err);
   if (grid->velocity_radius() != h.nv || grid->accel_radius() != h.na)
     return fail("inconsistent header: the grid radii do not match dx, dt and the bounds");
-  // Each count is first bounded by the payload it would need (so that no sum or product below
-  // wraps: a count such as 2^61 would otherwise add 2^64 bytes, that is none).
+  // Each count is bounded by the payload it would need before `expect` is trusted: a count
+  // such as 2^61 would add 2^64 bytes to it, that is none (unsigned sums wrap).
   const std::uint64_t room = h.payload_bytes;
   const bool counts_fit = h.n_speed_edges <= room / 8 && h.n_par_edges <= room / 8 &&
                           h.n_perp_edges <= room / 8 && h.n_cell_pdf <= room / 4 &&
                           h.n_kernel_of <= room / 4 && h.n_kernels <= room / 24 &&
                           h.n_successors <= room / 16;
-  if (!counts_fit) return fail("inconsistent header: table sizes do not add up");
   const std::uint64_t expect = 8 * (h.n_speed_edges + h.n_par_edges + h.n_perp_edges) +
                                padded(4 * h.n_cell_pdf) + padded(4 * h.n_kernel_of) +
                                8 * (h.n_kernels + 1) + 16 * h.n_kernels + 16 * h.n_successors;
   const std::uint64_t nv1 = static_cast<std::uint64_t>(h.nv) + 1;  // the grid's radius
-  if (expect != h.payload_bytes || product(nv1, nv1, h.num_pdfs) != h.n_kernel_of ||
+  if (!counts_fit || expect != h.payload_bytes || product(nv1, nv1, h.num_pdfs) != h.n_kernel_of ||
       product(h.n_speed_edges + 1, h.n_par_edges + 1, h.n_perp_edges + 1) != h.n_cell_pdf ||
       h.standing_pdf >= h.num_pdfs)
     return fail("inconsistent header: table sizes do not add up");
