@@ -536,9 +536,8 @@ std::optional<Diagnostic> first_error(const std::vector<Diagnostic>& issues) {
 /// file mapped, and the reporter that the serial readers' parsers write their errors to (into
 /// `found`; it refers to it, so a SideFile stays where it is made).
 struct SideFile {
-  SideFile(const std::filesystem::path& at, const Model& m)
-      : path(at),
-        file(at.string()),
+  SideFile(const std::filesystem::path& path, const Model& m)
+      : file(path.string()),
         n(static_cast<std::size_t>(m.num_states)),
         first(static_cast<std::size_t>(m.first)),
         last(static_cast<std::size_t>(m.last)) {}
@@ -548,13 +547,12 @@ struct SideFile {
   /// Maps the file on every rank; false, with the failure reported, if a rank could not.
   bool open(std::vector<Diagnostic>& issues, MPI_Comm comm) {
     std::optional<Diagnostic> error;
-    if (auto e = open_file(mapped, path)) error = error_at(file, 0, *e);
+    if (auto e = open_file(mapped, file)) error = error_at(file, 0, *e);
     text = mapped.text();
     return !report_first(error, issues, comm);
   }
 
-  std::filesystem::path path;
-  std::string file;
+  std::string file;  // the path, as diagnostics name it
   std::size_t n, first, last;
   MappedFile mapped;
   std::string_view text;
