@@ -14,7 +14,7 @@
 
 #include "abstraction/detail/hra_v3_checksum.hpp"
 #include "abstraction/detail/kernel_tables.hpp"
-#include "models/detail/mapped_file.hpp"
+#include "base/mapped_file.hpp"
 
 namespace hrisk::abstraction {
 
@@ -284,8 +284,8 @@ AbstractionLoad parse_abstraction(const std::string& name, std::string_view byte
 AbstractionLoad load_abstraction(const std::string& path) {
   // Mapped, pre-faulted and used in place: here touching fresh memory costs far more than
   // reading the page cache (a 5 cm file loads in about a millisecond instead of tens).
-  auto file = std::make_shared<models::detail::MappedFile>();
-  if (file->open(path, models::detail::MappedFile::Access::in_place)) {
+  auto file = std::make_shared<base::MappedFile>();
+  if (file->open(path, base::MappedFile::Access::in_place)) {
     AbstractionLoad out;
     out.diagnostic = Diagnostic{.message = fmt::format("cannot open the abstraction file: {}",
                                                        std::strerror(file->error_number())),

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "models/system_memory.hpp"
+#include "base/system_memory.hpp"
 
 namespace hrisk::abstraction {
 
@@ -21,7 +21,7 @@ std::string bytes(double b) {
 
 }  // namespace
 
-double available_memory() { return models::available_memory(); }
+double available_memory() { return base::available_memory(); }
 
 AbstractionBuild build_abstraction(const MotionModelFile& model, const std::string& model_name,
                                    const AbstractionRequest& r) {

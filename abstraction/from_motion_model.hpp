@@ -30,7 +30,7 @@ struct AbstractionRequest {
   /// Bytes the build may take, checked against its estimate before anything is allocated;
   /// 0: the memory available now (MemAvailable).
   double memory_limit = 0;
-  models::StageProgress progress;  ///< the kernel build's progress (KernelOptions::progress)
+  base::StageProgress progress;  ///< the kernel build's progress (KernelOptions::progress)
   /// Called once the estimate passed the memory check, before the kernels are built (the
   /// grid, the estimate and the warnings are set): `hrisk abstract` prints the grid there.
   std::function<void(const AbstractionBuild&)> before_build;

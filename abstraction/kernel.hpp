@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "abstraction/grid.hpp"
+#include "base/parallel_for.hpp"
 #include "models/human_motion.hpp"
-#include "models/parallel_for.hpp"
 
 namespace hrisk::abstraction {
 
@@ -78,11 +78,11 @@ struct ClassRule {
 
 /// Options of Abstraction::build.
 struct KernelOptions {
-  double cut = 1e-12;              ///< successors with probability <= cut go to the truncation mass
-  double tolerance = 1e-15;        ///< absolute, per integration piece: |K15 - G7| accepted
-  int headings = 64;               ///< standing class: headings averaged (a multiple of 8)
-  unsigned threads = 0;            ///< 0: std::thread::hardware_concurrency()
-  models::StageProgress progress;  ///< stages "standing class", "kernels"; empty: none
+  double cut = 1e-12;            ///< successors with probability <= cut go to the truncation mass
+  double tolerance = 1e-15;      ///< absolute, per integration piece: |K15 - G7| accepted
+  int headings = 64;             ///< standing class: headings averaged (a multiple of 8)
+  unsigned threads = 0;          ///< 0: std::thread::hardware_concurrency()
+  base::StageProgress progress;  ///< stages "standing class", "kernels"; empty: none
   /// Build only the kernels that serve these velocity cells (any quadrant); empty: all.
   std::vector<std::pair<int, int>> velocities;
 };

@@ -13,7 +13,7 @@
 #include "abstraction/detail/kernel_tables.hpp"
 #include "abstraction/detail/quadrature.hpp"
 #include "abstraction/kernel.hpp"
-#include "models/parallel_for.hpp"
+#include "base/parallel_for.hpp"
 
 namespace hrisk::abstraction {
 
@@ -22,13 +22,13 @@ namespace {
 using detail::FastPdf;
 using detail::rect_probability_fast;
 
-// Runs f(i) for i in [0, n) on `threads` threads (models::parallel_for: a worker's exception
+// Runs f(i) for i in [0, n) on `threads` threads (base::parallel_for: a worker's exception
 // reaches the caller), reporting the stage's progress to `progress` if it is set.
-void parallel_for(std::size_t n, unsigned threads, const models::StageProgress& progress,
+void parallel_for(std::size_t n, unsigned threads, const base::StageProgress& progress,
                   const char* stage, const std::function<void(std::size_t)>& f) {
-  models::Progress each;
+  base::Progress each;
   if (progress) each = [&](std::size_t done, std::size_t total) { progress(stage, done, total); };
-  models::parallel_for(n, threads, f, each);
+  base::parallel_for(n, threads, f, each);
 }
 
 struct KernelResult {

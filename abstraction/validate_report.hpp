@@ -56,7 +56,7 @@ struct ValidationRequest {
   Box region;
   std::uint64_t seed = 1;        ///< one step: seed; the region: seed + 1; the grid study: seed + 2
   std::vector<double> sweep_dx;  ///< the grid study's cell sizes; empty: no grid study
-  models::StageProgress progress;  ///< the grid study's kernel builds' progress
+  base::StageProgress progress;  ///< the grid study's kernel builds' progress
 };
 
 /// The grid study: Monte Carlo from the exact start state, the DTMC at each dx.

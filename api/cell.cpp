@@ -15,34 +15,34 @@
 
 namespace hrisk {
 
-Cell::Cell(models::Scenario s, abstraction::Abstraction a, models::Plan p)
+Cell::Cell(workcell::Scenario s, abstraction::Abstraction a, workcell::Plan p)
     : scenario(std::move(s)),
       abstraction(std::move(a)),
       robot(scenario.planar_robot()),
       plan(std::move(p)) {
   transitions = std::make_unique<abstraction::KernelTransitions>(
       abstraction, static_cast<int>(scenario.steps()));
-  predictor =
-      std::make_unique<checker::CollisionPredictor>(*transitions, robot, plan, predictor_options());
+  predictor = std::make_unique<workcell::CollisionPredictor>(*transitions, robot, plan,
+                                                             predictor_options());
 }
 
-checker::PredictorOptions Cell::predictor_options() const {
-  return checker::predictor_options(scenario);
+workcell::PredictorOptions Cell::predictor_options() const {
+  return workcell::predictor_options(scenario);
 }
 
-Decision Cell::decide(const std::vector<checker::HumanState>& people,
+Decision Cell::decide(const std::vector<workcell::HumanState>& people,
                       double plan_time) const noexcept {
   Decision d;
   try {
-    const models::RobotState state{plan_time, 1, false};
+    const workcell::RobotState state{plan_time, 1, false};
     d.people.reserve(people.size());
     for (std::size_t i = 0; i < people.size(); ++i) {
       const auto& h = people[i];
-      checker::Prediction p;
+      workcell::Prediction p;
       if (std::isfinite(h.x) && std::isfinite(h.y) && !scenario.workspace.contains(h.x, h.y)) {
         p.halt = true;
         p.undecided = 1;
-        p.status = checker::PredictionStatus::outside_workspace;
+        p.status = workcell::PredictionStatus::outside_workspace;
         p.decided_by = fmt::format("outside the workspace at ({}, {})", h.x, h.y);
       } else {
         p = predictor->predict(h, state);
@@ -53,7 +53,7 @@ Decision Cell::decide(const std::vector<checker::HumanState>& people,
         d.halt = true;
         d.reason = fmt::format(
             "person {}: {}", i,
-            p.status == checker::PredictionStatus::ok
+            p.status == workcell::PredictionStatus::ok
                 ? fmt::format("impact probability may reach {}", scenario.halt_threshold)
                 : p.decided_by);
       }
@@ -70,7 +70,7 @@ Decision Cell::decide(const std::vector<checker::HumanState>& people,
 
 namespace {
 
-std::optional<abstraction::Abstraction> abstraction_for(const models::Scenario& s,
+std::optional<abstraction::Abstraction> abstraction_for(const workcell::Scenario& s,
                                                         const std::filesystem::path& scenario_path,
                                                         const std::filesystem::path& path,
                                                         const CellOptions& options,
@@ -130,15 +130,15 @@ LoadedCell load_cell(const std::filesystem::path& scenario_path,
                      const std::filesystem::path& abstraction_path, const CellOptions& options) {
   LoadedCell out;
   try {
-    auto loaded = models::load_scenario(scenario_path);
+    auto loaded = workcell::load_scenario(scenario_path);
     for (const auto& issue : loaded.issues) out.errors.push_back(format(issue));
     out.diagnostics = std::move(loaded.issues);
     if (!loaded.scenario) return out;
     auto abs = abstraction_for(*loaded.scenario, scenario_path, abstraction_path, options, out);
     if (!abs) return out;
-    models::Plan plan;
+    workcell::Plan plan;
     try {
-      plan = models::realize(loaded.scenario->program, options.seed, options.plan_duration);
+      plan = workcell::realize(loaded.scenario->program, options.seed, options.plan_duration);
     } catch (const std::length_error& e) {
       out.diagnostics.push_back({.message = e.what(), .file = scenario_path.string()});
       out.errors.push_back(headline(out.diagnostics.back()));

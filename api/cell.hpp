@@ -12,10 +12,10 @@
 #include "abstraction/kernel.hpp"
 #include "abstraction/kernel_transitions.hpp"
 #include "api/monitor.hpp"
-#include "checker/collision_predictor.hpp"
 #include "diagnostics/diagnostic.hpp"
-#include "models/scenario.hpp"
-#include "models/task_program.hpp"
+#include "workcell/collision_predictor.hpp"
+#include "workcell/scenario.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk {
 
@@ -34,30 +34,30 @@ struct Decision {
   bool halt = false;
   std::string reason;           ///< why it halts (the first person's reason); empty for GO
   double lower = 0, upper = 0;  ///< impact probability bounds, the largest over the people
-  std::vector<checker::Prediction> people;  ///< one per person, in order
+  std::vector<workcell::Prediction> people;  ///< one per person, in order
 };
 
 /// A robot cell ready for prediction: the scenario, the abstraction and its on-the-fly view,
 /// the robot's realised plan, and the collision predictor over them. Not movable (the pieces
 /// refer to each other); decide() and predictor() may be used from several threads at once.
 struct Cell {
-  models::Scenario scenario;
+  workcell::Scenario scenario;
   abstraction::Abstraction abstraction;
   std::unique_ptr<abstraction::KernelTransitions> transitions;
-  models::PlanarRobot robot;
-  models::Plan plan;
-  std::unique_ptr<checker::CollisionPredictor> predictor;
+  workcell::PlanarRobot robot;
+  workcell::Plan plan;
+  std::unique_ptr<workcell::CollisionPredictor> predictor;
 
-  Cell(models::Scenario s, abstraction::Abstraction a, models::Plan p);
+  Cell(workcell::Scenario s, abstraction::Abstraction a, workcell::Plan p);
   Cell(const Cell&) = delete;
   Cell& operator=(const Cell&) = delete;
 
   /// The predictor's options from the scenario.
-  checker::PredictorOptions predictor_options() const;
+  workcell::PredictorOptions predictor_options() const;
   /// The decision for `people` (tracker estimates) with the robot at plan time `plan_time`,
   /// running its plan. Fail-safe: a person outside the workspace or one the predictor cannot
   /// represent is a HALT with the reason; nobody seen is GO.
-  Decision decide(const std::vector<checker::HumanState>& people, double plan_time) const noexcept;
+  Decision decide(const std::vector<workcell::HumanState>& people, double plan_time) const noexcept;
   /// A monitor over this cell (it keeps a reference: the cell must outlive it).
   Monitor monitor(MonitorOptions options = {}) const {
     return Monitor(*predictor, scenario, options);

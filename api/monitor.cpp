@@ -86,7 +86,7 @@ std::optional<TrackerSample> parse_tracker_line(std::string_view line,
   return std::nullopt;
 }
 
-Monitor::Monitor(const checker::CollisionPredictor& predictor, const models::Scenario& scenario,
+Monitor::Monitor(const workcell::CollisionPredictor& predictor, const workcell::Scenario& scenario,
                  MonitorOptions options)
     : predictor_(predictor), scenario_(scenario), options_(options), clock_(0) {
   const double dt = scenario.dt;
@@ -194,14 +194,14 @@ TrackDecision Monitor::decide_track(const std::string& id, const Track& track, d
       // predict() does not throw: a state it cannot represent (e.g. a tracker jump implying a
       // speed beyond the abstraction's grid) comes back as a status, a HALT with its reason.
       const auto start = std::chrono::steady_clock::now();
-      const auto p = predictor_.predict(checker::HumanState{last.x, last.y, vx, vy, ax, ay},
-                                        models::RobotState{plan_time, 1, false});
+      const auto p = predictor_.predict(workcell::HumanState{last.x, last.y, vx, vy, ax, ay},
+                                        workcell::RobotState{plan_time, 1, false});
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
               .count();
       d.probability = {p.bad, p.upper()};
       d.latency_ms = ms;
-      if (p.status != checker::PredictionStatus::ok)
+      if (p.status != workcell::PredictionStatus::ok)
         why = fmt::format("cannot predict this state ({}, {}) m at ({}, {}) m/s: {}", last.x,
                           last.y, vx, vy, p.decided_by);
       else if (ms > deadline_ms_)

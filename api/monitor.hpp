@@ -11,9 +11,9 @@
 #include <string_view>
 #include <vector>
 
-#include "checker/collision_predictor.hpp"
-#include "models/scenario.hpp"
-#include "models/task_program.hpp"
+#include "workcell/collision_predictor.hpp"
+#include "workcell/scenario.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk {
 
@@ -63,7 +63,7 @@ struct TickDecision {
 class Monitor {
  public:
   /// Keeps references to `predictor` and `scenario` (dt, workspace, halt threshold).
-  Monitor(const checker::CollisionPredictor& predictor, const models::Scenario& scenario,
+  Monitor(const workcell::CollisionPredictor& predictor, const workcell::Scenario& scenario,
           MonitorOptions options = {});
 
   /// One input line (number `line_number`, for the messages); the decisions it completes
@@ -86,10 +86,10 @@ class Monitor {
                              double plan_time) const;
   void add(const TrackerSample& sample);
 
-  const checker::CollisionPredictor& predictor_;
-  const models::Scenario& scenario_;
+  const workcell::CollisionPredictor& predictor_;
+  const workcell::Scenario& scenario_;
   MonitorOptions options_;
-  models::PlanClock clock_;
+  workcell::PlanClock clock_;
   double deadline_ms_ = 0, max_age_ = 0;
   std::optional<double> tick_;
   std::optional<std::string> tainted_;

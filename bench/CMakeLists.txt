@@ -3,7 +3,7 @@ target_link_libraries(hrisk_bench_checker PRIVATE hrisk_checker hrisk_models ben
 target_include_directories(hrisk_bench_checker PRIVATE ${PROJECT_SOURCE_DIR})
 
 add_executable(hrisk_bench_predictor predictor_bench.cpp)
-target_link_libraries(hrisk_bench_predictor PRIVATE hrisk_checker hrisk_abstraction hrisk_models benchmark::benchmark hrisk_warnings)
+target_link_libraries(hrisk_bench_predictor PRIVATE hrisk_workcell hrisk_checker hrisk_abstraction hrisk_models benchmark::benchmark hrisk_warnings)
 target_include_directories(hrisk_bench_predictor PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(hrisk_bench_predictor PRIVATE
   HRISK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" HRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -22,9 +22,9 @@
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/local_dtmc.hpp"
 #include "checker/bounded_until.hpp"
-#include "checker/collision_predictor.hpp"
-#include "models/robot_environment.hpp"
-#include "models/scenario.hpp"
+#include "workcell/collision_predictor.hpp"
+#include "workcell/robot_environment.hpp"
+#include "workcell/scenario.hpp"
 
 namespace {
 
@@ -36,9 +36,9 @@ struct HumanSample {
 /// rotated randomly and moved so that it passes through a random point of the 4 m x 3 m
 /// around the robot's base (the shoe cell's tracker view before it grew to 10 m x 10 m: the
 /// same population as the earlier figures, and the hard one, people near the arm).
-std::vector<HumanSample> human_samples(const hrisk::models::Scenario& scenario,
+std::vector<HumanSample> human_samples(const hrisk::workcell::Scenario& scenario,
                                        double plan_duration) {
-  hrisk::models::Scenario sc = scenario;
+  hrisk::workcell::Scenario sc = scenario;
   sc.workspace = {sc.robot.base.x() - 2.0, sc.robot.base.x() + 2.0, sc.robot.base.y() - 1.5,
                   sc.robot.base.y() + 1.5};
   const auto dir = std::filesystem::path(HRISK_SHARED_DIR) / "data" / "ethucy";
@@ -80,11 +80,11 @@ std::vector<HumanSample> human_samples(const hrisk::models::Scenario& scenario,
 }
 
 struct Fixture {
-  hrisk::models::Scenario scenario;
+  hrisk::workcell::Scenario scenario;
   hrisk::abstraction::Abstraction abstraction;
   std::unique_ptr<hrisk::abstraction::KernelTransitions> transitions;
-  hrisk::models::PlanarRobot robot;
-  hrisk::models::Plan plan;
+  hrisk::workcell::PlanarRobot robot;
+  hrisk::workcell::Plan plan;
   std::vector<HumanSample> humans;
 };
 
@@ -94,13 +94,13 @@ Fixture* fixture(const std::string& dx) {
   const auto path = "/tmp/hrisk-bench/shoe-" + dx + ".hra";
   auto loaded = hrisk::abstraction::load_abstraction(path);
   auto sc =
-      hrisk::models::load_scenario(std::string(HRISK_SOURCE_DIR) + "/examples/shoe-cell.yaml");
+      hrisk::workcell::load_scenario(std::string(HRISK_SOURCE_DIR) + "/examples/shoe-cell.yaml");
   if (!loaded.abstraction || !sc.scenario) return cache[dx].get();
   auto f = std::make_unique<Fixture>(
       Fixture{*sc.scenario, std::move(*loaded.abstraction), nullptr, {}, {}, {}});
   f->scenario.dx = f->abstraction.grid().dx();
   f->robot = f->scenario.planar_robot();
-  f->plan = hrisk::models::realize(f->scenario.program, 1, 3600);
+  f->plan = hrisk::workcell::realize(f->scenario.program, 1, 3600);
   f->transitions = std::make_unique<hrisk::abstraction::KernelTransitions>(
       f->abstraction, static_cast<int>(f->scenario.steps()));
   f->humans = human_samples(f->scenario, f->plan.duration() - 5);
@@ -127,16 +127,16 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
     return;
   }
-  hrisk::checker::PredictorOptions o = hrisk::checker::predictor_options(f->scenario);
+  hrisk::workcell::PredictorOptions o = hrisk::workcell::predictor_options(f->scenario);
   if (!go) {
     o = {};
-    o.steps = hrisk::models::horizon_steps(f->scenario.stop_time, f->scenario.dt, 0.01);
+    o.steps = hrisk::workcell::horizon_steps(f->scenario.stop_time, f->scenario.dt, 0.01);
     o.relspeed_threshold = f->scenario.relative_speed_threshold;
     o.halt_threshold = f->scenario.halt_threshold;
   }
   o.early_exit = early_exit;
   o.drop_fraction = drop_fraction;
-  hrisk::checker::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
+  hrisk::workcell::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
   std::vector<double> us;
   std::vector<std::tuple<double, std::size_t, bool, std::size_t>>
       cost;  // latency, states, halt, steps
@@ -146,7 +146,7 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
     cost.clear();
     for (const auto& h : f->humans) {
       const auto cs =
-          hrisk::checker::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
+          hrisk::workcell::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
       const auto t = std::chrono::steady_clock::now();
       const auto p = predictor.predict(cs, h.t0);
       us.push_back(
@@ -195,20 +195,20 @@ void BM_BackwardLocalDtmc(benchmark::State& state, std::string dx) {
     for (std::size_t i = 0; i < std::min<std::size_t>(200, f->humans.size()); ++i) {
       const auto& h = f->humans[i];
       const auto cs =
-          hrisk::checker::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
+          hrisk::workcell::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
       std::string error;
       auto local = hrisk::abstraction::build_local_dtmc(
           f->abstraction, {cs.px, cs.py, cs.vx, cs.vy, cs.ax, cs.ay}, m, std::nullopt, error);
       if (!local) continue;
       auto env =
-          hrisk::models::make_robot_environment(f->scenario, f->plan, h.t0, local->dtmc, error);
+          hrisk::workcell::make_robot_environment(f->scenario, f->plan, h.t0, local->dtmc, error);
       if (!env) continue;
       const auto t = std::chrono::steady_clock::now();
       std::vector<hrisk::models::StateSet> bad;
       const std::size_t n = local->dtmc.num_states();
       std::vector<double> moving(n);
       for (std::size_t k = 0; k <= m; ++k) {
-        env->evaluate(hrisk::models::RobotEnvironment::moving_atom, k, moving);
+        env->evaluate(hrisk::workcell::RobotEnvironment::moving_atom, k, moving);
         hrisk::models::StateSet b(n);
         for (std::size_t s = 0; s < n; ++s) b[s] = moving[s] != 0;
         bad.push_back(std::move(b));

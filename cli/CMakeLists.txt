@@ -1,7 +1,7 @@
 # What the command lines share (hrisk, and hrisk-mpi in distributed/): option checks, number
 # formatting, the property file's path to checked properties and the check report.
 add_library(hrisk_cli_common STATIC cli_options.cpp check_report.cpp)
-target_link_libraries(hrisk_cli_common PUBLIC hrisk_checker hrisk_lang hrisk_models CLI11::CLI11
+target_link_libraries(hrisk_cli_common PUBLIC hrisk_workcell hrisk_checker hrisk_lang hrisk_models CLI11::CLI11
                       nlohmann_json::nlohmann_json fmt::fmt PRIVATE hrisk_warnings)
 
 # One file per subcommand; main.cpp only registers them.

@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "models/system_memory.hpp"
+#include "base/system_memory.hpp"
 
 namespace hrisk::cli {
 
@@ -108,7 +108,7 @@ CLI::Validator integer_in(std::uint64_t lo, std::uint64_t hi, std::string why) {
 
 CLI::Validator seed() { return integer_in(0, std::numeric_limits<std::uint64_t>::max()); }
 
-double available_memory() { return models::available_memory(); }
+double available_memory() { return base::available_memory(); }
 
 std::string bytes_text(double b) {
   if (b >= 1024.0 * 1024 * 1024) return fmt::format("{:.2f} GiB", b / (1024.0 * 1024 * 1024));

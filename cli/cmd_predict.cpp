@@ -16,7 +16,7 @@
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/model_input.hpp"
-#include "models/robot_environment.hpp"
+#include "workcell/robot_environment.hpp"
 
 namespace hrisk::cli {
 
@@ -50,10 +50,10 @@ std::optional<std::vector<double>> parse_state(const std::string& text) {
 // The general path: the properties of o.props on the local DTMC from `start`, with the robot
 // as the environment, added to `j` ("properties", "local_dtmc_states"); false (printed) on error.
 bool general_path(const PredictCommand& o, const CellSetup& cell, const models::CellState& start,
-                  const checker::PredictorOptions& options, const checker::Prediction& p,
+                  const workcell::PredictorOptions& options, const workcell::Prediction& p,
                   nlohmann::ordered_json& j) {
   const auto& sc = cell.scenario;
-  if (p.status != checker::PredictionStatus::ok) {
+  if (p.status != workcell::PredictionStatus::ok) {
     std::cerr << "hrisk predict: error: the general path cannot start from this state either: "
               << p.decided_by << "\n";
     return false;
@@ -73,7 +73,7 @@ bool general_path(const PredictCommand& o, const CellSetup& cell, const models::
     std::cerr << "hrisk predict: error: " << error << "\n";
     return false;
   }
-  auto env = models::make_robot_environment(sc, cell.plan, o.time, local->dtmc, error);
+  auto env = workcell::make_robot_environment(sc, cell.plan, o.time, local->dtmc, error);
   if (!env) {
     std::cerr << "hrisk predict: error: " << error << "\n";
     return false;
@@ -103,20 +103,20 @@ bool general_path(const PredictCommand& o, const CellSetup& cell, const models::
 
 // The text report of a prediction (and of the general path's properties in `j`).
 void print_prediction(const PredictCommand& o, const CellSetup& cell, const std::vector<double>& s,
-                      const models::CellState& start, const checker::PredictorOptions& options,
-                      const checker::Prediction& p, double us, const nlohmann::ordered_json& j) {
+                      const models::CellState& start, const workcell::PredictorOptions& options,
+                      const workcell::Prediction& p, double us, const nlohmann::ordered_json& j) {
   const auto& sc = cell.scenario;
   std::cout << fmt::format(
       "Human at ({}, {}) m moving ({}, {}) m/s: cell P=({}, {}) V=({}, {}) A=({}, {})\n", s[0],
       s[1], s[2], s[3], start.px, start.py, start.vx, start.vy, start.ax, start.ay);
   std::cout << fmt::format("Robot at t = {} s: {} ({})\n", o.time, cell.plan.phase_name(o.time),
                            cell.plan.fast_at(o.time) ? "fast" : "slow");
-  if (sc.question == models::Question::go_commitment)
+  if (sc.question == workcell::Question::go_commitment)
     std::cout << fmt::format(
         "Judged: a GO runs the plan for {:.2f} s (dt + latency), then brakes for {} s; impact = "
         "{}\n",
         sc.go_time(), sc.stop_time,
-        sc.impact_rule == models::ImpactRule::robot_speed
+        sc.impact_rule == workcell::ImpactRule::robot_speed
             ? fmt::format("contact with a link point faster than {} m/s", sc.robot_speed_threshold)
             : fmt::format("relative speed above {} m/s", sc.relative_speed_threshold));
   std::cout << fmt::format("P(impact within {} steps = {:.2f} s) in [{}, {}]\n", options.steps,
@@ -124,9 +124,9 @@ void print_prediction(const PredictCommand& o, const CellSetup& cell, const std:
   std::cout << fmt::format("  bad {}, truncation {}, undecided {}, safe {}\n", format_number(p.bad),
                            format_number(p.truncation), format_number(p.undecided),
                            format_number(p.safe));
-  if (p.status != checker::PredictionStatus::ok)
+  if (p.status != workcell::PredictionStatus::ok)
     std::cout << fmt::format("Verdict: HALT (cannot predict: {}: {})\n",
-                             checker::to_string(p.status), p.decided_by);
+                             workcell::to_string(p.status), p.decided_by);
   else
     std::cout << fmt::format(
         "Verdict: {} (threshold {}: {}; {} of {} steps, {} states, {:.1f} us)\n",
@@ -165,13 +165,14 @@ int run_predict(const PredictCommand& o) {
         o.scenario);
     return 1;
   }
-  const auto start = checker::cell_state_of(*cell->transitions, s[0], s[1], s[2], s[3], s[4], s[5]);
+  const auto start =
+      workcell::cell_state_of(*cell->transitions, s[0], s[1], s[2], s[3], s[4], s[5]);
   auto options = cell->predictor_options();
   options.early_exit = !o.no_early_exit;
-  checker::CollisionPredictor predictor(*cell->transitions, cell->robot, cell->plan, options);
+  workcell::CollisionPredictor predictor(*cell->transitions, cell->robot, cell->plan, options);
   const auto t_start = std::chrono::steady_clock::now();
-  const auto p = predictor.predict(checker::HumanState{s[0], s[1], s[2], s[3], s[4], s[5]},
-                                   models::RobotState{o.time, 1, false});
+  const auto p = predictor.predict(workcell::HumanState{s[0], s[1], s[2], s[3], s[4], s[5]},
+                                   workcell::RobotState{o.time, 1, false});
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_start).count();
 
@@ -181,18 +182,18 @@ int run_predict(const PredictCommand& o) {
   j["robot_fast"] = cell->plan.fast_at(o.time);
   j["cell"] = {start.px, start.py, start.vx, start.vy, start.ax, start.ay};
   j["steps"] = options.steps;
-  j["question"] = sc.question == models::Question::plan ? "plan" : "go_commitment";
-  j["go_time"] = sc.question == models::Question::plan ? nlohmann::ordered_json(nullptr)
-                                                       : nlohmann::ordered_json(sc.go_time());
+  j["question"] = sc.question == workcell::Question::plan ? "plan" : "go_commitment";
+  j["go_time"] = sc.question == workcell::Question::plan ? nlohmann::ordered_json(nullptr)
+                                                         : nlohmann::ordered_json(sc.go_time());
   j["impact_rule"] =
-      sc.impact_rule == models::ImpactRule::robot_speed ? "robot_speed" : "relative_speed";
+      sc.impact_rule == workcell::ImpactRule::robot_speed ? "robot_speed" : "relative_speed";
   j["probability"] = {p.bad, p.upper()};
   j["bad"] = p.bad;
   j["truncation"] = p.truncation;
   j["undecided"] = p.undecided;
   j["safe"] = p.safe;
   j["verdict"] = p.halt ? "HALT" : "GO";
-  j["status"] = checker::to_string(p.status);
+  j["status"] = workcell::to_string(p.status);
   j["decided_by"] = p.decided_by;
   j["steps_run"] = p.steps_run;
   j["stopped_early"] = p.stopped_early;

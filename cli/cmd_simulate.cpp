@@ -94,7 +94,7 @@ struct Operators {
   sim::Provenance provenance;  // the operators' part; provenance() adds the predictor's
 };
 
-std::optional<Operators> load_operators(const SimulateCommand& o, const models::Scenario& sc) {
+std::optional<Operators> load_operators(const SimulateCommand& o, const workcell::Scenario& sc) {
   Operators ops;
   if (!o.trajectories.empty()) {
     auto loaded = abstraction::load_trajectories(o.trajectories, {});
@@ -206,11 +206,11 @@ bool check_options(const SimulateCommand& o) {
 
 /// The shares of fast motion, each checked against the task program.
 std::optional<std::vector<double>> fast_shares(const SimulateCommand& o,
-                                               const models::Scenario& sc) {
+                                               const workcell::Scenario& sc) {
   std::vector<double> shares = o.fast_shares;
-  if (shares.empty()) shares.push_back(models::expected_fast_share(sc.program));
+  if (shares.empty()) shares.push_back(workcell::expected_fast_share(sc.program));
   for (double share : shares)
-    if (!models::with_fast_share(sc.program, share)) {
+    if (!workcell::with_fast_share(sc.program, share)) {
       std::cerr << fmt::format(
           "hrisk simulate: error: --fast-share {}: the task program of {} cannot reach this "
           "share of fast motion (its moves alone are too slow, or it has no dwell)\n",
@@ -246,7 +246,7 @@ sim::StudyCell make_study_cell(const CellSetup& cell) {
   return c;
 }
 
-sim::StudyOptions study_options(const SimulateCommand& o, const models::Scenario& sc,
+sim::StudyOptions study_options(const SimulateCommand& o, const workcell::Scenario& sc,
                                 const sim::Sweeps& sweeps, const std::vector<double>& shares) {
   sim::StudyOptions so;
   so.fast_shares = shares;
@@ -302,7 +302,7 @@ int run_simulate(const SimulateCommand& o) {
   if (!check_options(o)) return 1;
   auto cell = load_cell(o.scenario, o.abstraction, o.seed, 0);
   if (!cell) return 1;
-  const models::Scenario& sc = cell->scenario;
+  const workcell::Scenario& sc = cell->scenario;
   auto ops = load_operators(o, sc);
   const auto shares = ops ? fast_shares(o, sc) : std::nullopt;
   if (!shares) return 1;

@@ -34,7 +34,7 @@ void ProgressBar::finish() {
   shown_ = -1;
 }
 
-models::StageProgress ProgressBar::callback() {
+base::StageProgress ProgressBar::callback() {
   return [this](std::string_view stage, std::size_t done, std::size_t total) {
     update(stage, done, total);
   };

@@ -1,6 +1,6 @@
 #pragma once
 // The command line's one progress bar: what the library reports through a progress callback
-// (models::StageProgress, sim's study progress), drawn on stderr when it is a terminal.
+// (base::StageProgress, sim's study progress), drawn on stderr when it is a terminal.
 
 #include <atomic>
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "models/parallel_for.hpp"
+#include "base/parallel_for.hpp"
 
 namespace hrisk::cli {
 
@@ -29,7 +29,7 @@ class ProgressBar {
   /// Ends the current line, if one was drawn.
   void finish();
   /// update() as a library progress callback; the bar must outlive it.
-  models::StageProgress callback();
+  base::StageProgress callback();
 
  private:
   void draw(std::string_view stage, std::size_t done, std::size_t total);  // mutex held

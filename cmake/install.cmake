@@ -5,7 +5,7 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(HRISK_LIBRARIES hrisk_diagnostics hrisk_properties hrisk_lang hrisk_models hrisk_checker hrisk_api hrisk_sim)
+set(HRISK_LIBRARIES hrisk_base hrisk_diagnostics hrisk_properties hrisk_lang hrisk_models hrisk_checker hrisk_workcell hrisk_api hrisk_sim)
 if(TARGET hrisk_abstraction)
   list(APPEND HRISK_LIBRARIES hrisk_abstraction)
 endif()
@@ -22,7 +22,7 @@ install(TARGETS ${HRISK_LIBRARIES} hrisk_umfpack EXPORT hriskTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS hrisk RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-foreach(dir diagnostics models properties lang checker abstraction api sim)
+foreach(dir base diagnostics models properties lang checker abstraction workcell api sim)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hrisk/${dir}
           FILES_MATCHING PATTERN "*.hpp"

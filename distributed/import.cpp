@@ -13,8 +13,8 @@
 #include <limits>
 #include <string_view>
 
+#include "base/mapped_file.hpp"
 #include "distributed/model.hpp"
-#include "models/detail/mapped_file.hpp"
 #include "models/detail/prism_explicit_parts.hpp"
 #include "models/detail/text_input.hpp"
 
@@ -34,8 +34,8 @@ const LocalVariable* Model::find_variable(const std::string& name) const {
 
 namespace {
 
+using base::MappedFile;
 using models::detail::field;
-using models::detail::MappedFile;
 using models::detail::parse_number;
 using models::detail::quote;
 

@@ -4,7 +4,7 @@
 
 # Coverage instrumentation for the libraries the harnesses read through (the tests and the
 # other executables linking them need no libFuzzer: the sanitizer runtimes provide the hooks).
-foreach(lib hrisk_diagnostics hrisk_properties hrisk_lang hrisk_models hrisk_checker
+foreach(lib hrisk_base hrisk_diagnostics hrisk_properties hrisk_lang hrisk_models hrisk_checker hrisk_workcell
             hrisk_abstraction hrisk_api)
   if(TARGET ${lib})
     target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
@@ -19,7 +19,7 @@ set(HRISK_FUZZ_HARNESSES
   storm_drn:hrisk_models
   property:hrisk_lang,hrisk_checker
   const:hrisk_lang
-  scenario:hrisk_models
+  scenario:hrisk_workcell
   motion_model:hrisk_abstraction
   abstraction:hrisk_abstraction
   monitor:hrisk_api)

@@ -21,21 +21,22 @@ struct Cell {
     scenario.workspace = {-3, 3, -3, 3};
     scenario.dt = 0.33;
     scenario.dx = 0.1;
-    hrisk::models::TaskProgram program;
+    hrisk::workcell::TaskProgram program;
     program.stations = {{"a", {0, 1.0}}, {"b", {pi / 2, 1.0}}};
     program.limits = {{pi / 2, pi}, {0.5, 1.0}};
     program.phases = {
-        {hrisk::models::Phase::Kind::dwell, "pick", 0, hrisk::models::SpeedClass::slow, 1.0, 3.0},
-        {hrisk::models::Phase::Kind::move, "go", 1, hrisk::models::SpeedClass::fast, 0, 0},
-        {hrisk::models::Phase::Kind::move, "back", 0, hrisk::models::SpeedClass::slow, 0, 0}};
-    plan = hrisk::models::realize(program, 7, 3600);
+        {hrisk::workcell::Phase::Kind::dwell, "pick", 0, hrisk::workcell::SpeedClass::slow, 1.0,
+         3.0},
+        {hrisk::workcell::Phase::Kind::move, "go", 1, hrisk::workcell::SpeedClass::fast, 0, 0},
+        {hrisk::workcell::Phase::Kind::move, "back", 0, hrisk::workcell::SpeedClass::slow, 0, 0}};
+    plan = hrisk::workcell::realize(program, 7, 3600);
   }
-  hrisk::models::Scenario scenario;
-  hrisk::models::Plan plan;
-  hrisk::models::PlanarRobot robot{
-      hrisk::models::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
+  hrisk::workcell::Scenario scenario;
+  hrisk::workcell::Plan plan;
+  hrisk::workcell::PlanarRobot robot{
+      hrisk::workcell::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
   hrisk::testing::JitterKernel kernel{0.1, 10};
-  hrisk::checker::CollisionPredictor predictor{kernel, robot, plan, {}};
+  hrisk::workcell::CollisionPredictor predictor{kernel, robot, plan, {}};
 };
 
 }  // namespace

@@ -58,10 +58,10 @@ ExplicitPaths sibling_paths(const std::filesystem::path& tra) {
 
 namespace {
 
+using base::MappedFile;
 using detail::field;
 using detail::is_blank;
 using detail::Lines;
-using detail::MappedFile;
 using detail::parse_number;
 using detail::quote;
 using detail::Reporter;
@@ -502,8 +502,8 @@ Route read_sorted(const TraHeader& h, std::size_t parallel_chunks, Reporter& r, 
   int* outer = matrix.outerIndexPtr();
   int* inner = matrix.innerIndexPtr();
   double* value = matrix.valuePtr();
-  detail::advise_huge_pages(inner, capacity * sizeof(int));
-  detail::advise_huge_pages(value, capacity * sizeof(double));
+  base::advise_huge_pages(inner, capacity * sizeof(int));
+  base::advise_huge_pages(value, capacity * sizeof(double));
 
   FirstFailure failed(nc);
   std::atomic<bool> give_up{false};
@@ -687,8 +687,8 @@ bool read_any_order(const TraHeader& h, std::size_t parallel_chunks, Reporter& r
     int* outer = matrix.outerIndexPtr();
     inner = matrix.innerIndexPtr();
     value = matrix.valuePtr();
-    detail::advise_huge_pages(inner, nnz * sizeof(int));
-    detail::advise_huge_pages(value, nnz * sizeof(double));
+    base::advise_huge_pages(inner, nnz * sizeof(int));
+    base::advise_huge_pages(value, nnz * sizeof(double));
     // Each chunk's counts become its first free slot per row: chunk 0 fills a row from its
     // start, chunk 1 after chunk 0's transitions of that row (so a row keeps file order).
     std::uint32_t at = 0;

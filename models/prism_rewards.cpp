@@ -254,7 +254,7 @@ bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
       const auto& files = kind == Kind::state ? state_files : transition_files;
       if (i >= files.size()) continue;
       Reporter r{files[i].string(), issues};
-      MappedFile file;
+      base::MappedFile file;
       if (auto err = file.open(files[i])) {
         r.error(0, *err);
         return false;

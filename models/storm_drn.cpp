@@ -106,7 +106,7 @@ bool read_reward_group(std::string_view& rest, std::size_t ln, std::size_t state
 LoadResult load_storm_drn(const std::filesystem::path& path, const BuildOptions& options) {
   LoadResult result;
   Reporter r{path.string(), result.issues};
-  detail::MappedFile file;
+  base::MappedFile file;
   if (auto err = file.open(path)) {
     r.error(0, *err);
     return result;

@@ -54,7 +54,7 @@ run_asan() {
 # The code that runs on several threads: the bounded iterations (OpenMP, checker/), the .tra
 # reader's two threads (models/prism_explicit.cpp), the abstraction build's thread pool
 # (abstraction/kernel.cpp), the simulation study's threads (sim/study.cpp). Their tests:
-TSAN_TARGETS="checker_test models_test robot_test abstraction_kernel_test sim_test"
+TSAN_TARGETS="checker_test models_test workcell_test abstraction_kernel_test sim_test"
 TSAN_TESTS='BoundedUntil\.|^Next\.|ReadByTwoThreads|DeadlocksAnywhere|ReadsAPipe|^Kernel\.|^ParallelFor\.|^Study\.'
 
 run_tsan() {

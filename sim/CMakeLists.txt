@@ -12,5 +12,5 @@ target_include_directories(hrisk_sim PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include/hrisk>)
 target_link_libraries(hrisk_sim
-  PUBLIC hrisk_checker hrisk_abstraction hrisk_models
+  PUBLIC hrisk_workcell hrisk_checker hrisk_abstraction hrisk_models
   PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:hrisk_warnings>)

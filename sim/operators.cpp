@@ -78,7 +78,7 @@ std::vector<SourcePath> model_paths(const models::HumanMotionModel& model, doubl
 }
 
 std::vector<Operator> schedule_operators(const std::vector<SourcePath>& paths,
-                                         const models::Scenario& scenario, std::size_t steps,
+                                         const workcell::Scenario& scenario, std::size_t steps,
                                          const OperatorOptions& options, std::uint64_t seed) {
   std::vector<Operator> out;
   if (paths.empty() || options.arrivals_per_hour <= 0) return out;

@@ -9,7 +9,7 @@
 
 #include "abstraction/trajectory.hpp"
 #include "models/human_motion.hpp"
-#include "models/scenario.hpp"
+#include "workcell/scenario.hpp"
 
 namespace hrisk::sim {
 
@@ -72,7 +72,7 @@ struct OperatorOptions {
 /// inside the workspace (the tracker's field of view). Operators whose path never enters the
 /// workspace are dropped. Deterministic: std::mt19937_64 seeded with `seed`, 53-bit uniforms.
 std::vector<Operator> schedule_operators(const std::vector<SourcePath>& paths,
-                                         const models::Scenario& scenario, std::size_t steps,
+                                         const workcell::Scenario& scenario, std::size_t steps,
                                          const OperatorOptions& options, std::uint64_t seed);
 
 }  // namespace hrisk::sim

@@ -7,8 +7,8 @@
 
 namespace hrisk::sim {
 
-double speed_towards(const models::PlanarRobot& robot, const models::JointState& q,
-                     const models::JointRates& qdot, const Eigen::Vector2d& p) {
+double speed_towards(const workcell::PlanarRobot& robot, const workcell::JointState& q,
+                     const workcell::JointRates& qdot, const Eigen::Vector2d& p) {
   const double lambda = robot.nearest_fraction(q, p);
   const Eigen::Vector2d point = robot.point(q, lambda);
   const Eigen::Vector2d towards = p - point;
@@ -18,8 +18,8 @@ double speed_towards(const models::PlanarRobot& robot, const models::JointState&
 }
 
 PredictorPolicy::PredictorPolicy(const models::CellTransitions& transitions,
-                                 const models::PlanarRobot& robot, const models::Plan& plan,
-                                 checker::PredictorOptions options)
+                                 const workcell::PlanarRobot& robot, const workcell::Plan& plan,
+                                 workcell::PredictorOptions options)
     : transitions_(transitions), predictor_(transitions, robot, plan, options) {}
 
 std::string PredictorPolicy::name() const { return fmt::format("hrisk@{:g}", threshold()); }
@@ -30,7 +30,7 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
   // each prediction the cell would make.
   for (const auto& h : humans) {
     const auto start = std::chrono::steady_clock::now();
-    const models::RobotState state{robot.plan_time, robot.rate, robot.halting};
+    const workcell::RobotState state{robot.plan_time, robot.rate, robot.halting};
     Decision d{.step = robot.step, .operator_id = h.id, .robot = state};
     if (h.samples < 2) {
       // No velocity yet: the worst case over every speed the abstraction knows.
@@ -39,8 +39,8 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
       d.upper = d.halt ? 1 : 0;
     } else {
       try {
-        const auto s = checker::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
-                                              h.a.x(), h.a.y());
+        const auto s = workcell::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
+                                               h.a.x(), h.a.y());
         const auto p = predictor_.predict(s, state);
         d.bad = p.bad;
         d.upper = p.upper();

@@ -7,11 +7,11 @@
 
 #include <Eigen/Core>
 
-#include "checker/collision_predictor.hpp"
 #include "models/cell_transitions.hpp"
-#include "models/robot.hpp"
-#include "models/task_program.hpp"
 #include "sim/baselines.hpp"
+#include "workcell/collision_predictor.hpp"
+#include "workcell/robot.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
 
@@ -34,8 +34,8 @@ struct RobotView {
   double plan_time = 0;
   double rate = 1;       ///< the robot's speed along its plan, a fraction of the plan's
   bool halting = false;  ///< a halt is in effect (braking or at rest)
-  models::JointState q;
-  models::JointRates planned_rates;
+  workcell::JointState q;
+  workcell::JointRates planned_rates;
 };
 
 /// Decides halt (true) or go (false) at every step where at least one human is tracked.
@@ -53,7 +53,7 @@ class NoPolicy final : public Policy {
   bool halt(std::span<const TrackedHuman>, const RobotView&) override { return false; }
 };
 
-/// The hrisk predictor (checker::CollisionPredictor) at threshold θ: halt when the impact
+/// The hrisk predictor (workcell::CollisionPredictor) at threshold θ: halt when the impact
 /// probability within m steps of any tracked human can reach θ. A state outside the range of
 /// the abstraction's cell packing halts (fail-safe). A person seen for the first time has no
 /// velocity yet: halt if, walking straight at the abstraction's top speed, they could touch the
@@ -62,8 +62,8 @@ class NoPolicy final : public Policy {
 class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
-  PredictorPolicy(const models::CellTransitions& transitions, const models::PlanarRobot& robot,
-                  const models::Plan& plan, checker::PredictorOptions options);
+  PredictorPolicy(const models::CellTransitions& transitions, const workcell::PlanarRobot& robot,
+                  const workcell::Plan& plan, workcell::PredictorOptions options);
   std::string name() const override;
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
 
@@ -80,7 +80,7 @@ class PredictorPolicy final : public Policy {
     /// A first sighting (no velocity yet): decided by CollisionPredictor::may_reach, the worst
     /// case over every velocity up to the abstraction's speed bound, without a probability.
     bool no_velocity = false;
-    models::RobotState robot;  ///< the robot when it was decided (plan time, rate, halting)
+    workcell::RobotState robot;  ///< the robot when it was decided (plan time, rate, halting)
     /// Set by the study: whether that person, on their true path, would have an impact with
     /// the robot doing what this GO committed it to (sim::impact_on_motion).
     bool committed_impact = false;
@@ -90,7 +90,7 @@ class PredictorPolicy final : public Policy {
 
  private:
   const models::CellTransitions& transitions_;
-  checker::CollisionPredictor predictor_;
+  workcell::CollisionPredictor predictor_;
   std::vector<float> latencies_us_;
   std::vector<Decision> decisions_;
   std::size_t fail_safe_ = 0;
@@ -100,13 +100,14 @@ class PredictorPolicy final : public Policy {
 /// the inflated link (PlanarRobot::clearance), whatever the robot does.
 class ProximityPolicy final : public Policy {
  public:
-  ProximityPolicy(const models::PlanarRobot& robot, double range) : robot_(robot), range_(range) {}
+  ProximityPolicy(const workcell::PlanarRobot& robot, double range)
+      : robot_(robot), range_(range) {}
   std::string name() const override { return "proximity"; }
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
   double range() const { return range_; }
 
  private:
-  const models::PlanarRobot& robot_;
+  const workcell::PlanarRobot& robot_;
   double range_;
 };
 
@@ -117,20 +118,20 @@ class ProximityPolicy final : public Policy {
 /// (0 when moving away).
 class SsmPolicy final : public Policy {
  public:
-  SsmPolicy(const models::PlanarRobot& robot, SsmParameters parameters, bool measured_human_speed)
+  SsmPolicy(const workcell::PlanarRobot& robot, SsmParameters parameters, bool measured_human_speed)
       : robot_(robot), parameters_(parameters), measured_(measured_human_speed) {}
   std::string name() const override { return measured_ ? "iso_ssm_measured" : "iso_ssm"; }
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
 
  private:
-  const models::PlanarRobot& robot_;
+  const workcell::PlanarRobot& robot_;
   SsmParameters parameters_;
   bool measured_;
 };
 
 /// The speed (m/s) of the link point nearest `p` towards `p`, for the joint rates `qdot`;
 /// negative when it moves away.
-double speed_towards(const models::PlanarRobot& robot, const models::JointState& q,
-                     const models::JointRates& qdot, const Eigen::Vector2d& p);
+double speed_towards(const workcell::PlanarRobot& robot, const workcell::JointState& q,
+                     const workcell::JointRates& qdot, const Eigen::Vector2d& p);
 
 }  // namespace hrisk::sim

@@ -16,9 +16,9 @@
 
 #include <fmt/format.h>
 
-#include "models/parallel_for.hpp"
-#include "models/task_program.hpp"
+#include "base/parallel_for.hpp"
 #include "sim/policies.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
 
@@ -104,8 +104,8 @@ std::vector<double> StudyResult::halted_fraction(std::size_t share, std::size_t 
 
 namespace {
 
-std::unique_ptr<Policy> make_policy(const StudyCell& cell, const models::PlanarRobot& robot,
-                                    const models::Plan& plan, const PolicySetting& s) {
+std::unique_ptr<Policy> make_policy(const StudyCell& cell, const workcell::PlanarRobot& robot,
+                                    const workcell::Plan& plan, const PolicySetting& s) {
   SsmParameters ssm = cell.ssm;
   switch (s.kind) {
     case PolicyKind::none: return std::make_unique<NoPolicy>();
@@ -124,10 +124,10 @@ std::unique_ptr<Policy> make_policy(const StudyCell& cell, const models::PlanarR
 }
 
 /// Simulates one run and keeps what the reports need.
-StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
+StudyRun simulate_run(const StudyCell& cell, const workcell::Plan& plan,
                       std::span<const Operator> operators, const PolicySetting& setting,
                       const DayOptions& day, bool trace) {
-  const models::PlanarRobot robot = cell.scenario->planar_robot();
+  const workcell::PlanarRobot robot = cell.scenario->planar_robot();
   auto policy = make_policy(cell, robot, plan, setting);
   StudyRun run;
   const bool predictor = setting.kind == PolicyKind::predictor;
@@ -139,7 +139,7 @@ StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
   if (auto* p = dynamic_cast<const PredictorPolicy*>(policy.get())) {
     run.latencies_us = p->latencies_us();
     run.fail_safe_halts = p->fail_safe_halts();
-    const models::Scenario& sc = *cell.scenario;
+    const workcell::Scenario& sc = *cell.scenario;
     const double horizon = static_cast<double>(sc.steps()) * sc.dt;
     for (auto d : p->decisions())
       if (!d.halt && !d.fail_safe && !d.no_velocity && d.step < halted.size() && !halted[d.step]) {
@@ -157,7 +157,7 @@ StudyRun simulate_run(const StudyCell& cell, const models::Plan& plan,
 
 StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
                       const StudyOptions& options) {
-  const models::Scenario& sc = *cell.scenario;
+  const workcell::Scenario& sc = *cell.scenario;
   StudyResult r;
   r.fast_shares = options.fast_shares;
   r.settings = options.settings;
@@ -167,20 +167,20 @@ StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
   for (std::size_t d = 0; d < r.days; ++d)
     r.operators.push_back(
         schedule_operators(pool, sc, r.steps, options.operators, operator_seed(options.seed, d)));
-  std::vector<models::Plan> plans;  // share-major, one per day
+  std::vector<workcell::Plan> plans;  // share-major, one per day
   for (double share : r.fast_shares) {
-    const auto program = models::with_fast_share(sc.program, share);
+    const auto program = workcell::with_fast_share(sc.program, share);
     if (!program)
       throw std::invalid_argument(fmt::format("fast share {} cannot be reached", share));
     for (std::size_t d = 0; d < r.days; ++d)
       plans.push_back(
-          models::realize(*program, plan_seed(options.seed, d), options.hours * 3600 + 120));
+          workcell::realize(*program, plan_seed(options.seed, d), options.hours * 3600 + 120));
   }
   DayOptions day = options.day;
   day.steps = r.steps;
   const std::size_t n_settings = r.settings.size(), total = plans.size() * n_settings;
   r.runs.resize(total);
-  models::parallel_for(total, options.threads, [&](std::size_t i) {
+  base::parallel_for(total, options.threads, [&](std::size_t i) {
     const std::size_t d = i % r.days, p = (i / r.days) % n_settings, s = i / (r.days * n_settings);
     DayOptions run_day = day;
     std::size_t reported = 0;

@@ -14,14 +14,14 @@
 #include <string>
 #include <vector>
 
-#include "checker/collision_predictor.hpp"
 #include "models/cell_transitions.hpp"
-#include "models/scenario.hpp"
 #include "sim/baselines.hpp"
 #include "sim/matched.hpp"
 #include "sim/operators.hpp"
 #include "sim/policies.hpp"
 #include "sim/working_day.hpp"
+#include "workcell/collision_predictor.hpp"
+#include "workcell/scenario.hpp"
 
 namespace hrisk::sim {
 
@@ -58,10 +58,10 @@ using Decision = PredictorPolicy::Decision;
 
 /// What the policies are built from; the pointers must outlive the study.
 struct StudyCell {
-  const models::Scenario* scenario = nullptr;
+  const workcell::Scenario* scenario = nullptr;
   const models::CellTransitions* transitions = nullptr;
-  checker::PredictorOptions predictor;  ///< the scenario's; θ is set per setting
-  SsmParameters ssm;                    ///< human_speed is set per setting
+  workcell::PredictorOptions predictor;  ///< the scenario's; θ is set per setting
+  SsmParameters ssm;                     ///< human_speed is set per setting
 };
 
 /// The experiment matrix.
@@ -115,7 +115,7 @@ struct StudyResult {
 
 /// Simulates every share × setting × day in parallel. Day d uses the same operators and the
 /// same plan dwells for every setting (paired days). Throws std::invalid_argument for a share
-/// the task program cannot reach (check with models::with_fast_share first) and rethrows any
+/// the task program cannot reach (check with workcell::with_fast_share first) and rethrows any
 /// exception of a worker.
 StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
                       const StudyOptions& options);

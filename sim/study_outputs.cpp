@@ -8,7 +8,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
-#include "models/task_program.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
 
@@ -274,8 +274,9 @@ void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t ho
 /// trace.csv (Fig. 6): the operator of day 0 who spends the most steps within the robot's
 /// reach, with each setting's halts at the first share. Returns that operator's index.
 std::optional<std::size_t> write_trace(const fs::path& dir, const StudyResult& r,
-                                       const models::Scenario& sc, const models::PlanarRobot& robot,
-                                       const models::Plan& plan) {
+                                       const workcell::Scenario& sc,
+                                       const workcell::PlanarRobot& robot,
+                                       const workcell::Plan& plan) {
   const auto& operators = r.operators.front();
   std::optional<std::size_t> featured;
   std::size_t best = 0;
@@ -352,7 +353,7 @@ Json run_constants(const StudyRecord& o, const StudyCell& sc_cell, const StudyRe
   return j;
 }
 
-Json cell_json(const models::Scenario& sc, const models::PlanarRobot& robot) {
+Json cell_json(const workcell::Scenario& sc, const workcell::PlanarRobot& robot) {
   Json stations = Json::array();
   for (const auto& st : sc.program.stations) {
     const auto seg = robot.link(st.q);
@@ -399,7 +400,7 @@ const char* out_of_range_side(int out_of_range) {
   return out_of_range > 0 ? "above" : out_of_range < 0 ? "below" : "";
 }
 
-Sweeps make_sweeps(const SweepOptions& o, const models::Scenario& sc,
+Sweeps make_sweeps(const SweepOptions& o, const workcell::Scenario& sc,
                    std::span<const SourcePath> paths) {
   Sweeps s;
   if (o.max_human_speed) {
@@ -446,10 +447,10 @@ HeldOut held_out(const Provenance& p) {
 }
 
 StudyFiles write_study_outputs(const fs::path& dir, const StudyRecord& record,
-                               const StudyCell& cell, const models::PlanarRobot& robot,
+                               const StudyCell& cell, const workcell::PlanarRobot& robot,
                                const StudyResult& result, const StudySummary& summary,
                                std::chrono::steady_clock::time_point started) {
-  const models::Scenario& sc = *cell.scenario;
+  const workcell::Scenario& sc = *cell.scenario;
   const StudyOptions& so = record.options;
   Json j = run_constants(record, cell, result);
   j["provenance"] = provenance_json(record.provenance);
@@ -459,9 +460,9 @@ StudyFiles write_study_outputs(const fs::path& dir, const StudyRecord& record,
   for (const auto& s : result.settings)
     j["settings"].push_back(
         {{"policy", s.family()}, {"setting", s.label()}, {"knob", knob_json(s)}});
-  const models::Plan plan0 =
-      models::realize(*models::with_fast_share(sc.program, so.fast_shares.front()),
-                      plan_seed(so.seed, 0), so.hours * 3600 + 120);
+  const workcell::Plan plan0 =
+      workcell::realize(*workcell::with_fast_share(sc.program, so.fast_shares.front()),
+                        plan_seed(so.seed, 0), so.hours * 3600 + 120);
   const auto featured = write_trace(dir, result, sc, robot, plan0);
   j["featured_operator"] = featured
                                ? Json{{"id", *featured},

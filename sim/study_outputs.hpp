@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "models/robot.hpp"
-#include "models/scenario.hpp"
 #include "sim/matched.hpp"
 #include "sim/operators.hpp"
 #include "sim/study.hpp"
+#include "workcell/robot.hpp"
+#include "workcell/scenario.hpp"
 
 namespace hrisk::sim {
 
@@ -38,7 +38,7 @@ struct Sweeps {
 
 /// The reference range (its quantile over `paths`, or v T_stop), the ranges swept and every
 /// policy setting (speeds and thresholds sorted).
-Sweeps make_sweeps(const SweepOptions& options, const models::Scenario& scenario,
+Sweeps make_sweeps(const SweepOptions& options, const workcell::Scenario& scenario,
                    std::span<const SourcePath> paths);
 
 /// A file's path and SHA-256.
@@ -89,7 +89,7 @@ struct StudyFiles {
 /// calibration.csv, prediction_times.csv, impacts.csv and trace.csv into `dir` (which must
 /// exist). `started`: when the run began (outcomes.json's runtime.seconds).
 StudyFiles write_study_outputs(const std::filesystem::path& dir, const StudyRecord& record,
-                               const StudyCell& cell, const models::PlanarRobot& robot,
+                               const StudyCell& cell, const workcell::PlanarRobot& robot,
                                const StudyResult& result, const StudySummary& summary,
                                std::chrono::steady_clock::time_point started);
 

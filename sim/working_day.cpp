@@ -7,11 +7,11 @@
 #include <cmath>
 #include <deque>
 
-#include "models/robot_motion.hpp"
+#include "workcell/robot_motion.hpp"
 
 namespace hrisk::sim {
 
-DayOptions day_options(const models::Scenario& scenario, std::size_t steps) {
+DayOptions day_options(const workcell::Scenario& scenario, std::size_t steps) {
   DayOptions o;
   o.steps = steps;
   o.braking_time = scenario.stop_time;
@@ -22,11 +22,11 @@ DayOptions day_options(const models::Scenario& scenario, std::size_t steps) {
   return o;
 }
 
-bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotion& motion,
+bool impact_on_motion(const workcell::Scenario& scenario, const workcell::RobotMotion& motion,
                       const Operator& op, std::size_t k, double horizon, int substeps,
                       double robot_speed_threshold) {
   if (k < op.enter_step || k > op.leave_step() || op.p.size() < 2) return false;
-  const models::PlanarRobot robot = scenario.planar_robot();
+  const workcell::PlanarRobot robot = scenario.planar_robot();
   const double h = scenario.dt / std::max(1, substeps);
   const auto j0 = static_cast<double>(k - op.enter_step);
   const auto n = static_cast<long>(std::ceil(horizon / h - 1e-9));
@@ -38,7 +38,7 @@ bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotio
     const auto j = std::min(static_cast<std::size_t>(u), op.p.size() - 2);
     const double f = u - static_cast<double>(j);
     const Eigen::Vector2d p = (1 - f) * op.p[j] + f * op.p[j + 1];
-    const models::JointState q = motion.pose(tau);
+    const workcell::JointState q = motion.pose(tau);
     if (robot.clearance(q, p) > 0) continue;
     if (robot.nearest_point_velocity(q, motion.velocity(tau), p).norm() > robot_speed_threshold)
       return true;
@@ -46,7 +46,7 @@ bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotio
   return false;
 }
 
-std::size_t cycles_completed(const models::Plan& plan, double t) {
+std::size_t cycles_completed(const workcell::Plan& plan, double t) {
   std::size_t last_phase = 0;
   for (const auto& s : plan.segments()) last_phase = std::max(last_phase, s.phase);
   std::size_t n = 0;
@@ -59,11 +59,11 @@ std::size_t cycles_completed(const models::Plan& plan, double t) {
 // effect, the pending decisions) and the operators' contact episodes carry from step to step and
 // substep to substep. The per-operator contact check could be split out, at the cost of passing it
 // the episode, `out` and the robot's pose and rates.
-DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& plan,
+DayOutcome simulate_day(const workcell::Scenario& scenario, const workcell::Plan& plan,
                         std::span<const Operator> operators, Policy& policy,
                         const DayOptions& options, std::vector<std::uint8_t>* halted) {
   const double dt = scenario.dt;
-  const models::PlanarRobot robot = scenario.planar_robot();
+  const workcell::PlanarRobot robot = scenario.planar_robot();
   const int substeps = std::max(1, options.substeps);
   const double h = dt / substeps;
 
@@ -93,7 +93,7 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
     e = {};
   };
 
-  const models::BrakingProfile braking{options.braking_time, options.braking_profile};
+  const workcell::BrakingProfile braking{options.braking_time, options.braking_profile};
   double plan_time = 0;
   double rate = 1;  // plan seconds per wall second: 1 running, 0 stopped, between while braking
   double brake_clock = 0;       // s into the braking profile, while a halt is in effect
@@ -172,8 +172,8 @@ DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& pl
       }
       plan_time += advance;
       rate = next_rate;
-      const models::JointState q = plan.pose(plan_time);
-      models::JointRates qdot = plan.velocity(plan_time);
+      const workcell::JointState q = plan.pose(plan_time);
+      workcell::JointRates qdot = plan.velocity(plan_time);
       qdot.theta *= rate;
       qdot.rho *= rate;
       for (std::size_t i : active) {

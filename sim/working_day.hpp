@@ -8,11 +8,11 @@
 #include <utility>
 #include <vector>
 
-#include "models/robot_motion.hpp"
-#include "models/scenario.hpp"
-#include "models/task_program.hpp"
 #include "sim/operators.hpp"
 #include "sim/policies.hpp"
+#include "workcell/robot_motion.hpp"
+#include "workcell/scenario.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
 
@@ -89,26 +89,26 @@ struct DayOutcome {
 /// and accelerations by finite differences, nothing of their future — and, if any is in the
 /// workspace, `policy` decides halt or go for the step [kΔt, (k+1)Δt). `halted` (optional)
 /// receives one flag per step.
-DayOutcome simulate_day(const models::Scenario& scenario, const models::Plan& plan,
+DayOutcome simulate_day(const workcell::Scenario& scenario, const workcell::Plan& plan,
                         std::span<const Operator> operators, Policy& policy,
                         const DayOptions& options, std::vector<std::uint8_t>* halted = nullptr);
 
 /// The day options a scenario implies: braking over T_stop along its profile, its decision
 /// latency and robot-speed threshold, and a resume ramp as long as the fastest joint takes to
 /// reach its fast-class speed at its fast-class acceleration.
-DayOptions day_options(const models::Scenario& scenario, std::size_t steps);
+DayOptions day_options(const workcell::Scenario& scenario, std::size_t steps);
 
 /// The outcome a prediction at tracker step k claims to forecast: whether `op`, on its true
 /// path from wall time k·Δt, comes into contact with the robot following `motion` (e.g. what
-/// a GO at k commits it to: models::Scenario::motion) while the link point nearest it moves
+/// a GO at k commits it to: workcell::Scenario::motion) while the link point nearest it moves
 /// faster than `robot_speed_threshold`, within motion time [0, horizon]. Checked every
 /// Δt/substeps, as the day's impacts are; positions between samples are interpolated.
-bool impact_on_motion(const models::Scenario& scenario, const models::RobotMotion& motion,
+bool impact_on_motion(const workcell::Scenario& scenario, const workcell::RobotMotion& motion,
                       const Operator& op, std::size_t k, double horizon, int substeps,
                       double robot_speed_threshold);
 
 /// Cycles of `plan` completed by plan time t: the segments of the cycle's last phase ending
 /// at or before t.
-std::size_t cycles_completed(const models::Plan& plan, double t);
+std::size_t cycles_completed(const workcell::Plan& plan, double t);
 
 }  // namespace hrisk::sim

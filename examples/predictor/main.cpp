@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   std::string scenario = "examples/shoe-cell.yaml";
   std::string abstraction =
       std::filesystem::exists("shoe-5cm.hra") ? "shoe-5cm.hra" : "examples/motion-model-0.33.json";
-  hrisk::checker::HumanState person{1.29, 2.21, 0, 0};
+  hrisk::workcell::HumanState person{1.29, 2.21, 0, 0};
   double plan_time = 3.5;  // the fast move from the conveyor to the laser (plan seed 1)
   if (argc == 8) {
     scenario = argv[1];

@@ -12,7 +12,7 @@
 #include <system_error>
 #include <vector>
 
-#include "models/detail/mapped_file.hpp"
+#include "base/mapped_file.hpp"
 #include "models/prism_explicit.hpp"
 
 namespace hrisk::models::detail {

@@ -27,7 +27,7 @@ const Cell& shoe_cell() {
 
 TEST(CellApi, FarAwayIsGoOnTheFastArmIsHaltAndEveryPersonCounts) {
   const Cell& cell = shoe_cell();
-  const checker::HumanState far{0.3, 2.8, 0, 0};
+  const workcell::HumanState far{0.3, 2.8, 0, 0};
   const auto go = cell.decide({far}, 0);
   EXPECT_FALSE(go.halt) << go.reason;
   EXPECT_TRUE(go.reason.empty());
@@ -35,7 +35,7 @@ TEST(CellApi, FarAwayIsGoOnTheFastArmIsHaltAndEveryPersonCounts) {
   EXPECT_LT(go.upper, 0.05);
   // On the arc the link sweeps while the fast move runs (plan seed 1: t = 3.5 s), as
   // tests/cli/predict_monitor_test.cpp's predict does.
-  const checker::HumanState near{1.29, 2.21, 0, 0};
+  const workcell::HumanState near{1.29, 2.21, 0, 0};
   const auto halt = cell.decide({far, near}, 3.5);
   EXPECT_TRUE(halt.halt);
   EXPECT_EQ(halt.reason, "person 1: impact probability may reach 0.05");
@@ -50,7 +50,7 @@ TEST(CellApi, WhatItCannotPredictIsAHaltWithTheReason) {
   EXPECT_TRUE(outside.halt);
   EXPECT_EQ(outside.reason, "person 0: outside the workspace at (50, 50)");
   ASSERT_EQ(outside.people.size(), 1u);
-  EXPECT_EQ(outside.people[0].status, checker::PredictionStatus::outside_workspace);
+  EXPECT_EQ(outside.people[0].status, workcell::PredictionStatus::outside_workspace);
   const auto jump = cell.decide({{1, 1, 20, 0}}, 1);
   EXPECT_TRUE(jump.halt);
   EXPECT_NE(jump.reason.find("beyond the abstraction's range"), std::string::npos) << jump.reason;
@@ -65,7 +65,7 @@ TEST(CellApi, WhatItCannotPredictIsAHaltWithTheReason) {
 
 TEST(CellApi, ConcurrentDecisionsEqualSequentialOnes) {
   const Cell& cell = shoe_cell();
-  std::vector<checker::HumanState> people;
+  std::vector<workcell::HumanState> people;
   for (int i = 0; i < 40; ++i) people.push_back({0.2 + 0.07 * i, 0.5 + 0.05 * i, 0.3, -0.2});
   std::vector<double> expected;
   for (const auto& p : people) expected.push_back(cell.decide({p}, 3.0).upper);

@@ -22,18 +22,19 @@ struct Cell {
     scenario.dx = 0.1;
     program.stations = {{"a", {0, 1.0}}, {"b", {pi / 2, 1.0}}};
     program.limits = {{pi / 2, pi}, {0.5, 1.0}};
-    program.phases = {{models::Phase::Kind::dwell, "pick", 0, models::SpeedClass::slow, 1.0, 3.0},
-                      {models::Phase::Kind::move, "go", 1, models::SpeedClass::fast, 0, 0},
-                      {models::Phase::Kind::dwell, "work", 0, models::SpeedClass::slow, 2.0, 2.0},
-                      {models::Phase::Kind::move, "back", 0, models::SpeedClass::slow, 0, 0}};
-    plan = models::realize(program, 7, 600);
+    program.phases = {
+        {workcell::Phase::Kind::dwell, "pick", 0, workcell::SpeedClass::slow, 1.0, 3.0},
+        {workcell::Phase::Kind::move, "go", 1, workcell::SpeedClass::fast, 0, 0},
+        {workcell::Phase::Kind::dwell, "work", 0, workcell::SpeedClass::slow, 2.0, 2.0},
+        {workcell::Phase::Kind::move, "back", 0, workcell::SpeedClass::slow, 0, 0}};
+    plan = workcell::realize(program, 7, 600);
   }
-  models::Scenario scenario;
-  models::TaskProgram program;
-  models::Plan plan;
-  models::PlanarRobot robot{models::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
+  workcell::Scenario scenario;
+  workcell::TaskProgram program;
+  workcell::Plan plan;
+  workcell::PlanarRobot robot{workcell::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
   testing::JitterKernel kernel{0.1, 10};
-  checker::CollisionPredictor predictor{kernel, robot, plan, {}};
+  workcell::CollisionPredictor predictor{kernel, robot, plan, {}};
 };
 
 /// Feeds lines; returns every decision.

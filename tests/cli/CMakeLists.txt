@@ -3,7 +3,7 @@
 hrisk_test(cli_test
   SOURCES cli_test.cpp predict_monitor_test.cpp options_test.cpp abstract_test.cpp fit_test.cpp
           simulate_test.cpp rewards_cli_test.cpp ${PROJECT_SOURCE_DIR}/cli/cli_options.cpp
-  LIBS hrisk_abstraction hrisk_models nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
+  LIBS hrisk_workcell hrisk_abstraction hrisk_models nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 add_dependencies(cli_test hrisk)
 
 # The installed hrisk.pc names the prefix given at install time.

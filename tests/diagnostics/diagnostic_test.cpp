@@ -7,7 +7,7 @@
 #include <string>
 
 #include "api/hrisk.hpp"
-#include "models/scenario.hpp"
+#include "workcell/scenario.hpp"
 
 namespace hrisk {
 namespace {
@@ -48,7 +48,7 @@ TEST(Diagnostic, ColumnsAndCaretsCountCodePointsNotBytes) {
   EXPECT_EQ(code_point_column("a: ä b", 7), 6u);  // yaml-cpp's byte column 7 is 'b'
   // A scenario error after a non-ASCII key on its line: yaml-cpp's byte column becomes a
   // code-point column, so the caret sits under the value (it used to sit one to the right).
-  const auto r = models::parse_scenario("grid: {dä: 1, dx: -1, dt: 0.3}\n", "c.yaml");
+  const auto r = workcell::parse_scenario("grid: {dä: 1, dx: -1, dt: 0.3}\n", "c.yaml");
   std::string all;
   for (const auto& issue : r.issues) all += format(issue);
   EXPECT_NE(all.find("c.yaml:1:19: error: 'grid.dx' must be positive, got -1\n"

@@ -34,16 +34,17 @@ TEST(Baselines, ProtectiveSeparationDistanceByHand) {
   EXPECT_NEAR(protective_separation_distance(slow, 0.0), 0.9, 1e-12);
 }
 
-const models::PlanarRobot kRobot(models::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2);
+const workcell::PlanarRobot kRobot(workcell::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5},
+                                   0.2);
 
 TEST(Baselines, SpeedTowardsTheHumanByHand) {
   // Link along +x, 1 m long, turning at 1 rad/s: the point at x = 0.5 moves at (0, 0.5).
-  const models::JointState q{0, 1.0};
-  const models::JointRates turning{1.0, 0};
+  const workcell::JointState q{0, 1.0};
+  const workcell::JointRates turning{1.0, 0};
   EXPECT_NEAR(speed_towards(kRobot, q, turning, {0.5, 1.0}), 0.5, 1e-12);
   EXPECT_NEAR(speed_towards(kRobot, q, turning, {0.5, -1.0}), -0.5, 1e-12);
   // Extending at 0.4 m/s: the tip moves at 0.4 along +x, towards a human ahead of it.
-  const models::JointRates extending{0, 0.4};
+  const workcell::JointRates extending{0, 0.4};
   EXPECT_NEAR(speed_towards(kRobot, q, extending, {2.0, 0.0}), 0.4, 1e-12);
 }
 

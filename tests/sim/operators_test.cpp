@@ -83,7 +83,7 @@ TEST(Operators, SchedulesAreSeededAndStayInTheWorkspace) {
 /// d7d4bb5): one placement per arrival, dropped if it never enters the workspace. The same
 /// random draws in the same order, so min_entry_distance = 0 must reproduce it exactly.
 std::vector<Operator> schedule_without_entry_distance(const std::vector<SourcePath>& paths,
-                                                      const models::Scenario& scenario,
+                                                      const workcell::Scenario& scenario,
                                                       std::size_t steps, double arrivals_per_hour,
                                                       double approach_radius, std::uint64_t seed) {
   std::vector<Operator> out;
@@ -155,7 +155,7 @@ TEST(Operators, MinEntryDistanceKeepsFirstSightingsAwayFromTheBase) {
   // the view, the arrival is dropped, and no extra placement may be drawn for it.
   auto beside = cell;
   beside.workspace = {base.x() + 2.5, base.x() + 8.0, base.y() - 3.0, base.y() + 3.0};
-  for (const models::Scenario* c : std::array<const models::Scenario*, 2>{&cell, &beside}) {
+  for (const workcell::Scenario* c : std::array<const workcell::Scenario*, 2>{&cell, &beside}) {
     for (const std::uint64_t seed : {1u, 5u, 17u}) {
       const auto a = schedule_operators(paths, *c, steps, unset, seed);
       const auto b = schedule_operators(paths, *c, steps, zero, seed);

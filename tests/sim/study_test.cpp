@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
-#include "models/parallel_for.hpp"
+#include "base/parallel_for.hpp"
 #include "sim/policies.hpp"
 #include "tests/sim/sim_test_support.hpp"
 
 namespace hrisk::sim {
 namespace {
 
-using models::parallel_for;
+using base::parallel_for;
 
 TEST(ParallelFor, VisitsEveryIndexOnceAndPassesTheWorkersExceptionToTheCaller) {
   std::vector<std::atomic<int>> seen(1000);
@@ -134,7 +134,7 @@ TEST(CalibrationBins, CountTheImpactsThatFollowAGoWithinTheHorizon) {
 
 /// A short study on the bundled cell with a synthetic abstraction.
 struct SmallStudy {
-  models::Scenario scenario = testing::shoe_cell();
+  workcell::Scenario scenario = testing::shoe_cell();
   testing::JitterKernel kernel{0.02, 20, scenario.dx, scenario.dt};
   std::vector<SourcePath> paths;
   StudyCell cell;
@@ -149,7 +149,7 @@ struct SmallStudy {
     }
     cell.scenario = &scenario;
     cell.transitions = &kernel;
-    cell.predictor = checker::predictor_options(scenario);
+    cell.predictor = workcell::predictor_options(scenario);
     cell.ssm.stopping_time = scenario.stop_time;
     const std::vector<double> ranges{0.8, 1.6}, speeds{0.8, 1.6}, thetas{0.05};
     options.settings = policy_settings(ranges, speeds, false, thetas);

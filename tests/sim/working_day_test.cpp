@@ -11,13 +11,13 @@ namespace hrisk::sim {
 namespace {
 
 struct Cell {
-  models::Scenario scenario = testing::shoe_cell();
-  models::PlanarRobot robot = scenario.planar_robot();
-  models::Plan plan = models::realize(scenario.program, 3, 1200);
+  workcell::Scenario scenario = testing::shoe_cell();
+  workcell::PlanarRobot robot = scenario.planar_robot();
+  workcell::Plan plan = workcell::realize(scenario.program, 3, 1200);
   testing::JitterKernel kernel{0.02, 20, scenario.dx, scenario.dt};
 
-  checker::PredictorOptions predictor_options(double theta) const {
-    checker::PredictorOptions o;
+  workcell::PredictorOptions predictor_options(double theta) const {
+    workcell::PredictorOptions o;
     o.steps = scenario.steps();
     o.relspeed_threshold = scenario.relative_speed_threshold;
     o.halt_threshold = theta;
@@ -74,7 +74,7 @@ TEST(WorkingDay, NoHumansHaltsNobody) {
 
 /// An operator standing all day at a point the fast move conveyor -> laser_in sweeps over
 /// (theta 135 degrees, rho 1.1 m from the base).
-Operator standing_in_the_path(const models::Scenario& s, std::size_t steps) {
+Operator standing_in_the_path(const workcell::Scenario& s, std::size_t steps) {
   const double a = 135 * std::numbers::pi / 180;
   const Eigen::Vector2d p = s.robot.base + 1.1 * Eigen::Vector2d(std::cos(a), std::sin(a));
   return {0, 0, "standing", std::vector<Eigen::Vector2d>(steps + 1, p)};
@@ -123,7 +123,7 @@ TEST(WorkingDay, BrakingCarriesTheRobotOnAfterTheHaltCommand) {
   expect_counts_add_up(braking, cell.scenario.dt);
 }
 
-std::vector<Operator> walkers(const models::Scenario& s, std::size_t steps, std::uint64_t seed) {
+std::vector<Operator> walkers(const workcell::Scenario& s, std::size_t steps, std::uint64_t seed) {
   std::vector<SourcePath> paths;
   for (int n = 0; n < 4; ++n) {
     SourcePath p{"walk#" + std::to_string(n), {}};
@@ -195,9 +195,9 @@ namespace {
 // the conveyor (180°) to the laser (90°), 1.1 m out.
 TEST(ImpactOnMotion, IsTheContactWithTheRobotDoingWhatTheGoCommittedTo) {
   Cell cell;
-  const models::Scenario& s = cell.scenario;
+  const workcell::Scenario& s = cell.scenario;
   const Operator op = standing_in_the_path(s, 100);
-  const models::PlanSegment* move = nullptr;
+  const workcell::PlanSegment* move = nullptr;
   for (const auto& seg : cell.plan.segments())
     if (seg.fast && seg.from.theta > seg.to.theta + 1) {
       move = &seg;
@@ -205,14 +205,14 @@ TEST(ImpactOnMotion, IsTheContactWithTheRobotDoingWhatTheGoCommittedTo) {
     }
   ASSERT_NE(move, nullptr);
   const double horizon = static_cast<double>(s.steps()) * s.dt;
-  auto hit = [&](const models::RobotMotion& m) {
+  auto hit = [&](const workcell::RobotMotion& m) {
     return impact_on_motion(s, m, op, 10, horizon, 10, s.robot_speed_threshold);
   };
   // 50 ms before the turn: 0.43 s of plan, then 0.5 s of braking path, ~55° of the turn.
   EXPECT_TRUE(hit(s.motion(cell.plan, move->start - 0.05)));
   // 0.5 s before: the brake ends 16° into the turn; the plan alone would get there.
   EXPECT_FALSE(hit(s.motion(cell.plan, move->start - 0.5)));
-  EXPECT_TRUE(hit(models::RobotMotion::plan_only(cell.plan, move->start - 0.5)));
+  EXPECT_TRUE(hit(workcell::RobotMotion::plan_only(cell.plan, move->start - 0.5)));
   // A robot slower than any threshold never impacts; a person already gone neither.
   EXPECT_FALSE(
       impact_on_motion(s, s.motion(cell.plan, move->start - 0.05), op, 10, horizon, 10, 100.0));

@@ -13,32 +13,32 @@
 #include "abstraction/kernel.hpp"
 #include "abstraction/kernel_transitions.hpp"
 #include "abstraction/motion_model_file.hpp"
-#include "models/scenario.hpp"
-#include "models/task_program.hpp"
+#include "workcell/scenario.hpp"
+#include "workcell/task_program.hpp"
 
 namespace hrisk::testing {
 
 struct ShoeCell {
-  models::Scenario scenario;
+  workcell::Scenario scenario;
   std::optional<abstraction::Abstraction> abs;
   std::unique_ptr<abstraction::KernelTransitions> transitions;
-  models::PlanarRobot robot;
-  models::Plan plan;
+  workcell::PlanarRobot robot;
+  workcell::Plan plan;
 
   /// `paper`: the paper's question (the plan over ceil(0.99 / 0.33) = 3 steps, at the
   /// instants, relative speed), as before issue 12; otherwise the bundled cell's (a GO's
   /// commitment with the brake over 5 steps, swept, robot speed).
   explicit ShoeCell(int dv_factor = 1, int da_factor = 1, bool paper = true) {
     const std::string src = HRISK_SOURCE_DIR;
-    auto sc = models::load_scenario(src + "/examples/shoe-cell.yaml");
+    auto sc = workcell::load_scenario(src + "/examples/shoe-cell.yaml");
     EXPECT_TRUE(sc.scenario);
     scenario = *sc.scenario;
     scenario.dx = 0.10;
     if (paper) {
-      scenario.question = models::Question::plan;
+      scenario.question = workcell::Question::plan;
       scenario.stop_time_tolerance = 0.01;
       scenario.swept_occupancy = false;
-      scenario.impact_rule = models::ImpactRule::relative_speed;
+      scenario.impact_rule = workcell::ImpactRule::relative_speed;
     }
     auto mm = abstraction::load_motion_model(src + "/examples/motion-model.json");
     EXPECT_TRUE(mm.model) << mm.error;
@@ -51,7 +51,7 @@ struct ShoeCell {
     transitions =
         std::make_unique<abstraction::KernelTransitions>(*abs, static_cast<int>(scenario.steps()));
     robot = scenario.planar_robot();
-    plan = models::realize(scenario.program, 3, 120);
+    plan = workcell::realize(scenario.program, 3, 120);
   }
 };
 

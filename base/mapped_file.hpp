@@ -1,0 +1,55 @@
+#pragma once
+
+// A read-only view of a whole input file, shared by the model file readers and the
+// abstraction file loader (abstraction/abstraction_file.cpp): the one mmap wrapper.
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace hrisk::base {
+
+/// The bytes of a file: mmap for regular files (no copy, and no read of bytes nobody looks
+/// at, so a 2 GB garbage file costs nothing beyond its first bad line); read into a buffer
+/// where mapping is impossible (pipes, character devices, /proc files, a failed mmap).
+class MappedFile {
+ public:
+  MappedFile() = default;
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile();
+
+  /// How the bytes will be read: once from front to back (the text readers: the kernel reads
+  /// ahead further and drops pages behind sooner), or in place, anywhere, for as long as the
+  /// file is open (an abstraction file's tables: pre-faulted, since touching fresh memory
+  /// costs far more than reading the page cache).
+  enum class Access { sequential, in_place };
+
+  /// Opens `path`; on failure returns the message ("cannot open: no such file", ...).
+  std::optional<std::string> open(const std::filesystem::path& path,
+                                  Access access = Access::sequential);
+  std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
+  /// Whether text() is a mapping (page-aligned, lives until close) rather than a read buffer.
+  bool mapped() const { return mapped_; }
+  /// The errno of the last failed open (ENOENT for a missing file, EISDIR for a directory).
+  int error_number() const { return error_number_; }
+
+  /// Unmaps (or frees) early, before destruction.
+  void close();
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  bool mapped_ = false;
+  int error_number_ = 0;
+  std::string buffer_;
+};
+
+/// Hints that [p, p + bytes) of freshly allocated anonymous memory will all be written:
+/// transparent huge pages where the kernel allows them (a 120 MB CSR then costs ~60 page
+/// faults instead of ~30,000; in a VM each fault is several microseconds of system time).
+void advise_huge_pages(void* p, std::size_t bytes);
+
+}  // namespace hrisk::base
