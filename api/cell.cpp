@@ -24,6 +24,7 @@ Cell::Cell(workcell::Scenario s, abstraction::Abstraction a, workcell::Plan p)
       abstraction, static_cast<int>(scenario.steps()));
   predictor = std::make_unique<workcell::CollisionPredictor>(*transitions, robot, plan,
                                                              predictor_options());
+  rule = std::make_unique<workcell::DecisionRule>(*transitions, *predictor, scenario, plan);
 }
 
 workcell::PredictorOptions Cell::predictor_options() const {
@@ -32,40 +33,17 @@ workcell::PredictorOptions Cell::predictor_options() const {
 
 Decision Cell::decide(const std::vector<workcell::HumanState>& people,
                       double plan_time) const noexcept {
-  Decision d;
   try {
-    const workcell::RobotState state{plan_time, 1, false};
-    d.people.reserve(people.size());
+    std::vector<PersonSeen> seen(people.size());
     for (std::size_t i = 0; i < people.size(); ++i) {
-      const auto& h = people[i];
-      workcell::Prediction p;
-      if (std::isfinite(h.x) && std::isfinite(h.y) && !scenario.workspace.contains(h.x, h.y)) {
-        p.halt = true;
-        p.undecided = 1;
-        p.status = workcell::PredictionStatus::outside_workspace;
-        p.decided_by = fmt::format("outside the workspace at ({}, {})", h.x, h.y);
-      } else {
-        p = predictor->predict(h, state);
-      }
-      d.lower = std::max(d.lower, p.bad);
-      d.upper = std::max(d.upper, p.upper());
-      if (p.halt && !d.halt) {
-        d.halt = true;
-        d.reason = fmt::format(
-            "person {}: {}", i,
-            p.status == workcell::PredictionStatus::ok
-                ? fmt::format("impact probability may reach {}", scenario.halt_threshold)
-                : p.decided_by);
-      }
-      d.people.push_back(std::move(p));
+      seen[i].id = std::to_string(i);
+      seen[i].state = people[i];
     }
+    return decide(seen, RobotInput{RobotMode::running, plan_time, 1, std::nullopt});
   } catch (const std::exception& e) {  // memory for the list: fail safe
-    d = Decision{};
-    d.halt = true;
-    d.upper = 1;
-    d.reason = fmt::format("cannot decide: {}", e.what());
+    return workcell::DecisionRule::halt_for(Reason::internal_error,
+                                            fmt::format("cannot decide: {}", e.what()));
   }
-  return d;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "api/monitor.hpp"
 #include "diagnostics/diagnostic.hpp"
 #include "workcell/collision_predictor.hpp"
+#include "workcell/decide.hpp"
 #include "workcell/scenario.hpp"
 #include "workcell/task_program.hpp"
 
@@ -28,14 +30,13 @@ struct CellOptions {
   unsigned threads = 0;
 };
 
-/// The decision for the people seen at one instant: HALT when any of them may be hit with at
-/// least the scenario's halt probability, or cannot be predicted (see reason).
-struct Decision {
-  bool halt = false;
-  std::string reason;           ///< why it halts (the first person's reason); empty for GO
-  double lower = 0, upper = 0;  ///< impact probability bounds, the largest over the people
-  std::vector<workcell::Prediction> people;  ///< one per person, in order
-};
+/// The decision for the people seen at one instant (workcell/decide.hpp): HALT or GO, the
+/// reason, the union bound of P(any of them is hit), and each person's decision.
+using Decision = workcell::Decision;
+using PersonSeen = workcell::PersonSeen;
+using RobotInput = workcell::RobotInput;
+using RobotMode = workcell::RobotMode;
+using Reason = workcell::Reason;
 
 /// A robot cell ready for prediction: the scenario, the abstraction and its on-the-fly view,
 /// the robot's realised plan, and the collision predictor over them. Not movable (the pieces
@@ -47,6 +48,7 @@ struct Cell {
   workcell::PlanarRobot robot;
   workcell::Plan plan;
   std::unique_ptr<workcell::CollisionPredictor> predictor;
+  std::unique_ptr<workcell::DecisionRule> rule;  ///< the one decision rule over the predictor
 
   Cell(workcell::Scenario s, abstraction::Abstraction a, workcell::Plan p);
   Cell(const Cell&) = delete;
@@ -54,14 +56,19 @@ struct Cell {
 
   /// The predictor's options from the scenario.
   workcell::PredictorOptions predictor_options() const;
-  /// The decision for `people` (tracker estimates) with the robot at plan time `plan_time`,
-  /// running its plan. Fail-safe: a person outside the workspace or one the predictor cannot
-  /// represent is a HALT with the reason; nobody seen is GO.
-  Decision decide(const std::vector<workcell::HumanState>& people, double plan_time) const noexcept;
-  /// A monitor over this cell (it keeps a reference: the cell must outlive it).
-  Monitor monitor(MonitorOptions options = {}) const {
-    return Monitor(*predictor, scenario, options);
+  /// The decision for `people` with the robot in state `state` (DecisionRule::decide):
+  /// fail-safe, a person outside the workspace or one the predictor cannot represent is a HALT
+  /// with the reason; nobody seen is GO.
+  [[nodiscard]] Decision decide(std::span<const PersonSeen> people,
+                                const RobotInput& state) const noexcept {
+    return rule->decide(people, state);
   }
+  /// The same for people whose tracks are established (three samples), the robot running its
+  /// plan at `plan_time`.
+  [[nodiscard]] Decision decide(const std::vector<workcell::HumanState>& people,
+                                double plan_time) const noexcept;
+  /// A monitor over this cell (it keeps a reference: the cell must outlive it).
+  Monitor monitor(MonitorOptions options = {}) const { return Monitor(*rule, options); }
 };
 
 /// A loaded cell, or the reasons it could not be loaded (`file:line:col: error: ...`).

@@ -22,7 +22,7 @@ set(HRISK_FUZZ_HARNESSES
   scenario:hrisk_workcell
   motion_model:hrisk_abstraction
   abstraction:hrisk_abstraction
-  monitor:hrisk_api)
+  monitor:hrisk_workcell)
 
 foreach(entry ${HRISK_FUZZ_HARNESSES})
   string(REPLACE ":" ";" parts ${entry})

@@ -37,6 +37,7 @@ struct Cell {
       hrisk::workcell::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
   hrisk::testing::JitterKernel kernel{0.1, 10};
   hrisk::workcell::CollisionPredictor predictor{kernel, robot, plan, {}};
+  hrisk::workcell::DecisionRule rule{kernel, predictor, scenario, plan};
 };
 
 }  // namespace
@@ -44,7 +45,7 @@ struct Cell {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const Cell cell;
   const std::string_view text = hrisk::fuzz::as_text(data, size);
-  hrisk::Monitor monitor(cell.predictor, cell.scenario);
+  hrisk::Monitor monitor(cell.rule);
   std::size_t line_number = 0, start = 0;
   while (start <= text.size()) {
     const auto end = std::min(text.find('\n', start), text.size());

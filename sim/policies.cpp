@@ -1,7 +1,11 @@
 #include "sim/policies.hpp"
 
 #include <chrono>
+#include <optional>
+#include <ostream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -17,47 +21,79 @@ double speed_towards(const workcell::PlanarRobot& robot, const workcell::JointSt
   return robot.point_velocity(q, qdot, lambda).dot(towards / d);
 }
 
+namespace {
+
+workcell::DecisionOptions simulated(double theta) {
+  workcell::DecisionOptions o;
+  o.threshold = theta;
+  // The simulated day does not halt on this machine's timing: its latencies are reported
+  // apart (latencies_us), and a replay on the monitor decides the same ticks.
+  o.deadline_ms = -1;
+  return o;
+}
+
+workcell::MonitorOptions replayed() {
+  workcell::MonitorOptions o;
+  o.tick_timeout = -1;  // every tick ends with its end line
+  return o;
+}
+
+}  // namespace
+
 PredictorPolicy::PredictorPolicy(const models::CellTransitions& transitions,
                                  const workcell::PlanarRobot& robot, const workcell::Plan& plan,
+                                 const workcell::Scenario& scenario,
                                  workcell::PredictorOptions options)
-    : transitions_(transitions), predictor_(transitions, robot, plan, options) {}
+    : predictor_(transitions, robot, plan, options),
+      rule_(transitions, predictor_, scenario, plan, simulated(options.halt_threshold)),
+      monitor_(rule_, replayed()) {}
 
 std::string PredictorPolicy::name() const { return fmt::format("hrisk@{:g}", threshold()); }
 
 bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView& robot) {
-  bool halt = false;
-  // Every human is predicted (not only until the first halt), so that the latencies describe
-  // each prediction the cell would make.
-  for (const auto& h : humans) {
-    const auto start = std::chrono::steady_clock::now();
-    const workcell::RobotState state{robot.plan_time, robot.rate, robot.halting};
-    Decision d{.step = robot.step, .operator_id = h.id, .robot = state};
-    if (h.samples < 2) {
-      // No velocity yet: the worst case over every speed the abstraction knows.
-      d.no_velocity = true;
-      d.halt = predictor_.may_reach(h.p, transitions_.velocity_radius() * transitions_.dv(), state);
-      d.upper = d.halt ? 1 : 0;
-    } else {
-      try {
-        const auto s = workcell::cell_state_of(transitions_, h.p.x(), h.p.y(), h.v.x(), h.v.y(),
-                                               h.a.x(), h.a.y());
-        const auto p = predictor_.predict(s, state);
-        d.bad = p.bad;
-        d.upper = p.upper();
-        d.halt = p.halt;
-      } catch (const std::out_of_range&) {
-        ++fail_safe_;  // a state the abstraction cannot represent: never GO
-        d.fail_safe = true;
-      }
+  const double dt = rule_.scenario().dt;
+  const double t = static_cast<double>(robot.step) * dt;  // the simulated wall clock
+  workcell::RobotInput input;
+  input.mode = robot.halting            ? workcell::RobotMode::braking
+               : robot.rate < 1 - 1e-12 ? workcell::RobotMode::resuming
+                                        : workcell::RobotMode::running;
+  input.plan_time = robot.plan_time;
+  input.rate = robot.rate;
+  std::vector<std::string> lines;
+  lines.reserve(humans.size() + 2);
+  lines.push_back(workcell::robot_line(t, input));
+  for (const auto& h : humans)
+    lines.push_back(workcell::sample_line({t, std::to_string(h.id), h.p.x(), h.p.y()}));
+  lines.push_back(workcell::end_line(t));
+  std::optional<workcell::TickDecision> decided;
+  for (const auto& line : lines) {
+    if (stream_) *stream_ << line << '\n';
+    for (auto& d : monitor_.feed(line, 0, t)) {
+      if (decisions_out_) *decisions_out_ << workcell::to_json_line(d) << '\n';
+      // A failure before the end line (none is expected: the lines are the simulation's own)
+      // halts the tick as well.
+      if (!decided || d.halt) decided = std::move(d);
     }
-    decisions_.push_back(d);
-    const bool this_halt = d.halt;
-    const auto stop = std::chrono::steady_clock::now();
-    latencies_us_.push_back(
-        static_cast<float>(std::chrono::duration<double, std::micro>(stop - start).count()));
-    halt = halt || this_halt;
   }
-  return halt;
+  if (!decided) throw std::logic_error("PredictorPolicy: the monitor decided nothing");
+  const workcell::RobotState state = workcell::robot_state(input);
+  for (const auto& tr : decided->tracks) {
+    Decision d{.step = robot.step, .robot = state};
+    d.operator_id = static_cast<std::size_t>(std::stoull(tr.id));
+    d.halt = tr.halt;
+    d.fail_safe = tr.halt && workcell::fail_safe(tr.code);
+    d.no_velocity = !tr.latency_ms;
+    if (tr.probability) {
+      d.bad = (*tr.probability)[0];
+      d.upper = (*tr.probability)[1];
+    }
+    if (tr.latency_ms) latencies_us_.push_back(static_cast<float>(1000 * *tr.latency_ms));
+    decisions_.push_back(d);
+  }
+  ticks_.push_back(
+      {robot.step, decided->lower, decided->upper, decided->halt, decided->tracks.size()});
+  if (decided->halt && workcell::fail_safe(decided->code)) ++fail_safe_;
+  return decided->halt;
 }
 
 bool ProximityPolicy::halt(std::span<const TrackedHuman> humans, const RobotView& robot) {

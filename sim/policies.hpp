@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <iosfwd>
 #include <span>
 #include <string>
 #include <vector>
@@ -10,7 +11,10 @@
 #include "models/cell_transitions.hpp"
 #include "sim/baselines.hpp"
 #include "workcell/collision_predictor.hpp"
+#include "workcell/decide.hpp"
+#include "workcell/monitor.hpp"
 #include "workcell/robot.hpp"
+#include "workcell/scenario.hpp"
 #include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
@@ -44,6 +48,9 @@ class Policy {
   virtual ~Policy() = default;
   virtual std::string name() const = 0;
   virtual bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) = 0;
+  /// Whether halt() is called at every step, also when nobody is tracked (a policy with a
+  /// memory of its tracks and a watchdog); otherwise only at steps with someone tracked.
+  virtual bool decides_unseen() const { return false; }
 };
 
 /// No protection: never halts. The reference for the impacts the other policies prevent.
@@ -53,32 +60,35 @@ class NoPolicy final : public Policy {
   bool halt(std::span<const TrackedHuman>, const RobotView&) override { return false; }
 };
 
-/// The hrisk predictor (workcell::CollisionPredictor) at threshold θ: halt when the impact
-/// probability within m steps of any tracked human can reach θ. A state outside the range of
-/// the abstraction's cell packing halts (fail-safe). A person seen for the first time has no
-/// velocity yet: halt if, walking straight at the abstraction's top speed, they could touch the
-/// moving arm within the horizon (CollisionPredictor::may_reach). Records the latency of every
-/// prediction.
+/// The hrisk predictor at threshold θ, as a controller runs it: every step, the tracker's
+/// samples and the robot's state go to the shipped monitor (workcell::Monitor) as its input
+/// lines (a robot line, the samples, an end-of-tick line, at the simulated wall time), and the
+/// monitor's decision — workcell::DecisionRule's — is the policy's. So the identities, finite
+/// differences, first sightings (CollisionPredictor::may_reach), stale tracks, the union bound
+/// over the people and every fail-safe rule are the monitor's. Records every decision and,
+/// when asked, the input stream and the decisions as JSON lines (`hrisk monitor` replays them).
 class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
   PredictorPolicy(const models::CellTransitions& transitions, const workcell::PlanarRobot& robot,
-                  const workcell::Plan& plan, workcell::PredictorOptions options);
+                  const workcell::Plan& plan, const workcell::Scenario& scenario,
+                  workcell::PredictorOptions options);
   std::string name() const override;
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
+  bool decides_unseen() const override { return true; }
 
-  double threshold() const { return predictor_.options().halt_threshold; }
+  double threshold() const { return rule_.threshold(); }
   /// Wall-clock time of each prediction, µs.
   const std::vector<float>& latencies_us() const { return latencies_us_; }
-  /// One prediction: the tracker step, the person, the impact probability's bounds.
+  /// One person's decision: the tracker step, the person, the impact probability's bounds.
   struct Decision {
     std::size_t step = 0;
     std::size_t operator_id = 0;
     double bad = 0, upper = 1;
     bool halt = true;
-    bool fail_safe = false;  ///< the state could not be represented: halted without a number
-    /// A first sighting (no velocity yet): decided by CollisionPredictor::may_reach, the worst
-    /// case over every velocity up to the abstraction's speed bound, without a probability.
+    bool fail_safe = false;  ///< halted because it could not be judged (workcell::fail_safe)
+    /// Decided without a prediction: a first sighting (CollisionPredictor::may_reach, the worst
+    /// case over every velocity up to the speed bound) or a track the tick did not see.
     bool no_velocity = false;
     workcell::RobotState robot;  ///< the robot when it was decided (plan time, rate, halting)
     /// Set by the study: whether that person, on their true path, would have an impact with
@@ -86,14 +96,33 @@ class PredictorPolicy final : public Policy {
     bool committed_impact = false;
   };
   const std::vector<Decision>& decisions() const { return decisions_; }
+  /// One tick: the union bound of P(any person is hit) beside the per-person values.
+  struct Tick {
+    std::size_t step = 0;
+    double lower = 0, upper = 0;
+    bool halt = false;
+    std::size_t people = 0;
+  };
+  const std::vector<Tick>& ticks() const { return ticks_; }
+  /// HALTs for a reason other than the bound or a first sighting (workcell::fail_safe).
   std::size_t fail_safe_halts() const { return fail_safe_; }
+  /// Writes the monitor's input lines to `stream` and its decisions to `decisions` (JSON lines)
+  /// from now on; null: stop.
+  void record(std::ostream* stream, std::ostream* decisions) {
+    stream_ = stream;
+    decisions_out_ = decisions;
+  }
 
  private:
-  const models::CellTransitions& transitions_;
   workcell::CollisionPredictor predictor_;
+  workcell::DecisionRule rule_;
+  workcell::Monitor monitor_;
   std::vector<float> latencies_us_;
   std::vector<Decision> decisions_;
+  std::vector<Tick> ticks_;
   std::size_t fail_safe_ = 0;
+  std::ostream* stream_ = nullptr;
+  std::ostream* decisions_out_ = nullptr;
 };
 
 /// The paper's baseline, a proximity sensor: halt while any human is closer than `range` to

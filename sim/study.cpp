@@ -117,7 +117,7 @@ std::unique_ptr<Policy> make_policy(const StudyCell& cell, const workcell::Plana
     case PolicyKind::predictor: {
       auto o = cell.predictor;
       o.halt_threshold = s.knob;
-      return std::make_unique<PredictorPolicy>(*cell.transitions, robot, plan, o);
+      return std::make_unique<PredictorPolicy>(*cell.transitions, robot, plan, *cell.scenario, o);
     }
   }
   throw std::logic_error("make_policy: unknown policy kind");

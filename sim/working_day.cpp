@@ -122,8 +122,8 @@ DayOutcome simulate_day(const workcell::Scenario& scenario, const workcell::Plan
       humans.push_back(t);
     }
     bool says_halt = false;
-    if (!humans.empty()) {
-      ++out.tracked_steps;
+    if (!humans.empty() || policy.decides_unseen()) {
+      if (!humans.empty()) ++out.tracked_steps;
       const RobotView view{
           k, plan_time, rate, halt_in_effect, plan.pose(plan_time), plan.velocity(plan_time)};
       says_halt = policy.halt(humans, view);

@@ -35,6 +35,6 @@ int main(int argc, char** argv) {
   }
   const hrisk::Decision d = loaded.cell->decide({person}, plan_time);
   std::printf("%s P(impact) in [%.6g, %.6g]%s%s\n", d.halt ? "HALT" : "GO", d.lower, d.upper,
-              d.halt ? ": " : "", d.reason.c_str());
+              d.halt ? ": " : "", d.message.c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,8 +30,9 @@ TEST(CellApi, FarAwayIsGoOnTheFastArmIsHaltAndEveryPersonCounts) {
   const Cell& cell = shoe_cell();
   const workcell::HumanState far{0.3, 2.8, 0, 0};
   const auto go = cell.decide({far}, 0);
-  EXPECT_FALSE(go.halt) << go.reason;
-  EXPECT_TRUE(go.reason.empty());
+  EXPECT_FALSE(go.halt) << go.message;
+  EXPECT_EQ(go.reason, Reason::clear);
+  EXPECT_TRUE(go.message.empty());
   ASSERT_EQ(go.people.size(), 1u);
   EXPECT_LT(go.upper, 0.05);
   // On the arc the link sweeps while the fast move runs (plan seed 1: t = 3.5 s), as
@@ -38,7 +40,9 @@ TEST(CellApi, FarAwayIsGoOnTheFastArmIsHaltAndEveryPersonCounts) {
   const workcell::HumanState near{1.29, 2.21, 0, 0};
   const auto halt = cell.decide({far, near}, 3.5);
   EXPECT_TRUE(halt.halt);
-  EXPECT_EQ(halt.reason, "person 1: impact probability may reach 0.05");
+  EXPECT_EQ(halt.reason, Reason::impact_bound);
+  EXPECT_EQ(halt.message.rfind("person 1: impact probability may reach 0.05", 0), 0u)
+      << halt.message;
   EXPECT_GT(halt.lower, 0.5);
   EXPECT_EQ(halt.people.size(), 2u);
   EXPECT_FALSE(cell.decide({}, 3.5).halt);  // nobody seen
@@ -48,19 +52,20 @@ TEST(CellApi, WhatItCannotPredictIsAHaltWithTheReason) {
   const Cell& cell = shoe_cell();
   const auto outside = cell.decide({{50, 50, 0, 0}}, 1);
   EXPECT_TRUE(outside.halt);
-  EXPECT_EQ(outside.reason, "person 0: outside the workspace at (50, 50)");
+  EXPECT_EQ(outside.message, "person 0: outside the workspace at (50, 50)");
   ASSERT_EQ(outside.people.size(), 1u);
-  EXPECT_EQ(outside.people[0].status, workcell::PredictionStatus::outside_workspace);
+  EXPECT_EQ(outside.reason, Reason::outside_workspace);
+  EXPECT_EQ(outside.people[0].reason, Reason::outside_workspace);
   const auto jump = cell.decide({{1, 1, 20, 0}}, 1);
   EXPECT_TRUE(jump.halt);
-  EXPECT_NE(jump.reason.find("beyond the abstraction's range"), std::string::npos) << jump.reason;
+  EXPECT_NE(jump.message.find("beyond the abstraction's range"), std::string::npos) << jump.message;
   EXPECT_EQ(jump.upper, 1);
   const auto nan = cell.decide({{1, 1, std::nan(""), 0}}, 1);
   EXPECT_TRUE(nan.halt);
-  EXPECT_NE(nan.reason.find("not a finite number"), std::string::npos) << nan.reason;
+  EXPECT_NE(nan.message.find("not a finite number"), std::string::npos) << nan.message;
   const auto late = cell.decide({{0.3, 2.8, 0, 0}}, 1e9);
   EXPECT_TRUE(late.halt);
-  EXPECT_NE(late.reason.find("outside the plan"), std::string::npos) << late.reason;
+  EXPECT_NE(late.message.find("outside the plan"), std::string::npos) << late.message;
 }
 
 TEST(CellApi, ConcurrentDecisionsEqualSequentialOnes) {
@@ -89,8 +94,74 @@ TEST(CellApi, TheMonitorRunsOverTheCell) {
     for (auto& x : m.feed(line, ++n)) d.push_back(std::move(x));
   if (auto last = m.finish()) d.push_back(std::move(*last));
   ASSERT_EQ(d.size(), 3u);
-  EXPECT_TRUE(d[0].halt);  // velocity not known yet
+  // Velocity not known yet: walking at up to the abstraction's top speed from (0.3, 2.8) they
+  // could not reach the moving arm within the horizon (the first-sighting rule), so GO.
+  EXPECT_FALSE(d[0].halt) << d[0].reason;
+  EXPECT_FALSE(d[0].tracks.at(0).latency_ms);  // decided without a prediction
   EXPECT_FALSE(d[2].halt) << d[2].reason;
+  EXPECT_TRUE(d[2].tracks.at(0).latency_ms);
+}
+
+TEST(CellApi, TheRobotsStateDecides) {
+  const Cell& cell = shoe_cell();
+  // Beside the arc the link sweeps in the fast move from t = 3.5 s (plan seed 1).
+  const PersonSeen person{"7", {1.29, 2.21, 0, 0}, 3, 0, {}};
+  const auto running = cell.decide({&person, 1}, {RobotMode::running, 3.5, 1, std::nullopt});
+  EXPECT_TRUE(running.halt);
+  EXPECT_EQ(running.reason, Reason::impact_bound);
+  // Held at rest by another device, and staying so: nothing this GO allows can move it.
+  const auto held = cell.decide({&person, 1}, {RobotMode::held, 3.5, 0, std::nullopt});
+  EXPECT_FALSE(held.halt) << held.message;
+  EXPECT_EQ(held.reason, Reason::held);
+  EXPECT_EQ(held.upper, 0);
+  // Released and ramping up from rest into the fast move: HALT.
+  const auto resuming = cell.decide({&person, 1}, {RobotMode::resuming, 3.5, 0, std::nullopt});
+  EXPECT_TRUE(resuming.halt) << resuming.message;
+  EXPECT_EQ(resuming.reason, Reason::impact_bound);
+  // A robot whose drives say it moves while it is reported held is not the robot judged.
+  const auto moving =
+      cell.decide({&person, 1}, {RobotMode::held, 3.5, 0, workcell::JointRates{0.5, 0}});
+  EXPECT_TRUE(moving.halt);
+  EXPECT_EQ(moving.reason, Reason::robot_state);
+  EXPECT_NE(moving.message.find("measured joint speeds"), std::string::npos) << moving.message;
+  const auto bad_rate = cell.decide({&person, 1}, {RobotMode::running, 3.5, 1.5, std::nullopt});
+  EXPECT_TRUE(bad_rate.halt);
+  EXPECT_EQ(bad_rate.reason, Reason::robot_state);
+  EXPECT_EQ(bad_rate.message,
+            "the robot's rate 1.5 is outside [0, 1] (a fraction of the plan's speed)");
+  const auto nan = cell.decide({&person, 1}, {RobotMode::running, std::nan(""), 1, std::nullopt});
+  EXPECT_TRUE(nan.halt);
+  EXPECT_EQ(nan.reason, Reason::robot_state);
+}
+
+TEST(CellApi, SeveralPeopleShareOneBound) {
+  const Cell& cell = shoe_cell();
+  const double theta = cell.scenario.halt_threshold;
+  // A person whose own bound lies in [θ/2, θ) (0.6θ, say): alone a GO; two of them together
+  // may reach θ, so HALT — the union bound over the people, not the largest of them.
+  std::optional<PersonSeen> found;
+  double alone = 0;
+  for (double x = 0.2; x < 3.0 && !found; x += 0.05)
+    for (double y = 0.2; y < 3.0 && !found; y += 0.05) {
+      const PersonSeen p{"a", {x, y, 0.5, 0.5}, 3, 0, {}};
+      const PersonSeen two[] = {p, {"b", p.state, 3, 0, {}}};
+      const auto d = cell.decide(two, {RobotMode::running, 3.0, 1, std::nullopt});
+      const double u = d.people[0].upper.value_or(1);
+      if (!d.people[0].halt && u >= 0.5 * theta && u < theta) {
+        found = p;
+        alone = u;
+        EXPECT_TRUE(d.halt) << x << ", " << y;
+        EXPECT_EQ(d.reason, Reason::impact_bound);
+        EXPECT_DOUBLE_EQ(d.upper, std::min(1.0, 2 * u));
+        ASSERT_EQ(d.people.size(), 2u);
+        EXPECT_FALSE(d.people[1].halt);
+      }
+    }
+  ASSERT_TRUE(found) << "no person with a bound in [θ/2, θ) on the scan";
+  const auto one = cell.decide({&*found, 1}, {RobotMode::running, 3.0, 1, std::nullopt});
+  EXPECT_FALSE(one.halt) << one.message;
+  EXPECT_LE(one.upper, theta);
+  EXPECT_GE(one.upper, alone);  // early exit: its bound is at least the run to the horizon's
 }
 
 TEST(CellApi, ErrorsComeBackAsData) {

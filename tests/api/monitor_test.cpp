@@ -35,6 +35,7 @@ struct Cell {
   workcell::PlanarRobot robot{workcell::RobotGeometry{Eigen::Vector2d(0, 0), 0.1, 0.2, 1.5}, 0.2};
   testing::JitterKernel kernel{0.1, 10};
   workcell::CollisionPredictor predictor{kernel, robot, plan, {}};
+  workcell::DecisionRule rule{kernel, predictor, scenario, plan};
 };
 
 /// Feeds lines; returns every decision.
@@ -72,11 +73,13 @@ TEST(TrackerLine, CsvAndJsonAndTheirErrors) {
 
 TEST(LibraryMonitor, GoesForAStillPersonFarAwayAndHaltsOnANewTrack) {
   Cell cell;
-  Monitor m(cell.predictor, cell.scenario);
+  Monitor m(cell.rule);
   const auto d = run(m, {"t,id,x,y", "0,1,2.5,2.5", "0.33,1,2.5,2.5", "0.66,1,2.5,2.5"});
   ASSERT_EQ(d.size(), 3u);
   EXPECT_TRUE(d[0].halt);
-  EXPECT_EQ(d[0].reason, "track 1: new track: velocity not known yet");
+  EXPECT_EQ(d[0].code, workcell::Reason::unknown_velocity);
+  EXPECT_EQ(d[0].reason,
+            "person 1: new track: walking at up to 3.03 m/s it could reach the moving arm");
   for (std::size_t k = 1; k < 3; ++k) {
     EXPECT_FALSE(d[k].halt) << d[k].reason;
     ASSERT_EQ(d[k].tracks.size(), 1u);
@@ -88,7 +91,7 @@ TEST(LibraryMonitor, GoesForAStillPersonFarAwayAndHaltsOnANewTrack) {
 
 TEST(LibraryMonitor, ATrackerJumpIsAHaltWithTheStatusAndTheLoopGoesOn) {
   Cell cell;
-  Monitor m(cell.predictor, cell.scenario);
+  Monitor m(cell.rule);
   // 0.1 m per tick, then 6.8 m in one tick (20 m/s: an ID swap), then still again.
   const auto d = run(m, {"0,1,-2.0,1.0", "0.33,1,-1.9,1.0", "0.66,1,-1.8,1.0", "0.99,1,2.5,1.0",
                          "1.32,1,2.5,1.0", "1.65,1,2.5,1.0", "1.98,1,2.5,1.0"});
@@ -101,7 +104,7 @@ TEST(LibraryMonitor, ATrackerJumpIsAHaltWithTheStatusAndTheLoopGoesOn) {
 
 TEST(LibraryMonitor, BadLinesHaltAndTaintTheirTick) {
   Cell cell;
-  Monitor m(cell.predictor, cell.scenario);
+  Monitor m(cell.rule);
   const auto d = run(m, {"0,1,2.5,2.5", "0.33,1,2.5,2.5", "garbage", "0.66,1,2.5,2.5",
                          "0.1,1,2.5,2.5", "0.99,1,2.5,2.5"});
   // tick 0, then the failure, tick 0.33 (tainted), the backwards failure, tick 0.66 (tainted)
@@ -116,9 +119,122 @@ TEST(LibraryMonitor, BadLinesHaltAndTaintTheirTick) {
   EXPECT_FALSE(d[5].halt) << d[5].reason;
 }
 
+/// Feeds lines at the wall times `at` (s); returns every decision, with poll() between.
+std::vector<TickDecision> run_at(Monitor& m,
+                                 const std::vector<std::pair<double, std::string>>& lines) {
+  std::vector<TickDecision> out;
+  std::size_t ln = 0;
+  for (const auto& [now, l] : lines)
+    for (auto& d : m.feed(l, ++ln, now)) out.push_back(std::move(d));
+  return out;
+}
+
+TEST(LibraryMonitor, AnEndLineDecidesItsTickAtOnce) {
+  Cell cell;
+  Monitor m(cell.rule);
+  const auto d = run_at(m, {{0.00, "0,1,2.5,2.5"},
+                            {0.01, R"({"t": 0, "end": true})"},
+                            {0.33, "0.33,1,2.5,2.5"},
+                            {0.34, R"({"t": 0.33, "end": true})"}});
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].t, 0);
+  EXPECT_EQ(d[1].t, 0.33);
+  EXPECT_FALSE(d[1].halt) << d[1].reason;
+  // A line for a tick already decided is late: HALT.
+  const auto late = m.feed("0.33,2,1,1", 5, 0.35);
+  ASSERT_EQ(late.size(), 1u);
+  EXPECT_TRUE(late[0].halt);
+  EXPECT_EQ(late[0].code, workcell::Reason::bad_input);
+  EXPECT_EQ(late[0].reason, "late line at line 5 for the tick at t = 0.33, already decided");
+}
+
+TEST(LibraryMonitor, TheTickTimerAndTheWatchdogNeedNoInput) {
+  Cell cell;
+  Monitor m(cell.rule);  // tick timeout dt/2 = 0.165 s, max age 1.5 dt = 0.495 s
+  EXPECT_TRUE(run_at(m, {{10.0, "0,1,2.5,2.5"}}).empty());
+  EXPECT_TRUE(m.poll(10.1).empty());
+  EXPECT_NEAR(m.next_deadline(), 10.165, 1e-9);
+  const auto timed = m.poll(10.2);
+  ASSERT_EQ(timed.size(), 1u);
+  EXPECT_EQ(timed[0].t, 0);
+  EXPECT_TRUE(timed[0].plan_time);  // a tick's decision, not a failure
+  // Silence: the watchdog halts max age after the last complete tick, then once per max age.
+  EXPECT_TRUE(m.poll(10.6).empty());
+  const auto dog = m.poll(10.7);
+  ASSERT_EQ(dog.size(), 1u);
+  EXPECT_TRUE(dog[0].halt);
+  EXPECT_EQ(dog[0].code, workcell::Reason::watchdog);
+  EXPECT_EQ(dog[0].reason, "no complete tick for 0.500 s (max age 0.495 s)");
+  EXPECT_TRUE(m.poll(11.0).empty());
+  EXPECT_EQ(m.poll(11.2).size(), 1u);
+}
+
+TEST(LibraryMonitor, TwoSamplesUnderOneIdInATickHalt) {
+  Cell cell;
+  Monitor m(cell.rule);
+  // Person 1 far away twice, then one of "them" beside the arm under the same id.
+  const auto d = run(
+      m, {"0,1,2.5,2.5", "0.33,1,2.5,2.5", "0.66,1,2.5,2.5", "0.66,1,0.5,0.2", "0.99,1,2.5,2.5"});
+  ASSERT_EQ(d.size(), 4u);
+  EXPECT_FALSE(d[1].halt) << d[1].reason;
+  EXPECT_TRUE(d[2].halt);
+  EXPECT_EQ(d[2].code, workcell::Reason::bad_track);
+  EXPECT_EQ(d[2].reason, "person 1: two samples under one id in the tick at t = 0.66");
+}
+
+TEST(LibraryMonitor, AGapLongerThanTheMaxAgeStartsANewTrack) {
+  Cell cell;
+  MonitorOptions options;
+  options.forget_after = 100;
+  Monitor m(cell.rule, options);
+  // Still at (2.5, 2.5), then gone for 1 s, then back 1 m further on: no velocity is differenced
+  // across the gap (3 m/s would be), the track starts anew.
+  const auto d = run(
+      m, {"0,1,2.5,2.5", "0.33,1,2.5,2.5", "0.66,1,2.5,2.5", "1.66,1,2.5,1.5", "1.99,1,2.5,1.5"});
+  ASSERT_EQ(d.size(), 5u);
+  EXPECT_FALSE(d[2].halt) << d[2].reason;
+  EXPECT_EQ(d[3].code, workcell::Reason::unknown_velocity);  // a first sighting again
+  EXPECT_FALSE(d[3].tracks.at(0).latency_ms);
+  EXPECT_FALSE(d[4].halt) << d[4].reason;
+  ASSERT_TRUE(d[4].tracks.at(0).probability);
+}
+
+TEST(LibraryMonitor, RobotLinesGiveTheRobotsStateAndEveryTickNeedsOne) {
+  Cell cell;
+  Monitor m(cell.rule);
+  const auto d = run(m, {R"({"t": 1e9, "robot": {"mode": "running", "plan_time": 2, "rate": 1}})",
+                         "1e9,1,2.5,2.5", R"({"t": 1e9, "end": true})", "1000000000.33,1,2.5,2.5",
+                         R"({"t": 1000000000.33, "end": true})",
+                         R"({"t": 1000000000.66, "robot": {"mode": "sleeping", "plan_time": 2}})"});
+  ASSERT_EQ(d.size(), 3u);
+  ASSERT_TRUE(d[0].plan_time);
+  EXPECT_EQ(*d[0].plan_time, 2);  // epoch timestamps: the plan time is the robot's
+  EXPECT_EQ(d[0].robot_mode, workcell::RobotMode::running);
+  EXPECT_TRUE(d[1].halt);
+  EXPECT_EQ(d[1].code, workcell::Reason::robot_state);
+  EXPECT_EQ(d[1].reason, "no robot line for the tick at t = 1000000000.33");
+  EXPECT_EQ(d[2].code, workcell::Reason::bad_input);
+  EXPECT_EQ(d[2].reason,
+            "bad input at line 6: unknown robot mode \"sleeping\" (expected running, braking, "
+            "held or resuming)");
+}
+
+TEST(LibraryMonitor, WithoutRobotLinesThePlanStartsAtTheFirstTick) {
+  Cell cell;
+  Monitor m(cell.rule);
+  const auto d = run(m, {"1766390400,1,2.5,2.5", "1766390400.33,1,2.5,2.5"});
+  ASSERT_EQ(d.size(), 2u);
+  ASSERT_TRUE(d[1].plan_time);
+  // Epoch seconds, not a plan time beyond the plan: 0 at the first tick, and no further at the
+  // second while the first tick's HALT held the robot (the plan is delayed, not skipped).
+  EXPECT_EQ(*d[0].plan_time, 0);
+  EXPECT_EQ(*d[1].plan_time, 0);
+  EXPECT_NE(d[1].code, workcell::Reason::cannot_predict) << d[1].reason;
+}
+
 TEST(LibraryMonitor, RandomBytesNeverThrowAndNeverGo) {
   Cell cell;
-  Monitor m(cell.predictor, cell.scenario);
+  Monitor m(cell.rule);
   std::mt19937 rng(11);
   std::size_t decisions = 0;
   for (int i = 0; i < 2000; ++i) {

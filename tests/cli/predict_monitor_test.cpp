@@ -152,8 +152,11 @@ TEST_F(Cell, PredictBeyondTheVelocityRangeIsAHaltWithTheReason) {
 TEST_F(Cell, MonitorGoesOnceItKnowsTheVelocityOfAPersonFarAway) {
   auto d = monitor("t,id,x,y\n" + standing(0.3, 2.8, 5));
   ASSERT_EQ(d.size(), 5u);
-  EXPECT_EQ(d[0]["decision"], "HALT");  // a new track: velocity unknown
-  EXPECT_EQ(d[0]["tracks"][0]["reason"], "new track: velocity not known yet");
+  // A new track, velocity unknown: walking at up to the abstraction's top speed it could not
+  // reach the moving arm within the horizon from there (the first-sighting rule), so GO without
+  // a prediction.
+  EXPECT_EQ(d[0]["decision"], "GO") << d[0].dump();
+  EXPECT_FALSE(d[0]["tracks"][0].contains("latency_ms")) << d[0].dump();
   for (std::size_t k = 1; k < d.size(); ++k) EXPECT_EQ(d[k]["decision"], "GO") << d[k].dump();
   EXPECT_TRUE(d[1]["tracks"][0].contains("latency_ms"));
 }
@@ -182,11 +185,11 @@ TEST_F(Cell, MonitorHaltsOnEveryKindOfBadInput) {
   std::string both;
   for (int k = 0; k < 8; ++k) {
     const std::string t = std::to_string(0.33 * k);
-    if (k < 3) both += t + ",a,2.0,2.8\n";
+    if (k < 3) both += t + ",a,2.0,2.0\n";
     both += t + ",b,0.3,0.3\n";
   }
   auto stale = monitor(both);
-  EXPECT_NE(first_halt_reason(stale).find("track a: stale track"), std::string::npos)
+  EXPECT_NE(first_halt_reason(stale).find("person a: stale track"), std::string::npos)
       << first_halt_reason(stale);
   auto slow = monitor(standing(0.3, 2.8, 3), "--deadline-ms 0.000001");
   EXPECT_NE(first_halt_reason(slow).find("deadline overrun"), std::string::npos);

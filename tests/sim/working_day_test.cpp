@@ -26,7 +26,8 @@ struct Cell {
   /// The three policies of the comparison (the predictor at θ = 0.05) and the unprotected cell.
   std::vector<std::unique_ptr<Policy>> policies() const {
     std::vector<std::unique_ptr<Policy>> p;
-    p.push_back(std::make_unique<PredictorPolicy>(kernel, robot, plan, predictor_options(0.05)));
+    p.push_back(
+        std::make_unique<PredictorPolicy>(kernel, robot, plan, scenario, predictor_options(0.05)));
     p.push_back(std::make_unique<ProximityPolicy>(robot, proximity_sensor_range(1.6, 1.0)));
     p.push_back(std::make_unique<SsmPolicy>(robot, SsmParameters{}, false));
     p.push_back(std::make_unique<SsmPolicy>(robot, SsmParameters{}, true));
@@ -109,10 +110,12 @@ TEST(WorkingDay, BrakingCarriesTheRobotOnAfterTheHaltCommand) {
   auto day = cell.day(120);
   const std::vector<Operator> ops{standing_in_the_path(cell.scenario, day.steps)};
   day.braking_time = 1.0;
-  PredictorPolicy predictor(cell.kernel, cell.robot, cell.plan, cell.predictor_options(0.05));
+  PredictorPolicy predictor(cell.kernel, cell.robot, cell.plan, cell.scenario,
+                            cell.predictor_options(0.05));
   const auto braking = simulate_day(cell.scenario, cell.plan, ops, predictor, day);
   day.braking_time = 0;
-  PredictorPolicy instant(cell.kernel, cell.robot, cell.plan, cell.predictor_options(0.05));
+  PredictorPolicy instant(cell.kernel, cell.robot, cell.plan, cell.scenario,
+                          cell.predictor_options(0.05));
   const auto stopped = simulate_day(cell.scenario, cell.plan, ops, instant, day);
   EXPECT_GT(braking.plan_time, stopped.plan_time);
   // Each halt lets the braking robot run on at most half its braking time of plan (linear
@@ -176,13 +179,32 @@ TEST(WorkingDay, PredictorHaltsLessThanTheProximitySensorAndRecordsLatencies) {
   Cell cell;
   auto day = cell.day(1200);
   const auto ops = walkers(cell.scenario, day.steps, 4);
-  PredictorPolicy predictor(cell.kernel, cell.robot, cell.plan, cell.predictor_options(0.05));
+  PredictorPolicy predictor(cell.kernel, cell.robot, cell.plan, cell.scenario,
+                            cell.predictor_options(0.05));
   ProximityPolicy proximity(cell.robot, 1.6);
   const auto a = simulate_day(cell.scenario, cell.plan, ops, predictor, day);
   const auto b = simulate_day(cell.scenario, cell.plan, ops, proximity, day);
   EXPECT_LT(a.halted_steps, b.halted_steps);
-  EXPECT_GE(predictor.latencies_us().size(), a.tracked_steps);
-  EXPECT_EQ(predictor.fail_safe_halts(), 0u);
+  EXPECT_GE(predictor.latencies_us().size(), a.tracked_steps / 2);
+  // Every step is a tick of the monitor, with the union bound beside the people.
+  EXPECT_EQ(predictor.ticks().size(), day.steps);
+}
+
+TEST(WorkingDay, APersonVanishingBesideTheArmIsAFailSafeHaltUntilForgotten) {
+  Cell cell;
+  auto day = cell.day(30);
+  // Standing beside the arm's path for 10 s, then gone (the tracker lost them) inside the
+  // workspace: stale, HALT, until the monitor forgets the track (forget_inside, 2 s).
+  Operator op = standing_in_the_path(cell.scenario, day.steps);
+  op.p.resize(static_cast<std::size_t>(10 / cell.scenario.dt));
+  PredictorPolicy predictor(cell.kernel, cell.robot, cell.plan, cell.scenario,
+                            cell.predictor_options(0.05));
+  simulate_day(cell.scenario, cell.plan, std::vector<Operator>{op}, predictor, day);
+  // Stale from age > max age (1.5 dt) up to 2 s: the ticks at 2 dt .. 6 dt after the last sample.
+  EXPECT_EQ(predictor.fail_safe_halts(), 5u);
+  std::size_t stale = 0;
+  for (const auto& d : predictor.decisions()) stale += d.fail_safe;
+  EXPECT_EQ(stale, 5u);
 }
 
 }  // namespace

@@ -1,0 +1,298 @@
+// The one decision rule (workcell/decide.hpp).
+#include "workcell/decide.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace hrisk::workcell {
+
+const char* to_string(RobotMode mode) {
+  switch (mode) {
+    case RobotMode::running: return "running";
+    case RobotMode::braking: return "braking";
+    case RobotMode::held: return "held";
+    case RobotMode::resuming: return "resuming";
+  }
+  return "?";
+}
+
+std::optional<RobotMode> robot_mode(std::string_view name) {
+  for (auto m : {RobotMode::running, RobotMode::braking, RobotMode::held, RobotMode::resuming})
+    if (name == to_string(m)) return m;
+  return std::nullopt;
+}
+
+const char* to_string(Reason reason) {
+  switch (reason) {
+    case Reason::clear: return "clear";
+    case Reason::held: return "held";
+    case Reason::impact_bound: return "impact_bound";
+    case Reason::unknown_velocity: return "unknown_velocity";
+    case Reason::outside_workspace: return "outside_workspace";
+    case Reason::cannot_predict: return "cannot_predict";
+    case Reason::invalid_prediction: return "invalid_prediction";
+    case Reason::bad_track: return "bad_track";
+    case Reason::stale_track: return "stale_track";
+    case Reason::deadline_overrun: return "deadline_overrun";
+    case Reason::bad_input: return "bad_input";
+    case Reason::robot_state: return "robot_state";
+    case Reason::watchdog: return "watchdog";
+    case Reason::internal_error: return "internal_error";
+  }
+  return "?";
+}
+
+bool fail_safe(Reason reason) {
+  return reason != Reason::clear && reason != Reason::held && reason != Reason::impact_bound &&
+         reason != Reason::unknown_velocity;
+}
+
+RobotState robot_state(const RobotInput& input) {
+  switch (input.mode) {
+    case RobotMode::braking: return {input.plan_time, input.rate, true};
+    case RobotMode::held: return {input.plan_time, 0, true};
+    case RobotMode::running:
+    case RobotMode::resuming: break;
+  }
+  return {input.plan_time, input.rate, false};
+}
+
+namespace {
+
+PredictorOptions at_threshold(const CollisionPredictor& p, double theta, bool early_exit) {
+  PredictorOptions o = p.options();
+  o.halt_threshold = theta;
+  o.early_exit = early_exit;
+  return o;
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// Whether the prediction's numbers form a probability interval: every mass finite and in
+/// [0, 1] (up to rounding), bad ≤ upper ≤ 1. A prediction that does not is never a GO (a
+/// poisoned abstraction, a bug).
+std::optional<std::string> invalid(const Prediction& p) {
+  constexpr double slack = 1e-9;
+  for (const double m : {p.bad, p.safe, p.truncation, p.undecided, p.dropped})
+    if (!std::isfinite(m) || m < -slack || m > 1 + slack)
+      return fmt::format("the prediction is not a probability interval (bad {}, truncation {}, "
+                         "undecided {}, dropped {}, safe {})",
+                         p.bad, p.truncation, p.undecided, p.dropped, p.safe);
+  if (p.upper() > 1 + slack || p.bad + p.safe + p.truncation + p.undecided + p.dropped > 1 + 1e-6)
+    return fmt::format("the prediction's masses sum to more than 1 (bad {}, truncation {}, "
+                       "undecided {}, dropped {}, safe {})",
+                       p.bad, p.truncation, p.undecided, p.dropped, p.safe);
+  return std::nullopt;
+}
+
+}  // namespace
+
+DecisionRule::DecisionRule(const models::CellTransitions& transitions,
+                           const CollisionPredictor& predictor, const Scenario& scenario,
+                           const Plan& plan, DecisionOptions options)
+    : transitions_(transitions),
+      scenario_(scenario),
+      plan_(plan),
+      threshold_(options.threshold > 0 ? options.threshold : scenario.halt_threshold),
+      max_age_(options.max_age > 0 ? options.max_age : 1.5 * scenario.dt),
+      deadline_ms_(options.deadline_ms != 0 ? options.deadline_ms : 1000 * scenario.dt),
+      first_sighting_speed_(options.first_sighting_speed > 0
+                                ? options.first_sighting_speed
+                                : transitions.velocity_radius() * transitions.dv()),
+      joint_tolerance_(options.joint_speed_tolerance),
+      early_(predictor, at_threshold(predictor, threshold_, true)),
+      exact_(predictor, at_threshold(predictor, threshold_, false)) {}
+
+Decision DecisionRule::halt_for(Reason reason, std::string message) {
+  Decision d;
+  d.halt = true;
+  d.reason = reason;
+  d.message = std::move(message);
+  d.lower = 0;
+  d.upper = 1;
+  return d;
+}
+
+Decision DecisionRule::watchdog(double silence) const {
+  return halt_for(Reason::watchdog,
+                  fmt::format("no complete tick for {:.3f} s (max age {} s)", silence, max_age_));
+}
+
+std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r) const {
+  if (!std::isfinite(r.plan_time) || !std::isfinite(r.rate))
+    return "the robot's plan time or rate is not a finite number";
+  if (r.rate < 0 || r.rate > 1)
+    return fmt::format("the robot's rate {} is outside [0, 1] (a fraction of the plan's speed)",
+                       r.rate);
+  if (r.plan_time < 0 || r.plan_time > plan_.duration())
+    return fmt::format("plan time {} s outside the plan [0, {}] s", r.plan_time,
+                       plan_.duration());
+  if (!r.joint_speeds) return std::nullopt;
+  const auto& q = *r.joint_speeds;
+  if (!std::isfinite(q.theta) || !std::isfinite(q.rho))
+    return "a measured joint speed is not a finite number";
+  // What the predictor assumes the robot does now: the plan's rates scaled by the rate (held:
+  // nothing). A robot measured faster is not the robot being judged.
+  const JointRates planned = plan_.velocity(r.plan_time);
+  const double scale = r.mode == RobotMode::held ? 0.0 : r.rate;
+  const double tol = joint_tolerance_;
+  if (std::abs(q.theta) > scale * std::abs(planned.theta) + tol ||
+      std::abs(q.rho) > scale * std::abs(planned.rho) + tol)
+    return fmt::format("measured joint speeds ({}, {}) exceed what the robot's state allows "
+                       "({}, {}) + {} ({} at plan time {} s)",
+                       q.theta, q.rho, scale * std::abs(planned.theta),
+                       scale * std::abs(planned.rho), tol, to_string(r.mode), r.plan_time);
+  return std::nullopt;
+}
+
+PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& state,
+                                   const RobotInput& robot) const {
+  PersonDecision d;
+  d.id = person.id;
+  const auto& h = person.state;
+  const auto& ws = scenario_.workspace;
+  auto halt = [&](Reason r, std::string why) {
+    d.halt = true;
+    d.reason = r;
+    d.detail = std::move(why);
+    return d;
+  };
+  if (!person.problem.empty()) return halt(Reason::bad_track, person.problem);
+  if (!std::isfinite(person.age) || person.age > max_age_)
+    return halt(Reason::stale_track, fmt::format("stale track: last seen {:.3f} s ago", person.age));
+  if (!std::isfinite(h.x) || !std::isfinite(h.y))
+    return halt(Reason::cannot_predict, "a position is not a finite number");
+  if (!ws.contains(h.x, h.y))
+    return halt(Reason::outside_workspace, fmt::format("outside the workspace at ({}, {})", h.x, h.y));
+  if (robot.mode == RobotMode::held) {
+    // The arm is held at rest by another device: nothing this GO allows can move it. The GO
+    // holds while the hold lasts; a release is reported as `resuming` and judged then.
+    d.halt = false;
+    d.reason = Reason::held;
+    d.lower = 0;
+    d.upper = 0;
+    return d;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (person.samples < 2) {
+    // No velocity yet: the worst case over every velocity up to the speed bound.
+    const bool reach =
+        early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state);
+    d.latency_ms = ms_since(start);
+    if (reach)
+      return halt(Reason::unknown_velocity,
+                  fmt::format("new track: walking at up to {:.3g} m/s it could reach the moving arm",
+                              first_sighting_speed_));
+    d.halt = false;
+    d.reason = Reason::clear;
+    d.lower = 0;
+    d.upper = 0;
+    return d;
+  }
+  d.prediction = early_.predict(h, state);
+  d.latency_ms = ms_since(start);
+  const Prediction& p = *d.prediction;
+  if (p.status != PredictionStatus::ok)
+    return halt(Reason::cannot_predict,
+                fmt::format("cannot predict this state ({}, {}) m at ({}, {}) m/s: {}", h.x, h.y,
+                            h.vx, h.vy, p.decided_by));
+  if (auto why = invalid(p)) return halt(Reason::invalid_prediction, *why);
+  d.lower = std::max(0.0, p.bad);
+  d.upper = std::min(1.0, p.upper());
+  if (p.halt || *d.upper >= threshold_)
+    return halt(Reason::impact_bound,
+                fmt::format("impact probability may reach {} (bounds [{:.3g}, {:.3g}])",
+                            threshold_, *d.lower, *d.upper));
+  d.halt = false;
+  d.reason = Reason::clear;
+  return d;
+}
+
+Decision DecisionRule::decide(std::span<const PersonSeen> people,
+                              const RobotInput& robot) const noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    if (auto why = robot_problem(robot)) {
+      Decision d = halt_for(Reason::robot_state, *why);
+      d.latency_ms = ms_since(start);
+      return d;
+    }
+    const RobotState state = robot_state(robot);
+    Decision d;
+    d.people.reserve(people.size());
+    for (const auto& person : people) d.people.push_back(judge(person, state, robot));
+    auto sums = [&] {
+      double lower = 0, upper = 0;
+      for (const auto& p : d.people) {
+        lower = std::max(lower, p.lower.value_or(0));
+        upper += p.upper.value_or(1);
+      }
+      return std::pair{lower, std::min(1.0, upper)};
+    };
+    auto [lower, upper] = sums();
+    // The union bound: each GO person's early exit stopped as soon as *their* bound fell below
+    // θ. When the sum reaches θ, run them to the horizon for their tight bounds, then judge the
+    // sum again.
+    const bool any_halt = std::any_of(d.people.begin(), d.people.end(),
+                                      [](const PersonDecision& p) { return p.halt; });
+    if (!any_halt && upper >= threshold_) {
+      for (std::size_t i = 0; i < d.people.size(); ++i) {
+        auto& p = d.people[i];
+        if (!p.prediction || !p.prediction->stopped_early) continue;
+        const auto t = std::chrono::steady_clock::now();
+        const Prediction q = exact_.predict(people[i].state, state);
+        p.latency_ms += ms_since(t);
+        if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
+        p.prediction = q;
+        p.lower = std::max(0.0, q.bad);
+        p.upper = std::min(1.0, q.upper());
+      }
+      std::tie(lower, upper) = sums();
+    }
+    d.lower = lower;
+    d.upper = upper;
+    d.halt = false;
+    d.reason = robot.mode == RobotMode::held && !people.empty() ? Reason::held : Reason::clear;
+    for (std::size_t i = 0; i < d.people.size(); ++i) {
+      const auto& p = d.people[i];
+      if (!p.halt) continue;
+      // The first fail-safe reason wins over a bound: it says what cannot be judged.
+      if (!d.halt || (fail_safe(p.reason) && !fail_safe(d.reason))) {
+        d.reason = p.reason;
+        d.message = fmt::format("person {}: {}", p.id.empty() ? std::to_string(i) : p.id, p.detail);
+      }
+      d.halt = true;
+    }
+    if (!d.halt && d.upper >= threshold_) {
+      d.halt = true;
+      d.reason = Reason::impact_bound;
+      d.message = fmt::format(
+          "the {} people together: the probability that any is hit may reach {} (union bound "
+          "{:.3g})",
+          d.people.size(), threshold_, d.upper);
+    }
+    d.latency_ms = ms_since(start);
+    if (deadline_ms_ > 0 && d.latency_ms > deadline_ms_ && !(d.halt && fail_safe(d.reason))) {
+      d.halt = true;
+      d.reason = Reason::deadline_overrun;
+      d.message = fmt::format("deadline overrun: {:.3f} ms > {} ms", d.latency_ms, deadline_ms_);
+    }
+    return d;
+  } catch (const std::exception& e) {
+    Decision d = halt_for(Reason::internal_error, fmt::format("cannot decide: {}", e.what()));
+    d.latency_ms = ms_since(start);
+    return d;
+  } catch (...) {
+    return halt_for(Reason::internal_error, "cannot decide: unknown exception");
+  }
+}
+
+}  // namespace hrisk::workcell
