@@ -115,6 +115,18 @@ LoadedCell load_cell(const std::filesystem::path& scenario_path,
     auto abs = abstraction_for(*loaded.scenario, scenario_path, abstraction_path, options, out);
     if (!abs) return out;
     workcell::Plan plan;
+    if (options.fast_share) {
+      auto program = workcell::with_fast_share(loaded.scenario->program, *options.fast_share);
+      if (!program) {
+        out.diagnostics.push_back(
+            {.message = fmt::format("the task program cannot reach a fast share of {}",
+                                    *options.fast_share),
+             .file = scenario_path.string()});
+        out.errors.push_back(headline(out.diagnostics.back()));
+        return out;
+      }
+      loaded.scenario->program = std::move(*program);
+    }
     try {
       plan = workcell::realize(loaded.scenario->program, options.seed, options.plan_duration);
     } catch (const std::length_error& e) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -24,6 +25,9 @@ namespace hrisk {
 struct CellOptions {
   std::uint64_t seed = 1;           ///< the plan's random dwell times
   double plan_duration = 8 * 3600;  ///< s of plan realised (at least)
+  /// The task program's dwells scaled to this fast share first (workcell::with_fast_share,
+  /// as `hrisk simulate --fast-share` does); unset: the scenario's program as it is.
+  std::optional<double> fast_share;
   /// When the abstraction is given as a motion model (.json): bytes its build may take
   /// (0: the memory available), and its threads (0: the hardware's).
   double memory_limit = 0;

@@ -15,5 +15,9 @@ using CellSetup = hrisk::Cell;
 std::unique_ptr<CellSetup> load_cell(const std::string& scenario_path,
                                      const std::string& abstraction_path, std::uint64_t seed,
                                      double plan_duration);
+/// The same with every option of the cell.
+std::unique_ptr<CellSetup> load_cell(const std::string& scenario_path,
+                                     const std::string& abstraction_path,
+                                     const CellOptions& options);
 
 }  // namespace hrisk::cli

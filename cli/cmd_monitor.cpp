@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -33,6 +34,7 @@ struct MonitorCommand {
   double border = 0.5;       // m
   double tick_timeout = 0;   // s, 0: dt / 2, < 0: off
   double plan_duration = 8 * 3600;
+  std::optional<double> fast_share;
 };
 
 /// One decision as a JSON line; false when stdout failed (a full device, a closed pipe).
@@ -108,7 +110,11 @@ int loop(Monitor& monitor) {
 }
 
 int run_monitor(const MonitorCommand& o) {
-  auto cell = load_cell(o.scenario, o.abstraction, o.seed, o.plan_duration);
+  CellOptions cell_options;
+  cell_options.seed = o.seed;
+  cell_options.plan_duration = o.plan_duration;
+  cell_options.fast_share = o.fast_share;
+  auto cell = load_cell(o.scenario, o.abstraction, cell_options);
   if (!cell) return 1;
   MonitorOptions options;
   options.decision.threshold = o.threshold;
@@ -139,6 +145,14 @@ void register_monitor(CLI::App& app, int& exit_code) {
   cmd->add_option("--abstraction", o->abstraction, "abstraction file (.hra)")->required();
   cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
       ->check(seed());
+  cmd->add_option("--plan-duration", o->plan_duration,
+                  "s of the task program realised, without robot lines the longest shift (default "
+                  "28800)")
+      ->check(real_in(1, 1e9));
+  cmd->add_option("--fast-share", o->fast_share,
+                  "scale the program's dwells to this fast share first, as hrisk simulate "
+                  "--fast-share does (default: the program as it is)")
+      ->check(real_in(0, 1));
   cmd->add_option("--threshold", o->threshold,
                   "halt when the impact probability may reach this (default: the scenario's)")
       ->check(real_in(0, 1));

@@ -54,6 +54,7 @@ struct SimulateCommand {
   double proximity_quantile = 0.999;
   std::vector<double> ssm_speeds{0.4, 0.8, 1.2, 1.6, 2.0};
   std::uint64_t seed = 1;
+  std::string record;  // --record DIR
   std::vector<std::string> trajectories;
   std::string model, predictor_model;
   double arrivals_per_hour = 30;
@@ -255,6 +256,7 @@ sim::StudyOptions study_options(const SimulateCommand& o, const workcell::Scenar
   so.hours = o.hours;
   so.seed = o.seed;
   so.threads = o.threads;
+  so.record_dir = o.record;
   so.operators.arrivals_per_hour = o.arrivals_per_hour;
   so.operators.approach_radius = o.approach_radius;
   // People walk into the view: first seen beyond the reference sensor's range of the arm.
@@ -326,6 +328,22 @@ int run_simulate(const SimulateCommand& o) {
     return 1;
   }
   progress.finish();
+  if (!o.record.empty())
+    for (const auto& setting : so.settings) {
+      if (setting.kind != sim::PolicyKind::predictor) continue;
+      const fs::path replay = fs::path(o.record) / setting.label() / "replay.txt";
+      std::ofstream f(replay);
+      f << fmt::format(
+          "hrisk monitor --scenario {} --abstraction {} --threshold {} --seed {} --fast-share {} "
+          "--plan-duration {} --tick-timeout -1 < {}\n",
+          o.scenario, o.abstraction, setting.knob, sim::plan_seed(o.seed, 0), so.fast_shares[0],
+          so.hours * 3600 + 120, (fs::path(o.record) / setting.label() / "stream.jsonl").string());
+      f.close();
+      if (!f) {
+        std::cerr << fmt::format("{}: error: cannot write the file\n", replay.string());
+        return 1;
+      }
+    }
 
   sim::BootstrapOptions bo;
   bo.replicates = o.bootstrap;
@@ -421,6 +439,10 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "seed of the plans, the operators, their paths and the bootstrap (default 1)")
       ->check(seed());
   cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--record", o->record,
+                  "for each predictor setting, record the first day's monitor input and decisions "
+                  "in DIR/<setting>/stream.jsonl and decisions.jsonl, and the hrisk monitor "
+                  "command that replays them in DIR/<setting>/replay.txt");
   cmd->add_option("--trajectories", o->trajectories,
                   "recorded trajectory files (ETH/UCY or CSV), placed around the robot")
       ->check(CLI::ExistingFile);

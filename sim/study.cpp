@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <limits>
 #include <memory>
@@ -126,9 +128,20 @@ std::unique_ptr<Policy> make_policy(const StudyCell& cell, const workcell::Plana
 /// Simulates one run and keeps what the reports need.
 StudyRun simulate_run(const StudyCell& cell, const workcell::Plan& plan,
                       std::span<const Operator> operators, const PolicySetting& setting,
-                      const DayOptions& day, bool trace) {
+                      const DayOptions& day, bool trace, const std::filesystem::path& record) {
   const workcell::PlanarRobot robot = cell.scenario->planar_robot();
   auto policy = make_policy(cell, robot, plan, setting);
+  std::ofstream stream, decisions;
+  const auto folder = record / setting.label();
+  auto* recorded = dynamic_cast<PredictorPolicy*>(policy.get());
+  if (!record.empty() && recorded) {
+    std::filesystem::create_directories(folder);
+    stream.open(folder / "stream.jsonl");
+    decisions.open(folder / "decisions.jsonl");
+    if (!stream || !decisions)
+      throw std::runtime_error(fmt::format("cannot write {}", folder.string()));
+    recorded->record(&stream, &decisions);
+  }
   StudyRun run;
   const bool predictor = setting.kind == PolicyKind::predictor;
   std::vector<std::uint8_t> halted;
@@ -150,6 +163,13 @@ StudyRun simulate_run(const StudyCell& cell, const workcell::Plan& plan,
       }
   }
   if (trace) run.halted = std::move(halted);
+  if (stream.is_open()) {
+    recorded->record(nullptr, nullptr);
+    stream.close();
+    decisions.close();
+    if (!stream || !decisions)
+      throw std::runtime_error(fmt::format("cannot write {} (a full device?)", folder.string()));
+  }
   return run;
 }
 
@@ -192,7 +212,8 @@ StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
         }
       };
     r.runs[i] = simulate_run(cell, plans[s * r.days + d], r.operators[d], r.settings[p], run_day,
-                             s == 0 && d == 0);
+                             s == 0 && d == 0,
+                             s == 0 && d == 0 ? options.record_dir : std::filesystem::path());
   });
   return r;
 }

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <span>
 #include <string>
@@ -74,6 +75,10 @@ struct StudyOptions {
   unsigned threads = 0;  ///< 0: hardware_concurrency
   OperatorOptions operators;
   DayOptions day;  ///< steps are set from hours; progress is ignored
+  /// Non-empty: for each predictor setting, the first share's first day writes
+  /// `record_dir/<setting>/stream.jsonl` (the monitor's input: per tick a robot line, the
+  /// samples, an end line) and `decisions.jsonl` (the monitor's decisions).
+  std::filesystem::path record_dir;
   /// Called from the worker threads with (steps simulated, steps in the study).
   std::function<void(std::size_t, std::size_t)> progress;
 };

@@ -83,13 +83,15 @@ std::optional<std::string> invalid(const Prediction& p) {
   constexpr double slack = 1e-9;
   for (const double m : {p.bad, p.safe, p.truncation, p.undecided, p.dropped})
     if (!std::isfinite(m) || m < -slack || m > 1 + slack)
-      return fmt::format("the prediction is not a probability interval (bad {}, truncation {}, "
-                         "undecided {}, dropped {}, safe {})",
-                         p.bad, p.truncation, p.undecided, p.dropped, p.safe);
+      return fmt::format(
+          "the prediction is not a probability interval (bad {}, truncation {}, "
+          "undecided {}, dropped {}, safe {})",
+          p.bad, p.truncation, p.undecided, p.dropped, p.safe);
   if (p.upper() > 1 + slack || p.bad + p.safe + p.truncation + p.undecided + p.dropped > 1 + 1e-6)
-    return fmt::format("the prediction's masses sum to more than 1 (bad {}, truncation {}, "
-                       "undecided {}, dropped {}, safe {})",
-                       p.bad, p.truncation, p.undecided, p.dropped, p.safe);
+    return fmt::format(
+        "the prediction's masses sum to more than 1 (bad {}, truncation {}, "
+        "undecided {}, dropped {}, safe {})",
+        p.bad, p.truncation, p.undecided, p.dropped, p.safe);
   return std::nullopt;
 }
 
@@ -133,8 +135,7 @@ std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r) cons
     return fmt::format("the robot's rate {} is outside [0, 1] (a fraction of the plan's speed)",
                        r.rate);
   if (r.plan_time < 0 || r.plan_time > plan_.duration())
-    return fmt::format("plan time {} s outside the plan [0, {}] s", r.plan_time,
-                       plan_.duration());
+    return fmt::format("plan time {} s outside the plan [0, {}] s", r.plan_time, plan_.duration());
   if (!r.joint_speeds) return std::nullopt;
   const auto& q = *r.joint_speeds;
   if (!std::isfinite(q.theta) || !std::isfinite(q.rho))
@@ -146,10 +147,11 @@ std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r) cons
   const double tol = joint_tolerance_;
   if (std::abs(q.theta) > scale * std::abs(planned.theta) + tol ||
       std::abs(q.rho) > scale * std::abs(planned.rho) + tol)
-    return fmt::format("measured joint speeds ({}, {}) exceed what the robot's state allows "
-                       "({}, {}) + {} ({} at plan time {} s)",
-                       q.theta, q.rho, scale * std::abs(planned.theta),
-                       scale * std::abs(planned.rho), tol, to_string(r.mode), r.plan_time);
+    return fmt::format(
+        "measured joint speeds ({}, {}) exceed what the robot's state allows "
+        "({}, {}) + {} ({} at plan time {} s)",
+        q.theta, q.rho, scale * std::abs(planned.theta), scale * std::abs(planned.rho), tol,
+        to_string(r.mode), r.plan_time);
   return std::nullopt;
 }
 
@@ -167,11 +169,13 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
   };
   if (!person.problem.empty()) return halt(Reason::bad_track, person.problem);
   if (!std::isfinite(person.age) || person.age > max_age_)
-    return halt(Reason::stale_track, fmt::format("stale track: last seen {:.3f} s ago", person.age));
+    return halt(Reason::stale_track,
+                fmt::format("stale track: last seen {:.3f} s ago", person.age));
   if (!std::isfinite(h.x) || !std::isfinite(h.y))
     return halt(Reason::cannot_predict, "a position is not a finite number");
   if (!ws.contains(h.x, h.y))
-    return halt(Reason::outside_workspace, fmt::format("outside the workspace at ({}, {})", h.x, h.y));
+    return halt(Reason::outside_workspace,
+                fmt::format("outside the workspace at ({}, {})", h.x, h.y));
   if (robot.mode == RobotMode::held) {
     // The arm is held at rest by another device: nothing this GO allows can move it. The GO
     // holds while the hold lasts; a release is reported as `resuming` and judged then.
@@ -184,13 +188,13 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
   const auto start = std::chrono::steady_clock::now();
   if (person.samples < 2) {
     // No velocity yet: the worst case over every velocity up to the speed bound.
-    const bool reach =
-        early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state);
+    const bool reach = early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state);
     d.latency_ms = ms_since(start);
     if (reach)
-      return halt(Reason::unknown_velocity,
-                  fmt::format("new track: walking at up to {:.3g} m/s it could reach the moving arm",
-                              first_sighting_speed_));
+      return halt(
+          Reason::unknown_velocity,
+          fmt::format("new track: walking at up to {:.3g} m/s it could reach the moving arm",
+                      first_sighting_speed_));
     d.halt = false;
     d.reason = Reason::clear;
     d.lower = 0;
@@ -209,8 +213,8 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
   d.upper = std::min(1.0, p.upper());
   if (p.halt || *d.upper >= threshold_)
     return halt(Reason::impact_bound,
-                fmt::format("impact probability may reach {} (bounds [{:.3g}, {:.3g}])",
-                            threshold_, *d.lower, *d.upper));
+                fmt::format("impact probability may reach {} (bounds [{:.3g}, {:.3g}])", threshold_,
+                            *d.lower, *d.upper));
   d.halt = false;
   d.reason = Reason::clear;
   return d;

@@ -441,8 +441,8 @@ TickDecision Monitor::decide(double now) {
     // Not seen at this tick: leaving through the border is normal; vanishing inside is not, and
     // halts (stale) until forget_inside.
     const double unseen = t - track.last_seen;
-    if (unseen > 0 && ((near_border && unseen > options_.forget_after) ||
-                       unseen > options_.forget_inside)) {
+    if (unseen > 0 &&
+        ((near_border && unseen > options_.forget_after) || unseen > options_.forget_inside)) {
       it = tracks_.erase(it);
       continue;
     }

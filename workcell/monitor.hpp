@@ -63,7 +63,7 @@ struct MonitorOptions {
   /// s, forget a track unseen this long inside the workspace: it halts as stale until then
   /// (a person the tracker lost beside the arm), then a new sighting is a new track.
   double forget_inside = 2;
-  double border = 0.5;      ///< m, width of the workspace's border band
+  double border = 0.5;  ///< m, width of the workspace's border band
   /// s of wall-clock time after a tick's first line when the tick is decided without an
   /// end-of-tick line (0: dt / 2; < 0: never, only by an end line or a later tick's line).
   double tick_timeout = 0;
@@ -92,7 +92,7 @@ struct TickDecision {
   /// line, time going backwards, the watchdog).
   std::optional<double> plan_time;
   std::optional<RobotMode> robot_mode;  ///< from the tick's robot line, when given
-  double latency_ms = 0;                          ///< the decision's time
+  double latency_ms = 0;                ///< the decision's time
 };
 
 /// One decision as a JSON line, without the newline (the schema docs/json-output.md gives).
@@ -151,14 +151,14 @@ class Monitor {
   const DecisionRule* rule_;
   MonitorOptions options_;
   double tick_timeout_ = 0;
-  std::optional<PlanClock> clock_;  // without robot lines, from the first tick
-  std::optional<double> tick_;                // the open tick's time
-  std::optional<double> decided_;             // the last decided tick's time
-  std::optional<double> opened_at_;           // wall time of the open tick's first line
-  std::optional<double> last_complete_;       // wall time of the last complete tick (watchdog)
-  std::optional<double> watchdog_at_;         // wall time the watchdog last reported
+  std::optional<PlanClock> clock_;       // without robot lines, from the first tick
+  std::optional<double> tick_;           // the open tick's time
+  std::optional<double> decided_;        // the last decided tick's time
+  std::optional<double> opened_at_;      // wall time of the open tick's first line
+  std::optional<double> last_complete_;  // wall time of the last complete tick (watchdog)
+  std::optional<double> watchdog_at_;    // wall time the watchdog last reported
   std::optional<std::string> tainted_;
-  bool robot_lines_ = false;                // the stream gives the robot's state
+  bool robot_lines_ = false;         // the stream gives the robot's state
   std::optional<RobotInput> robot_;  // the open tick's
   std::map<std::string, Track> tracks_;
 };

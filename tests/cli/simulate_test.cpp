@@ -200,5 +200,68 @@ TEST_F(SimulateCommand, LeaveOneSceneOutOperatorsAreHeldOutAndTheRangeIsThePaper
             std::string::npos);
 }
 
+namespace replay {
+
+/// A decision line without its timings (the replay's wall clock is another).
+nlohmann::json without_latency(nlohmann::json j) {
+  j.erase("latency_ms");
+  if (j.contains("tracks"))
+    for (auto& t : j["tracks"]) t.erase("latency_ms");
+  return j;
+}
+
+std::vector<nlohmann::json> lines_of(const std::string& text) {
+  std::vector<nlohmann::json> out;
+  std::stringstream ss(text);
+  for (std::string line; std::getline(ss, line);)
+    if (!line.empty()) out.push_back(without_latency(nlohmann::json::parse(line)));
+  return out;
+}
+
+}  // namespace replay
+
+// What the simulation evaluates is what a controller runs: the recorded stream of the first day,
+// fed to `hrisk monitor` with the command the recording names, gives the same decision at every
+// tick (issue "One decision, as a controller runs it").
+TEST_F(SimulateCommand, TheMonitorReplaysTheRecordedDayToTheSameDecisions) {
+  const fs::path record = dir_.path() / "rec";
+  // Operators on recorded paths from a scene when the shared data is there (held-out style),
+  // else on the bundled simulated ones.
+  const std::string hotel = HRISK_SHARED_DIR "/data/ethucy/biwi_hotel.txt";
+  const std::string paths =
+      fs::exists(hotel) ? hotel : std::string(HRISK_SOURCE_DIR "/examples/trajectories.csv");
+  const std::string cmd = "simulate --scenario " + scenario_ + " --abstraction " + abstraction_ +
+                          " --hours 0.3 --days 1 --thresholds 0.01,0.1 --seed 5 "
+                          "--arrivals-per-hour 120 --fast-share 0.4 --trajectories " +
+                          paths + " --no-plot --out " + (dir_.path() / "out").string() +
+                          " --record " + record.string();
+  ASSERT_EQ(hrisk(cmd), 0) << err_;
+  std::size_t settings = 0;
+  for (const char* setting : {"hrisk@0.01", "hrisk@0.1"}) {
+    const fs::path folder = record / setting;
+    ASSERT_TRUE(fs::exists(folder / "stream.jsonl")) << folder;
+    std::string replay = ::hrisk::testing::read_file(folder / "replay.txt");
+    ASSERT_EQ(replay.rfind("hrisk monitor ", 0), 0u) << replay;
+    replay.replace(0, 5, HRISK_BINARY);
+    while (!replay.empty() && replay.back() == '\n') replay.pop_back();
+    const auto run = ::hrisk::testing::sh(replay);
+    ASSERT_EQ(run.exit_code, 0) << replay << "\n" << run.out;
+    const auto recorded = replay::lines_of(::hrisk::testing::read_file(folder / "decisions.jsonl"));
+    const auto replayed = replay::lines_of(run.out);
+    ASSERT_EQ(replayed.size(), recorded.size()) << setting;
+    ASSERT_GT(recorded.size(), 3000u);  // 0.3 h of 0.33 s ticks
+    std::size_t halts = 0, people = 0;
+    for (std::size_t k = 0; k < recorded.size(); ++k) {
+      ASSERT_EQ(replayed[k], recorded[k]) << setting << " tick " << k;
+      halts += recorded[k]["decision"] == "HALT";
+      people += recorded[k]["tracks"].size();
+    }
+    EXPECT_GT(people, 100u) << setting;  // the day had people in it
+    EXPECT_GT(halts, 0u) << setting;
+    ++settings;
+  }
+  EXPECT_EQ(settings, 2u);
+}
+
 }  // namespace
 }  // namespace hrisk::sim
