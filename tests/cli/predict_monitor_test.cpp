@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -193,6 +194,66 @@ TEST_F(Cell, MonitorHaltsOnEveryKindOfBadInput) {
       << first_halt_reason(stale);
   auto slow = monitor(standing(0.3, 2.8, 3), "--deadline-ms 0.000001");
   EXPECT_NE(first_halt_reason(slow).find("deadline overrun"), std::string::npos);
+}
+
+// Three ticks, then silence with stdin open: the last tick's decision (by the tick timer,
+// dt/2 after its line) and the watchdog's HALT (max age 1.5 dt after it) come without further
+// input, on a real pipe in wall-clock time.
+TEST_F(Cell, MonitorDecidesTheLastTickAndHaltsOnASilentTrackerWithoutInput) {
+  const auto stamp = dir_->path() / "written";
+  const std::string cmd =
+      "{ printf '" + standing(0.3, 2.8, 3) + "'; date +%s.%N > " + stamp.string() +
+      "; sleep 3; } | " + hrisk("monitor") +
+      " | while IFS= read -r l; do printf '%s %s\\n' \"$(date +%s.%N)\" \"$l\"; done";
+  const auto r = sh(cmd);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const double written = std::stod(hrisk::testing::read_file(stamp));
+  std::istringstream lines(r.out);
+  std::string line;
+  std::optional<double> last_tick, watchdog;
+  while (std::getline(lines, line)) {
+    const auto space = line.find(' ');
+    const double at = std::stod(line.substr(0, space));
+    const auto j = nlohmann::json::parse(line.substr(space + 1));
+    if (j["t"] == 0.66 && j.contains("plan_time") && !last_tick) last_tick = at - written;
+    if (j["code"] == "watchdog" && !watchdog) {
+      watchdog = at - written;
+      EXPECT_EQ(j["decision"], "HALT");
+      EXPECT_NE(j["reason"].get<std::string>().find("no complete tick for"), std::string::npos);
+    }
+  }
+  ASSERT_TRUE(last_tick) << r.out;
+  ASSERT_TRUE(watchdog) << r.out;
+  EXPECT_LT(*last_tick, 1.5) << r.out;
+  EXPECT_LT(*watchdog, 1.5) << r.out;
+  EXPECT_GT(*watchdog, 0.4) << r.out;  // not before the max age (0.495 s after the last tick)
+}
+
+// Robot lines: beside the arc the link sweeps from t = 3.5 s (plan seed 1), a robot another
+// device holds at rest, and that stays held, gives GO; the same robot resuming gives HALT.
+TEST_F(Cell, MonitorJudgesTheRobotItIsToldAbout) {
+  auto stream = [](const std::string& mode) {
+    std::string s;
+    for (int k = 0; k < 4; ++k) {
+      const std::string t = std::to_string(0.33 * k);
+      s += "{\"t\": " + t + ", \"robot\": {\"mode\": \"" + mode +
+           "\", \"plan_time\": 3.5, \"rate\": 0}}\n";
+      s += t + ",7,1.29,2.21\n";
+      s += "{\"t\": " + t + ", \"end\": true}\n";
+    }
+    return s;
+  };
+  const auto held = monitor(stream("held"));
+  ASSERT_EQ(held.size(), 4u);
+  for (const auto& j : held) {
+    EXPECT_EQ(j["decision"], "GO") << j.dump();
+    EXPECT_EQ(j["code"], "held") << j.dump();
+    EXPECT_EQ(j["robot_mode"], "held") << j.dump();
+  }
+  const auto resuming = monitor(stream("resuming"));
+  ASSERT_EQ(resuming.size(), 4u);
+  for (const auto& j : resuming) EXPECT_EQ(j["decision"], "HALT") << j.dump();
+  EXPECT_EQ(resuming[3]["code"], "impact_bound") << resuming[3].dump();
 }
 
 TEST_F(Cell, MonitorNeverCrashesOnRandomBytes) {
