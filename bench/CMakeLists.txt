@@ -26,3 +26,9 @@ target_link_libraries(hrisk_bench_triad PRIVATE OpenMP::OpenMP_CXX hrisk_warning
 
 add_executable(hrisk_bench_gather gather.cpp)
 target_link_libraries(hrisk_bench_gather PRIVATE hrisk_warnings)
+
+# The decision latency after a tick's last sample: the monitor over the shoe cell, 1 and 20 people.
+add_executable(hrisk_bench_decision decision_bench.cpp)
+target_link_libraries(hrisk_bench_decision PRIVATE hrisk_api hrisk_workcell benchmark::benchmark hrisk_warnings)
+target_include_directories(hrisk_bench_decision PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(hrisk_bench_decision PRIVATE HRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
