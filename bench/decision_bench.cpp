@@ -15,8 +15,9 @@
 namespace {
 
 const hrisk::Cell& shoe_cell() {
-  static const hrisk::LoadedCell loaded = hrisk::load_cell(
-      HRISK_SOURCE_DIR "/examples/shoe-cell.yaml", HRISK_SOURCE_DIR "/examples/motion-model-0.33.json");
+  static const hrisk::LoadedCell loaded =
+      hrisk::load_cell(HRISK_SOURCE_DIR "/examples/shoe-cell.yaml",
+                       HRISK_SOURCE_DIR "/examples/motion-model-0.33.json");
   if (!loaded) throw std::runtime_error(loaded.errors.front());
   return *loaded.cell;
 }
@@ -40,8 +41,8 @@ void BM_TickDecision(benchmark::State& state) {
   for (std::size_t i = 0; i < people; ++i) {
     const double r = 0.8 + 2.2 * u(rng), a = 2 * M_PI * u(rng);
     const double s = 0.4 + u(rng), h = 2 * M_PI * u(rng);
-    walkers.push_back({base.x() + r * std::cos(a), base.y() + r * std::sin(a), s * std::cos(h),
-                       s * std::sin(h)});
+    walkers.push_back(
+        {base.x() + r * std::cos(a), base.y() + r * std::sin(a), s * std::cos(h), s * std::sin(h)});
   }
   std::size_t k = 0, halts = 0, ticks = 0;
   double plan_time = 0;
@@ -73,7 +74,8 @@ void BM_TickDecision(benchmark::State& state) {
     plan_time += dt;
     state.ResumeTiming();
   }
-  state.counters["halt_share"] = ticks ? static_cast<double>(halts) / static_cast<double>(ticks) : 0;
+  state.counters["halt_share"] =
+      ticks ? static_cast<double>(halts) / static_cast<double>(ticks) : 0;
 }
 BENCHMARK(BM_TickDecision)->Arg(1)->Arg(20)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 

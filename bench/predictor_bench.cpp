@@ -120,8 +120,10 @@ void report(benchmark::State& state, std::vector<double>& us) {
 /// `go`: the scenario's question (what a GO commits to: m = 5 steps with the brake, swept
 /// occupancy, the robot-speed rule); otherwise the paper's (the plan over ceil(0.99 / 0.33) = 3
 /// steps at the instants, the relative-speed rule), as before issue 12.
+/// `in_step`: the in-step rule (the scenario's default); false gives the end-of-step cells
+/// alone, the rule before issue 24, for comparison.
 void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go,
-                double drop_fraction = 0) {
+                double drop_fraction = 0, bool in_step = true) {
   Fixture* f = fixture(dx);
   if (f == nullptr || f->humans.empty()) {
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
@@ -136,6 +138,7 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
   }
   o.early_exit = early_exit;
   o.drop_fraction = drop_fraction;
+  o.in_step = o.in_step && in_step;
   hrisk::workcell::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
   std::vector<double> us;
   std::vector<std::tuple<double, std::size_t, bool, std::size_t>>
@@ -241,6 +244,9 @@ BENCHMARK_CAPTURE(BM_Predict, dx10_plan_full, "0.10", false, false)
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_early_exit, "0.05", true, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_cells_only, "0.05", true, true, 0.0, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_full, "0.05", false, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
@@ -251,6 +257,9 @@ BENCHMARK_CAPTURE(BM_Predict, dx5_plan_full, "0.05", false, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx2_go_early_exit, "0.02", true, true)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_cells_only, "0.02", true, true, 0.0, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx2_go_full, "0.02", false, true)

@@ -73,7 +73,8 @@ bool general_path(const PredictCommand& o, const CellSetup& cell, const models::
     std::cerr << "hrisk predict: error: " << error << "\n";
     return false;
   }
-  auto env = workcell::make_robot_environment(sc, cell.plan, o.time, local->dtmc, error);
+  auto env = workcell::make_robot_environment(sc, cell.plan, o.time, local->dtmc, error,
+                                              cell.transitions->dv());
   if (!env) {
     std::cerr << "hrisk predict: error: " << error << "\n";
     return false;

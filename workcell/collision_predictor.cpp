@@ -262,6 +262,8 @@ class Horizon {
         dv_(dv),
         threshold_(o.relspeed_threshold),
         by_velocity_(o.impact == workcell::ImpactRule::relative_speed),
+        in_step_(o.in_step && o.swept && !by_velocity_),
+        dt_(dt),
         base_(robot.geometry().base) {
     const std::size_t m = o.steps;
     target_.resize(m + 1);
@@ -300,6 +302,22 @@ class Horizon {
       }
       if (simple) spans_[k] = std::move(spans);
     }
+    // The in-step targets: the moving cells of each step dilated by the widening, as
+    // RobotEnvironment::in_step_cells builds them, with their column range for a quick test.
+    if (in_step_) {
+      const int g = workcell::in_step_widening(dx, dv, dt, o.human_max_acceleration).cells;
+      crossed_.resize(m + 1);
+      columns_.assign(m + 1, {0, -1});
+      for (std::size_t k = 0; k <= m; ++k) {
+        crossed_[k] = workcell::dilated(target_[k], g);
+        const auto& c = crossed_[k];
+        if (c.empty()) continue;
+        auto& [lo, hi] = columns_[k];
+        lo = std::numeric_limits<int>::max(), hi = std::numeric_limits<int>::min();
+        for (int j = c.row_min(); j <= c.row_max(); ++j)
+          for (const auto& iv : c.row(j)) lo = std::min(lo, iv.lo), hi = std::max(hi, iv.hi);
+      }
+    }
   }
 
   /// The cells where a state can be bad at step k: occupied (relative-speed rule) or moving
@@ -328,16 +346,45 @@ class Horizon {
   bool fast_enough(int vx, int vy, const Eigen::Vector2d& v_robot) const {
     return (Eigen::Vector2d(vx * dv_, vy * dv_) - v_robot).norm() > threshold_;
   }
-  /// The bad atom: occupied at step k and relspeed above the threshold, or moving.
+  /// The bad atom: occupied at step k and relspeed above the threshold, or moving, or (the
+  /// in-step rule) crossing.
   bool bad(int px, int py, int vx, int vy, std::size_t k) const {
-    return is_target(px, py, k) &&
-           (!by_velocity_ || fast_enough(vx, vy, robot_velocity(px, py, k)));
+    if (is_target(px, py, k))
+      return !by_velocity_ || fast_enough(vx, vy, robot_velocity(px, py, k));
+    return crosses(px, py, vx, vy, k);
+  }
+  /// The in-step rule: at step k ≥ 1 the state's in-step segment meets the dilated moving cells
+  /// of step k − 1 (RobotEnvironment's `moving`, the same arithmetic).
+  bool crosses(int px, int py, int vx, int vy, std::size_t k) const {
+    if (!in_step_ || k == 0) return false;
+    const auto& c = crossed_[k - 1];
+    if (c.empty()) return false;
+    const auto [a, b] = workcell::in_step_segment({px, py}, {vx * dv_, vy * dv_}, dt_, dx_);
+    // Columns first: most states are nowhere near (segment_meets has its own guard).
+    const double x0 = std::min(a.x(), b.x()) / dx_, x1 = std::max(a.x(), b.x()) / dx_;
+    if (x1 + 1 < columns_[k - 1].first || x0 - 1 > columns_[k - 1].second) return false;
+    return workcell::segment_meets(c, a, b, dx_);
+  }
+  /// Whether some state with its cell in the box [x0, x1] × [y0, y1] and its in-step segment
+  /// inside that box too (both ends' cells there) can cross at step k: the box, grown by one
+  /// cell for rounding, meets the dilated moving cells of step k − 1.
+  bool may_cross(int x0, int y0, int x1, int y1, std::size_t k) const {
+    if (!in_step_ || k == 0 || x1 + 1 < columns_[k - 1].first || x0 - 1 > columns_[k - 1].second)
+      return false;
+    return box_meets(crossed_[k - 1], x0 - 1, y0 - 1, x1 + 1, y1 + 1);
+  }
+  bool in_step() const { return in_step_; }
+  /// Whether cell P itself is in the dilated moving cells that step k's segments are tested
+  /// against (then every segment starting in P crosses).
+  bool crossed_contains(int px, int py, std::size_t k) const {
+    return in_step_ && k >= 1 && crossed_[k - 1].contains(px, py);
   }
   /// The last step ≤ m at which some cell can be bad: past it nothing can go wrong (the
   /// braking robot is at rest, or moves slower than the threshold), so the propagation may
-  /// stop there with the same answer. 0 when no step has any.
+  /// stop there with the same answer. 0 when no step has any. With the in-step rule a step
+  /// after the last moving one can still be bad (the path into it crossed the arm).
   std::size_t last_step(std::size_t m) const {
-    while (m > 0 && target_[m].empty()) --m;
+    while (m > 0 && target_[m].empty() && !(in_step_ && !target_[m - 1].empty())) --m;
     return m;
   }
   /// Whether badness depends on the human's velocity (the relative-speed rule).
@@ -345,9 +392,12 @@ class Horizon {
 
  private:
   double dx_, dv_, threshold_;
-  bool by_velocity_;
+  bool by_velocity_, in_step_;
+  double dt_;
   Eigen::Vector2d base_;
   std::vector<workcell::CellSet> target_;
+  std::vector<workcell::CellSet> crossed_;    // step k: target_[k] dilated (in-step rule)
+  std::vector<std::pair<int, int>> columns_;  // crossed_[k]'s column range
   std::vector<std::vector<workcell::CellInterval>> spans_;
   std::vector<workcell::JointState> pose_;
   std::vector<workcell::JointRates> rates_;
@@ -552,13 +602,32 @@ bool Propagation::is_safe(const Key& s, std::size_t k) const {
   if (!options_.safe_absorption || s.cls == models::CellTransitions::no_class) return false;
   const int r = static_cast<int>(m_ - k);
   const std::size_t slot = tables_.slot(s.vx, s.vy, s.cls);
-  const auto box = slot != Tables::none && r <= tables_.steps
-                       ? tables_.reach[slot * static_cast<std::size_t>(tables_.steps) +
-                                       static_cast<std::size_t>(r - 1)]
-                       : transitions_.reachable(s.vx, s.vy, s.cls, r);
+  auto reach = [&](int steps) -> models::CellOffsetBox {
+    if (steps == 0) return {0, 0, 0, 0};
+    return slot != Tables::none && steps <= tables_.steps
+               ? tables_.reach[slot * static_cast<std::size_t>(tables_.steps) +
+                               static_cast<std::size_t>(steps - 1)]
+               : transitions_.reachable(s.vx, s.vy, s.cls, steps);
+  };
+  const auto box = reach(r);
   for (std::size_t j = k + 1; j <= m_; ++j)
     if (box_meets(horizon_.target(j), s.px + box.x0, s.py + box.y0, s.px + box.x1, s.py + box.y1))
       return false;
+  if (!horizon_.in_step()) return true;
+  // The in-step rule at step j tests the segment into P_j. On the aligned grid it starts at
+  // P_{j-1} (V = P_j - P_{j-1}), so it lies in the box of both; otherwise it starts within the
+  // top speed's travel of P_j.
+  const int grow = tables_.aligned
+                       ? 0
+                       : static_cast<int>(std::ceil(tables_.nv * transitions_.dv() *
+                                                    transitions_.dt() / transitions_.dx()));
+  for (std::size_t j = k + 1; j <= m_; ++j) {
+    const auto b1 = reach(static_cast<int>(j - k));
+    auto b0 = tables_.aligned ? reach(static_cast<int>(j - k - 1)) : b1;
+    const int x0 = std::min(b0.x0, b1.x0) - grow, x1 = std::max(b0.x1, b1.x1) + grow;
+    const int y0 = std::min(b0.y0, b1.y0) - grow, y1 = std::max(b0.y1, b1.y1) + grow;
+    if (horizon_.may_cross(s.px + x0, s.py + y0, s.px + x1, s.py + y1, j)) return false;
+  }
   return true;
 }
 
@@ -609,6 +678,13 @@ void Propagation::last_step(const Key& t, double w, bool new_state) {
     bad += row[i1 + 1] - row[i0];
     meets = true;
   });
+  // The in-step rule at step m: the segments from P into the successor box (aligned grid: each
+  // starts at P) lie in the box of P and the successors.
+  const int bx0 = t.px + sl.bx0, by0 = t.py + sl.by0;
+  const bool cross =
+      horizon_.may_cross(std::min(t.px, bx0), std::min(t.py, by0), std::max(t.px, bx0 + sl.w - 1),
+                         std::max(t.py, by0 + sl.h - 1), m_);
+  meets = meets || cross;
   if (new_state) {
     if (!meets && options_.safe_absorption) {
       out_.safe += w;
@@ -629,6 +705,21 @@ void Propagation::last_step(const Key& t, double w, bool new_state) {
           slow_mass += row[i + 1] - row[i];
         });
     bad -= slow_mass;
+  }
+  if (cross) {
+    if (horizon_.crossed_contains(t.px, t.py, m_)) {
+      // Every segment starts in P's square, which is in the dilated moving cells.
+      bad = total;
+    } else {
+      // The successors outside the moving cells whose segment crosses: one by one (the
+      // shadow of the arm seen from P is not one interval per kernel row).
+      double eps = 0;
+      for (const auto& a : transitions_.successors(t.vx, t.vy, t.cls, eps)) {
+        const int qx = t.px + a.dpx, qy = t.py + a.dpy;
+        if (!horizon_.is_target(qx, qy, m_) && horizon_.crosses(qx, qy, a.vx, a.vy, m_))
+          bad += a.probability;
+      }
+    }
   }
   bad = std::clamp(bad, 0.0, total);
   out_.truncation += w * tables_.truncation(sl);
@@ -964,6 +1055,8 @@ PredictorOptions predictor_options(const workcell::Scenario& scenario) {
   o.halt_threshold = scenario.halt_threshold;
   o.swept = scenario.swept_occupancy;
   o.sweep_tolerance = scenario.sweep_tolerance;
+  o.in_step = scenario.in_step_motion;
+  o.human_max_acceleration = scenario.human_max_acceleration;
   return o;
 }
 

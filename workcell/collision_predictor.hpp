@@ -32,6 +32,11 @@ struct PredictorOptions {
   double halt_threshold = 0.05;         ///< HALT when the impact probability can reach this
   bool swept = false;                   ///< occupied over [t, t + dt], not only at t
   double sweep_tolerance = 0;           ///< m (workcell::swept_occupancy)
+  /// The person's motion inside a step (with `swept` and the robot-speed rule): a state at step
+  /// k ≥ 1 is also bad when its in-step segment, widened (InStepWidening), meets the moving
+  /// cells of step k − 1 (RobotEnvironmentOptions::in_step; docs/prediction.md).
+  bool in_step = false;
+  double human_max_acceleration = 3.5;  ///< m/s², bounds the path's bend inside a step
   bool early_exit = true;               ///< stop as soon as the verdict is known
   bool safe_absorption = true;          ///< absorb mass that cannot reach the robot any more
   /// The last step by row sums: the successors of a state at step m - 1 are not classified

@@ -343,4 +343,66 @@ StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, doubl
   return out;
 }
 
+InStepWidening in_step_widening(double dx, double dv, double dt, double max_acceleration) {
+  InStepWidening w;
+  w.half_width = 0.5 * dx + 0.5 * dv * dt;
+  // A path x(t) over [0, Δt] with |x''| ≤ a and chord ℓ(t): e = x − ℓ vanishes at both ends
+  // and |(n·e)''| ≤ a for every unit n, so |n·e(t)| ≤ a·t(Δt − t)/2 ≤ aΔt²/8.
+  w.deviation = std::max(0.0, max_acceleration) * dt * dt / 8;
+  // A point z of a closed square Q within half_width + deviation per axis of a point σ of a
+  // closed square C: (|Q_i − C_i| − 1)·Δx ≤ |z_i − σ_i|. The guard absorbs rounding.
+  w.cells = 1 + static_cast<int>(std::floor((w.half_width + w.deviation) / dx + 1e-9));
+  return w;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> in_step_segment(const Cell& cell,
+                                                            const Eigen::Vector2d& v, double dt,
+                                                            double dx) {
+  const Eigen::Vector2d b = cell_centre(cell, dx);
+  return {Eigen::Vector2d(b.x() - v.x() * dt, b.y() - v.y() * dt), b};
+}
+
+CellSet dilated(const CellSet& cells, int g) {
+  if (cells.empty() || g <= 0) return cells;
+  const int lo = cells.row_min() - g;
+  std::vector<std::vector<CellInterval>> rows(
+      static_cast<std::size_t>(cells.row_max() - cells.row_min() + 2 * g + 1));
+  for (int j = cells.row_min(); j <= cells.row_max(); ++j)
+    for (const auto& iv : cells.row(j))
+      for (int r = j - g; r <= j + g; ++r)
+        add_to_row(rows[static_cast<std::size_t>(r - lo)], {iv.lo - g, iv.hi + g});
+  return CellSet::from_rows(lo, std::move(rows));
+}
+
+bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                   double dx) {
+  if (cells.empty()) return false;
+  constexpr double guard = 1e-9;
+  const double y_lo = std::min(a.y(), b.y()) - guard, y_hi = std::max(a.y(), b.y()) + guard;
+  // Closed squares: row j's strip [jΔx, (j+1)Δx] meets [y_lo, y_hi] iff j ≥ y_lo/Δx − 1 and
+  // j ≤ y_hi/Δx.
+  const int j0 = std::max(static_cast<int>(std::ceil(y_lo / dx - 1)), cells.row_min());
+  const int j1 = std::min(static_cast<int>(std::floor(y_hi / dx)), cells.row_max());
+  const double x_lo = std::min(a.x(), b.x()) - guard, x_hi = std::max(a.x(), b.x()) + guard;
+  const double ddy = b.y() - a.y();
+  for (int j = j0; j <= j1; ++j) {
+    const auto row = cells.row(j);
+    if (row.empty()) continue;
+    // The segment's x-extent within the closed strip, widened by the guard.
+    double lo = x_lo, hi = x_hi;
+    if (ddy != 0) {
+      double t0 = (j * dx - guard - a.y()) / ddy, t1 = ((j + 1) * dx + guard - a.y()) / ddy;
+      if (t0 > t1) std::swap(t0, t1);
+      t0 = std::max(t0, 0.0), t1 = std::min(t1, 1.0);
+      const double xa = a.x() + t0 * (b.x() - a.x()), xb = a.x() + t1 * (b.x() - a.x());
+      lo = std::max(x_lo, std::min(xa, xb) - guard), hi = std::min(x_hi, std::max(xa, xb) + guard);
+    }
+    const int i0 = static_cast<int>(std::ceil(lo / dx - 1)),
+              i1 = static_cast<int>(std::floor(hi / dx));
+    for (const auto& iv : row)
+      if (iv.lo <= i1 && iv.hi >= i0) return true;
+  }
+  return false;
+}
+
 }  // namespace hrisk::workcell

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -103,5 +104,37 @@ StepCells instant_cells(const PlanarRobot& robot, const RobotMotion& motion, dou
 /// is not bounded, only its place.
 StepCells swept_cells(const PlanarRobot& robot, const RobotMotion& motion, double tau0, double tau1,
                       double dx, double tolerance, double speed_threshold);
+
+/// The person's motion inside a step (docs/prediction.md, "Inside a step"). A state at step
+/// k ≥ 1 with the person in cell P at velocity cell V (centre v) came along the chord from
+/// p(k) − vΔt to p(k), the finite difference that defines V. The continuous path is within
+/// half_width (per axis) + deviation of the thin segment from c(P) − v_c·Δt to c(P) (c the
+/// cell centre, v_c the velocity cell's centre): half a position cell, half a velocity cell ×
+/// Δt, and the largest distance from the chord that an acceleration bounded by a_max allows over
+/// Δt (a_max·Δt²/8). InStepWidening says how far, in cells, a robot cell may then lie from a
+/// cell of the thin segment.
+struct InStepWidening {
+  double half_width = 0;  ///< m per axis: Δx/2 + Δv·Δt/2
+  double deviation = 0;   ///< m: a_max·Δt²/8
+  /// Cells (Chebyshev): a path point within half_width + deviation per axis of a point of a
+  /// cell C lies in a closed cell square at most 1 + ⌊(half_width + deviation)/Δx⌋ from C.
+  int cells = 0;
+};
+/// The widening for a grid Δx, velocity cells Δv, step Δt and acceleration bound a_max.
+InStepWidening in_step_widening(double dx, double dv, double dt, double max_acceleration);
+
+/// The thin segment of a state in cell `cell` with velocity `v` (m/s, the velocity cell's
+/// centre): from c(cell) − vΔt to c(cell). One function for both paths (the same arithmetic).
+std::pair<Eigen::Vector2d, Eigen::Vector2d> in_step_segment(const Cell& cell,
+                                                            const Eigen::Vector2d& v, double dt,
+                                                            double dx);
+
+/// The cells at Chebyshev distance ≤ g (cells) from `cells` (g ≥ 0).
+CellSet dilated(const CellSet& cells, int g);
+
+/// Whether some cell of `cells` has a closed square that meets the segment [a, b] (with the
+/// 1e-9 m guard of capsule_cells).
+bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                   double dx);
 
 }  // namespace hrisk::workcell

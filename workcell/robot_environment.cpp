@@ -34,6 +34,16 @@ StepCells RobotEnvironment::cells_at(std::size_t step) const {
   return step_cells(robot_, motion_, step, options_);
 }
 
+InStepWidening in_step_widening(const RobotEnvironmentOptions& options) {
+  const double dv = options.velocity_cell > 0 ? options.velocity_cell : options.dx / options.dt;
+  return in_step_widening(options.dx, dv, options.dt, options.human_max_acceleration);
+}
+
+CellSet RobotEnvironment::in_step_cells(std::size_t step) const {
+  if (step == 0 || !in_step_on(options_)) return {};
+  return dilated(cells_at(step - 1).moving, in_step_widening(options_).cells);
+}
+
 void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
                                 std::span<double> values) const {
   const std::size_t n = humans_.size();
@@ -46,8 +56,17 @@ void RobotEnvironment::evaluate(std::size_t atom, std::size_t step,
     case moving_atom: {
       const StepCells c = cells_at(step);
       const CellSet& cells = atom == occupied_atom ? c.occupied : c.moving;
-      for (std::size_t s = 0; s < n; ++s)
-        values[s] = cells.contains(cell_of(humans_.x[s], humans_.y[s], options_.dx)) ? 1 : 0;
+      const CellSet crossed = atom == moving_atom ? in_step_cells(step) : CellSet{};
+      for (std::size_t s = 0; s < n; ++s) {
+        const Cell p = cell_of(humans_.x[s], humans_.y[s], options_.dx);
+        bool hit = cells.contains(p);
+        if (!hit && !crossed.empty()) {
+          const auto [a, b] =
+              in_step_segment(p, {humans_.vx[s], humans_.vy[s]}, options_.dt, options_.dx);
+          hit = segment_meets(crossed, a, b, options_.dx);
+        }
+        values[s] = hit ? 1 : 0;
+      }
       return;
     }
     case relspeed_atom: {
@@ -91,11 +110,13 @@ std::optional<HumanStates> human_states(const models::Dtmc& model, std::string& 
 
 std::optional<RobotEnvironment> make_robot_environment(const Scenario& scenario, const Plan& plan,
                                                        double t0, const models::Dtmc& model,
-                                                       std::string& error) {
+                                                       std::string& error, double velocity_cell) {
   auto humans = human_states(model, error);
   if (!humans) return std::nullopt;
+  RobotEnvironmentOptions options = environment_options(scenario);
+  options.velocity_cell = velocity_cell;
   return RobotEnvironment(scenario.planar_robot(), scenario.motion(plan, t0), std::move(*humans),
-                          environment_options(scenario));
+                          options);
 }
 
 RobotEnvironmentOptions environment_options(const Scenario& scenario) {
@@ -105,6 +126,8 @@ RobotEnvironmentOptions environment_options(const Scenario& scenario) {
   options.swept = scenario.swept_occupancy;
   options.sweep_tolerance = scenario.sweep_tolerance;
   options.robot_speed_threshold = scenario.robot_speed_threshold;
+  options.in_step = scenario.in_step_motion;
+  options.human_max_acceleration = scenario.human_max_acceleration;
   return options;
 }
 

@@ -552,8 +552,11 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
         s.question = *q == 0 ? Question::go_commitment : Question::plan;
   }
   if (auto human = r.child(root, "human", "")) {
-    if (r.mapping(*human, "human", {"radius"}))
+    if (r.mapping(*human, "human", {"radius", "max_acceleration"})) {
       if (auto v = r.number(*human, "radius", "human", true, '0')) s.human_radius = *v;
+      if (auto v = r.number(*human, "max_acceleration", "human", false, '0'))
+        s.human_max_acceleration = *v;
+    }
   }
   if (auto th = r.child(root, "thresholds", "")) {
     if (r.mapping(*th, "thresholds",
@@ -574,13 +577,16 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
     }
   }
   if (auto occ = r.child(root, "occupancy", "", false)) {
-    if (r.mapping(*occ, "occupancy", {"swept", "sweep_tolerance"})) {
-      if (auto sw = r.child(*occ, "swept", "occupancy", false)) {
-        bool value = false;
-        if (sw->IsScalar() && YAML::convert<bool>::decode(*sw, value))
-          s.swept_occupancy = value;
-        else
-          r.error(sw->Mark(), "'occupancy.swept' must be true or false");
+    if (r.mapping(*occ, "occupancy", {"swept", "sweep_tolerance", "in_step"})) {
+      for (const auto& [key, flag] :
+           {std::pair{"swept", &s.swept_occupancy}, {"in_step", &s.in_step_motion}}) {
+        if (auto sw = r.child(*occ, key, "occupancy", false)) {
+          bool value = false;
+          if (sw->IsScalar() && YAML::convert<bool>::decode(*sw, value))
+            *flag = value;
+          else
+            r.error(sw->Mark(), std::string("'occupancy.") + key + "' must be true or false");
+        }
       }
       if (auto v = r.number(*occ, "sweep_tolerance", "occupancy", false, '+'))
         s.sweep_tolerance = *v;

@@ -57,6 +57,10 @@ struct Scenario {
   double halt_threshold = 0.05;            // probability of an impact that halts the robot
   bool swept_occupancy = true;             // occupied = covered at some time of [t, t + Δt]
   double sweep_tolerance = 0;              // m, 0: Δx/4 (see swept_cells)
+  /// The person's motion inside a step is judged too (with swept occupancy and the robot-speed
+  /// rule; docs/prediction.md, "Inside a step"). `occupancy.in_step`.
+  bool in_step_motion = true;
+  double human_max_acceleration = 3.5;  // m/s², `human.max_acceleration`: bounds the path's bend
   RobotGeometry robot;
   TaskProgram program;
 

@@ -30,7 +30,7 @@ cmake --build "$work/build-predictor" > "$work/build-predictor.log" \
 decision=$(cd "$source_dir" && "$work/build-predictor/predict_person")
 echo "$decision"
 case "$decision" in
-  "HALT P(impact) in ["*"]: person 0: impact probability may reach 0.05") ;;
+  "HALT P(impact) in ["*"]: person 0: impact probability may reach 0.05"*) ;;
   *) echo "unexpected decision from examples/predictor"; exit 1 ;;
 esac
 far=$(cd "$source_dir" && "$work/build-predictor/predict_person" examples/shoe-cell.yaml \

@@ -28,12 +28,13 @@ struct ShoeCell {
   /// `paper`: the paper's question (the plan over ceil(0.99 / 0.33) = 3 steps, at the
   /// instants, relative speed), as before issue 12; otherwise the bundled cell's (a GO's
   /// commitment with the brake over 5 steps, swept, robot speed).
-  explicit ShoeCell(int dv_factor = 1, int da_factor = 1, bool paper = true) {
+  /// `dx`: the grid (10 cm: the comparisons with the general path stay small).
+  explicit ShoeCell(int dv_factor = 1, int da_factor = 1, bool paper = true, double dx = 0.10) {
     const std::string src = HRISK_SOURCE_DIR;
     auto sc = workcell::load_scenario(src + "/examples/shoe-cell.yaml");
     EXPECT_TRUE(sc.scenario);
     scenario = *sc.scenario;
-    scenario.dx = 0.10;
+    scenario.dx = dx;
     if (paper) {
       scenario.question = workcell::Question::plan;
       scenario.stop_time_tolerance = 0.01;

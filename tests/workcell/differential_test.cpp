@@ -614,7 +614,8 @@ int random_predictions_match(const ShoeCell& cell, int trials, std::uint64_t see
       ADD_FAILURE() << "the predictor refuses a state the local DTMC takes: " << fast.decided_by;
       continue;
     }
-    auto env = workcell::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
+    auto env = workcell::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error,
+                                                cell.transitions->dv());
     if (!env) {
       ADD_FAILURE() << error;
       continue;

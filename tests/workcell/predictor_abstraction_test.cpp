@@ -55,7 +55,8 @@ int compare_with_general_path(const ShoeCell& cell, int trials, std::uint64_t se
                                                std::nullopt, error);
     EXPECT_TRUE(local) << error;
     if (!local) return nonzero;
-    auto env = workcell::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error);
+    auto env = workcell::make_robot_environment(cell.scenario, cell.plan, t0, local->dtmc, error,
+                                                cell.transitions->dv());
     EXPECT_TRUE(env) << error;
     if (!env) return nonzero;
     auto general = testing::check_text(
@@ -382,12 +383,26 @@ TEST(PredictorOnAbstraction, StandingWhereTheBrakingArmWillSweepIsHalt) {
   const auto r = predictor.predict(s, t0);
   EXPECT_TRUE(r.halt) << "[" << r.bad << ", " << r.upper() << "]";
   EXPECT_GT(r.bad, 0.5);
-  // Standing 90° away (beyond where the brake ends): the arm never gets there.
-  const double far = move->from.theta - 85 * std::numbers::pi / 180;
-  const Eigen::Vector2d p2 =
-      cell.robot.geometry().base + 1.0 * Eigen::Vector2d(std::cos(far), std::sin(far));
-  const auto r2 = predictor.predict(cell_state_of(*cell.transitions, p2.x(), p2.y(), 0, 0), t0);
+  // Standing 85° away (30° beyond where the brake ends): the arm never gets there. Without
+  // the in-step rule 0.52 m of arc less the inflation (0.31 m) clears it.
+  auto far_point = [&](double deg) {
+    const double far = move->from.theta - deg * std::numbers::pi / 180;
+    const Eigen::Vector2d p2 =
+        cell.robot.geometry().base + 1.0 * Eigen::Vector2d(std::cos(far), std::sin(far));
+    return cell_state_of(*cell.transitions, p2.x(), p2.y(), 0, 0);
+  };
+  PredictorOptions cells_only = options;
+  cells_only.in_step = false;
+  const auto r2 = CollisionPredictor(*cell.transitions, cell.robot, cell.plan, cells_only)
+                      .predict(far_point(85), t0);
   EXPECT_FALSE(r2.halt) << "[" << r2.bad << ", " << r2.upper() << "]";
+  // The in-step rule widens a standing person's cell (at 10 cm by 2 cells: half a cell and
+  // half a velocity cell ×Δt, 0.15 m per axis, and the bend), which the clearance left 85°
+  // to 100° away does not absorb: the sweep's moving cells of the 4th step (the arm braking
+  // through 132°..124°) reach cell (19, 22), two cells from the person's (21, 24) at 100°, so
+  // a person staying there is bad at step 5 (P ≈ 0.92 from 85° to 100°, 0.04 at 105°).
+  const auto r3 = predictor.predict(far_point(110), t0);
+  EXPECT_FALSE(r3.halt) << "[" << r3.bad << ", " << r3.upper() << "]";
 }
 
 TEST(PredictorOnAbstraction, AFirstSightingIsJudgedAtEveryVelocity) {
