@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -117,13 +118,23 @@ void report(benchmark::State& state, std::vector<double>& us) {
   state.counters["max_us"] = us.back();
 }
 
+/// The thread's CPU time in µs: unlike the wall clock, it does not count the time the
+/// prediction waits for the core while other work runs on a loaded machine.
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
+
 /// `go`: the scenario's question (what a GO commits to: m = 5 steps with the brake, swept
 /// occupancy, the robot-speed rule); otherwise the paper's (the plan over ceil(0.99 / 0.33) = 3
 /// steps at the instants, the relative-speed rule), as before issue 12.
 /// `in_step`: the in-step rule (the scenario's default); false gives the end-of-step cells
 /// alone, the rule before issue 24, for comparison.
+/// `tables`: the in-step tests from tables (PredictorOptions::in_step_tables); false gives
+/// the segment-by-segment reference (the same predictions), for comparison.
 void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go,
-                double drop_fraction = 0, bool in_step = true) {
+                double drop_fraction = 0, bool in_step = true, bool tables = true) {
   Fixture* f = fixture(dx);
   if (f == nullptr || f->humans.empty()) {
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
@@ -139,21 +150,25 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
   o.early_exit = early_exit;
   o.drop_fraction = drop_fraction;
   o.in_step = o.in_step && in_step;
+  o.in_step_tables = tables;
   hrisk::workcell::CollisionPredictor predictor(*f->transitions, f->robot, f->plan, o);
-  std::vector<double> us;
+  std::vector<double> us, cpu;
   std::vector<std::tuple<double, std::size_t, bool, std::size_t>>
       cost;  // latency, states, halt, steps
   std::size_t halts = 0, touched = 0, refined = 0;
   for (auto _ : state) {
     us.clear();
+    cpu.clear();
     cost.clear();
     for (const auto& h : f->humans) {
       const auto cs =
           hrisk::workcell::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
+      const double c0 = thread_cpu_us();
       const auto t = std::chrono::steady_clock::now();
       const auto p = predictor.predict(cs, h.t0);
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t).count());
+      cpu.push_back(thread_cpu_us() - c0);
       benchmark::DoNotOptimize(p.bad);
       cost.emplace_back(us.back(), p.states_touched, p.halt, p.steps_run);
       halts += p.halt;
@@ -162,6 +177,8 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
     }
   }
   report(state, us);
+  std::sort(cpu.begin(), cpu.end());
+  if (!cpu.empty()) state.counters["p99_cpu_us"] = cpu[cpu.size() * 99 / 100];
   // What the slowest 1 % cost: they set the p99.
   std::sort(cost.begin(), cost.end());
   double slow_states = 0, slow_halts = 0;
@@ -247,6 +264,9 @@ BENCHMARK_CAPTURE(BM_Predict, dx5_go_early_exit, "0.05", true, true)
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_cells_only, "0.05", true, true, 0.0, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_by_segment, "0.05", true, true, 0.0, true, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_full, "0.05", false, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
@@ -260,6 +280,9 @@ BENCHMARK_CAPTURE(BM_Predict, dx2_go_early_exit, "0.02", true, true)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx2_go_cells_only, "0.02", true, true, 0.0, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Predict, dx2_go_by_segment, "0.02", true, true, 0.0, true, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx2_go_full, "0.02", false, true)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <new>
 #include <stdexcept>
@@ -64,6 +65,53 @@ void merge(Mass& mass) {
   mass.resize(out);
 }
 
+/// Sorts by decreasing mass, equal masses in their order: the permutation of std::stable_sort
+/// with `a.second > b.second`, by a stable LSD radix sort (11-bit digits) on the masses' bit
+/// patterns, which order as the values do for non-negative doubles (±0 both as 0). Any other
+/// mass (negative, NaN), or few states: std::stable_sort itself. `buffer` is scratch.
+void sort_by_mass(Mass& mass, Mass& buffer) {
+  auto by_mass = [](const auto& a, const auto& b) { return a.second > b.second; };
+  const std::size_t n = mass.size();
+  if (n < 512) {
+    std::stable_sort(mass.begin(), mass.end(), by_mass);
+    return;
+  }
+  constexpr int bits = 11, digits = (64 + bits - 1) / bits;
+  constexpr std::size_t buckets = std::size_t{1} << bits;
+  // Increasing key = decreasing mass.
+  auto key = [](double w) {
+    std::uint64_t b = 0;
+    if (w != 0) std::memcpy(&b, &w, sizeof b);
+    return ~b;
+  };
+  std::vector<std::uint32_t> count(buckets * digits, 0);
+  for (const auto& e : mass) {
+    if (!(e.second >= 0)) {
+      std::stable_sort(mass.begin(), mass.end(), by_mass);
+      return;
+    }
+    const std::uint64_t k = key(e.second);
+    for (int d = 0; d < digits; ++d) ++count[d * buckets + ((k >> (d * bits)) & (buckets - 1))];
+  }
+  buffer.resize(n);
+  Mass* from = &mass;
+  Mass* to = &buffer;
+  for (int d = 0; d < digits; ++d) {
+    std::uint32_t* c = count.data() + d * buckets;
+    const std::uint64_t first = (key((*from)[0].second) >> (d * bits)) & (buckets - 1);
+    if (c[first] == n) continue;  // every key has this digit: the pass would not move anything
+    std::uint32_t sum = 0;
+    for (std::size_t b = 0; b < buckets; ++b) {
+      const std::uint32_t here = c[b];
+      c[b] = sum;
+      sum += here;
+    }
+    for (const auto& e : *from) (*to)[c[(key(e.second) >> (d * bits)) & (buckets - 1)]++] = e;
+    std::swap(from, to);
+  }
+  if (from != &mass) mass.swap(buffer);
+}
+
 bool box_meets(const workcell::CellSet& cells, int x0, int y0, int x1, int y1) {
   if (cells.empty()) return false;
   const int r0 = std::max(y0, cells.row_min()), r1 = std::min(y1, cells.row_max());
@@ -72,6 +120,52 @@ bool box_meets(const workcell::CellSet& cells, int x0, int y0, int x1, int y1) {
       if (iv.lo <= x1 && iv.hi >= x0) return true;
   return false;
 }
+
+/// A cell set as counts over its bounding box (a summed-area table): whether a box, or a run
+/// of one row, holds a cell of the set in four lookups, the same answer as box_meets (integer
+/// counts, exact).
+class CellCounts {
+ public:
+  explicit CellCounts(const workcell::CellSet& cells) {
+    if (cells.empty()) return;
+    x0_ = std::numeric_limits<int>::max();
+    int x1 = std::numeric_limits<int>::min();
+    for (int j = cells.row_min(); j <= cells.row_max(); ++j)
+      for (const auto& iv : cells.row(j)) x0_ = std::min(x0_, iv.lo), x1 = std::max(x1, iv.hi);
+    y0_ = cells.row_min();
+    w_ = x1 - x0_ + 1;
+    h_ = cells.row_max() - y0_ + 1;
+    const auto stride = static_cast<std::size_t>(w_ + 1);
+    sum_.assign(stride * static_cast<std::size_t>(h_ + 1), 0);
+    std::vector<std::int32_t> row(static_cast<std::size_t>(w_));
+    for (int j = 0; j < h_; ++j) {
+      std::fill(row.begin(), row.end(), 0);
+      for (const auto& iv : cells.row(y0_ + j))
+        for (int i = iv.lo; i <= iv.hi; ++i) row[static_cast<std::size_t>(i - x0_)] = 1;
+      const std::int32_t* above = sum_.data() + static_cast<std::size_t>(j) * stride;
+      std::int32_t* here = sum_.data() + static_cast<std::size_t>(j + 1) * stride;
+      std::int32_t run = 0;
+      for (int i = 0; i < w_; ++i) {
+        run += row[static_cast<std::size_t>(i)];
+        here[i + 1] = above[i + 1] + run;
+      }
+    }
+  }
+  /// Some cell of the set in [x0, x1] × [y0, y1].
+  bool any(int x0, int y0, int x1, int y1) const {
+    x0 = std::max(x0 - x0_, 0), x1 = std::min(x1 - x0_, w_ - 1);
+    y0 = std::max(y0 - y0_, 0), y1 = std::min(y1 - y0_, h_ - 1);
+    if (x0 > x1 || y0 > y1) return false;
+    const auto stride = static_cast<std::size_t>(w_ + 1);
+    const std::int32_t* lo = sum_.data() + static_cast<std::size_t>(y0) * stride;
+    const std::int32_t* hi = sum_.data() + static_cast<std::size_t>(y1 + 1) * stride;
+    return hi[x1 + 1] - hi[x0] - lo[x1 + 1] + lo[x0] > 0;
+  }
+
+ private:
+  int x0_ = 0, y0_ = 0, w_ = 0, h_ = 0;
+  std::vector<std::int32_t> sum_;  // (h + 1) rows of w + 1: cells in [x0, x0 + i) × [y0, y0 + j)
+};
 
 }  // namespace
 
@@ -102,6 +196,29 @@ struct CollisionPredictor::Tables {
   /// for the best-first last two steps.
   std::vector<std::uint32_t> order_start;
   std::vector<std::uint16_t> order;
+  /// Per velocity cell V, the in-step segment of a state at P = 0 as the rows of cells
+  /// segment_meets tests (relative to P): the segment of a state at P is the same one moved by
+  /// P, and so are those rows, exactly, when no floor or ceil argument in segment_meets lies
+  /// within rounding of an integer. `certain` checks that at P = 0: the rows are the same with
+  /// the guard at 1/4 and at 4 times its 1e-9 m, and every such argument moves monotonically by
+  /// at least Δguard/Δx with the guard (each has a ∓guard/Δx term, the others move the same
+  /// way), so it lies at least 0.75e-9 m/Δx (≥ 1.5e-9 cells for Δx ≤ 0.5 m) from an integer,
+  /// above the rounding at any cell the predictor indexes (|P| < 2^15, |V| < 128: < 1e-9
+  /// cells). On the paper's grid every segment is certain (its ends are cell centres: the exact
+  /// arguments are rationals with denominators ≤ 2|V| plus multiples of guard/Δx). A state whose
+  /// V is not certain is tested by segment_meets itself.
+  struct Shape {
+    std::uint32_t first = 0, count = 0;    // shape_rows[first .. first + count)
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // the rows' bounding box
+    bool certain = false;
+  };
+  std::vector<Shape> shapes;  // (vx + nv) * (2 nv + 1) + vy + nv
+  std::vector<workcell::SegmentRow> shape_rows;
+
+  const Shape& shape(int vx, int vy) const {
+    return shapes[static_cast<std::size_t>(vx + nv) * static_cast<std::size_t>(2 * nv + 1) +
+                  static_cast<std::size_t>(vy + nv)];
+  }
 
   double total(const Slot& s) const { return data[s.blob]; }
   double truncation(const Slot& s) const { return data[s.blob + 1]; }
@@ -178,10 +295,32 @@ struct CollisionPredictor::Tables {
             }
           }
         }
+    for (int vx = -nv; vx <= nv; ++vx)
+      for (int vy = -nv; vy <= nv; ++vy) {
+        // As Horizon::crosses builds the segment of a state at P = 0.
+        const auto [a, b] =
+            workcell::in_step_segment({0, 0}, {vx * t.dv(), vy * t.dv()}, t.dt(), t.dx());
+        auto rows = workcell::segment_rows(a, b, t.dx());
+        Shape sh;
+        sh.certain = t.dx() <= 0.5 && rows == workcell::segment_rows(a, b, t.dx(), 0.25e-9) &&
+                     rows == workcell::segment_rows(a, b, t.dx(), 4e-9);
+        sh.first = static_cast<std::uint32_t>(shape_rows.size());
+        for (const auto& r : rows) {
+          // An inverted row (not seen) would match an interval covering both ends in
+          // segment_meets, not a count of cells: leave such a V to segment_meets.
+          if (r.lo > r.hi) sh.certain = false;
+          shape_rows.push_back(r);
+          if (sh.count++ == 0) sh.x0 = r.lo, sh.x1 = r.hi, sh.y0 = r.j, sh.y1 = r.j;
+          sh.x0 = std::min(sh.x0, r.lo), sh.x1 = std::max(sh.x1, r.hi);
+          sh.y0 = std::min(sh.y0, r.j), sh.y1 = std::max(sh.y1, r.j);
+        }
+        shapes.push_back(sh);
+      }
   }
   std::size_t bytes() const {
     return slots.size() * sizeof(Slot) + data.size() * sizeof(double) +
-           reach.size() * sizeof(models::CellOffsetBox) +
+           reach.size() * sizeof(models::CellOffsetBox) + shapes.size() * sizeof(Shape) +
+           shape_rows.size() * sizeof(workcell::SegmentRow) +
            order_start.size() * sizeof(std::uint32_t) + order.size() * sizeof(std::uint16_t);
   }
 };
@@ -256,9 +395,12 @@ namespace {
 /// each step computed once, not per successor), so that the atoms agree bit for bit.
 class Horizon {
  public:
+  /// `tables`: the segment shapes of the in-step test (null: segment by segment).
   Horizon(const workcell::PlanarRobot& robot, const workcell::RobotMotion& motion,
-          const PredictorOptions& o, double dx, double dt, double dv)
-      : dx_(dx),
+          const PredictorOptions& o, double dx, double dt, double dv,
+          const CollisionPredictor::Tables* tables)
+      : tables_(o.in_step_tables ? tables : nullptr),
+        dx_(dx),
         dv_(dv),
         threshold_(o.relspeed_threshold),
         by_velocity_(o.impact == workcell::ImpactRule::relative_speed),
@@ -304,8 +446,11 @@ class Horizon {
     }
     // The in-step targets: the moving cells of each step dilated by the widening, as
     // RobotEnvironment::in_step_cells builds them, with their column range for a quick test.
+    target_counts_.resize(m + 1);
+    target_queries_.assign(m + 1, 0);
     if (in_step_) {
       const int g = workcell::in_step_widening(dx, dv, dt, o.human_max_acceleration).cells;
+      crossed_counts_.resize(m + 1);
       crossed_.resize(m + 1);
       columns_.assign(m + 1, {0, -1});
       for (std::size_t k = 0; k <= m; ++k) {
@@ -354,11 +499,26 @@ class Horizon {
     return crosses(px, py, vx, vy, k);
   }
   /// The in-step rule: at step k ≥ 1 the state's in-step segment meets the dilated moving cells
-  /// of step k − 1 (RobotEnvironment's `moving`, the same arithmetic).
+  /// of step k − 1 (RobotEnvironment's `moving`, the same arithmetic). With the tables: the
+  /// rows of cells segment_meets would test, the shape of V moved by P (exact when the shape is
+  /// certain, Tables::Shape), each tested by counts.
   bool crosses(int px, int py, int vx, int vy, std::size_t k) const {
     if (!in_step_ || k == 0) return false;
     const auto& c = crossed_[k - 1];
     if (c.empty()) return false;
+    if (tables_ != nullptr && std::abs(vx) <= tables_->nv && std::abs(vy) <= tables_->nv) {
+      const auto& sh = tables_->shape(vx, vy);
+      if (sh.certain) {
+        if (px + sh.x1 < columns_[k - 1].first || px + sh.x0 > columns_[k - 1].second ||
+            py + sh.y1 < c.row_min() || py + sh.y0 > c.row_max())
+          return false;
+        const CellCounts& counts = crossed_counts(k - 1);
+        const workcell::SegmentRow* r = tables_->shape_rows.data() + sh.first;
+        for (std::uint32_t i = 0; i < sh.count; ++i)
+          if (counts.any(px + r[i].lo, py + r[i].j, px + r[i].hi, py + r[i].j)) return true;
+        return false;
+      }
+    }
     const auto [a, b] = workcell::in_step_segment({px, py}, {vx * dv_, vy * dv_}, dt_, dx_);
     // Columns first: most states are nowhere near (segment_meets has its own guard).
     const double x0 = std::min(a.x(), b.x()) / dx_, x1 = std::max(a.x(), b.x()) / dx_;
@@ -371,7 +531,18 @@ class Horizon {
   bool may_cross(int x0, int y0, int x1, int y1, std::size_t k) const {
     if (!in_step_ || k == 0 || x1 + 1 < columns_[k - 1].first || x0 - 1 > columns_[k - 1].second)
       return false;
+    if (tables_ != nullptr) return crossed_counts(k - 1).any(x0 - 1, y0 - 1, x1 + 1, y1 + 1);
     return box_meets(crossed_[k - 1], x0 - 1, y0 - 1, x1 + 1, y1 + 1);
+  }
+  /// box_meets(target(k), ...), by counts once a step has been asked often enough to pay for
+  /// them (the same answer).
+  bool target_meets(std::size_t k, int x0, int y0, int x1, int y1) const {
+    if (tables_ == nullptr || target_[k].empty()) return box_meets(target_[k], x0, y0, x1, y1);
+    if (!target_counts_[k]) {
+      if (++target_queries_[k] < 32) return box_meets(target_[k], x0, y0, x1, y1);
+      target_counts_[k] = std::make_unique<CellCounts>(target_[k]);
+    }
+    return target_counts_[k]->any(x0, y0, x1, y1);
   }
   bool in_step() const { return in_step_; }
   /// Whether cell P itself is in the dilated moving cells that step k's segments are tested
@@ -391,6 +562,13 @@ class Horizon {
   bool by_velocity() const { return by_velocity_; }
 
  private:
+  /// The counts of crossed_[k], built on first use.
+  const CellCounts& crossed_counts(std::size_t k) const {
+    if (!crossed_counts_[k]) crossed_counts_[k] = std::make_unique<CellCounts>(crossed_[k]);
+    return *crossed_counts_[k];
+  }
+
+  const CollisionPredictor::Tables* tables_;
   double dx_, dv_, threshold_;
   bool by_velocity_, in_step_;
   double dt_;
@@ -398,6 +576,9 @@ class Horizon {
   std::vector<workcell::CellSet> target_;
   std::vector<workcell::CellSet> crossed_;    // step k: target_[k] dilated (in-step rule)
   std::vector<std::pair<int, int>> columns_;  // crossed_[k]'s column range
+  // Per prediction (a Horizon is one Propagation's), built lazily.
+  mutable std::vector<std::unique_ptr<CellCounts>> target_counts_, crossed_counts_;
+  mutable std::vector<int> target_queries_;
   std::vector<std::vector<workcell::CellInterval>> spans_;
   std::vector<workcell::JointState> pose_;
   std::vector<workcell::JointRates> rates_;
@@ -549,7 +730,8 @@ class Propagation {
         transitions_(transitions),
         tables_(tables),
         options_(options),
-        horizon_(robot, motion, options, transitions.dx(), transitions.dt(), transitions.dv()),
+        horizon_(robot, motion, options, transitions.dx(), transitions.dt(), transitions.dv(),
+                 &tables),
         m_(horizon_.last_step(options.steps)),
         theta_(options.halt_threshold),
         by_rows_(options.row_sums && tables.aligned && m_ >= 1),
@@ -611,7 +793,7 @@ bool Propagation::is_safe(const Key& s, std::size_t k) const {
   };
   const auto box = reach(r);
   for (std::size_t j = k + 1; j <= m_; ++j)
-    if (box_meets(horizon_.target(j), s.px + box.x0, s.py + box.y0, s.px + box.x1, s.py + box.y1))
+    if (horizon_.target_meets(j, s.px + box.x0, s.py + box.y0, s.px + box.x1, s.py + box.y1))
       return false;
   if (!horizon_.in_step()) return true;
   // The in-step rule at step j tests the segment into P_j. On the aligned grid it starts at
@@ -846,9 +1028,15 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
     // heaviest go first: the verdict "cannot reach the threshold" comes as soon as the mass
     // left falls below the margin, which then leaves the many light states undone; and mass
     // that turns out bad reaches the threshold sooner.
-    if (options_.early_exit && (fused || (by_rows_ && k + 1 == m)))
-      std::stable_sort(mass.begin(), mass.end(),
-                       [](const auto& a, const auto& b) { return a.second > b.second; });
+    if (options_.early_exit && (fused || (by_rows_ && k + 1 == m))) {
+      if (options_.in_step_tables) {
+        sort_by_mass(mass, next);
+        next.clear();
+      } else {  // the reference
+        std::stable_sort(mass.begin(), mass.end(),
+                         [](const auto& a, const auto& b) { return a.second > b.second; });
+      }
+    }
     std::size_t advanced = k + 1;
     if (fused) {
       decided = last_two_steps(mass, remaining, advanced);

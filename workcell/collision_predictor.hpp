@@ -37,8 +37,15 @@ struct PredictorOptions {
   /// cells of step k − 1 (RobotEnvironmentOptions::in_step; docs/prediction.md).
   bool in_step = false;
   double human_max_acceleration = 3.5;  ///< m/s², bounds the path's bend inside a step
-  bool early_exit = true;               ///< stop as soon as the verdict is known
-  bool safe_absorption = true;          ///< absorb mass that cannot reach the robot any more
+  /// The in-step tests from tables (true): each velocity cell's segment precomputed as the
+  /// cells it meets (translated by P; exact, see CollisionPredictor::Tables), the robot's
+  /// cells of each step as summed-area counts, and the states sorted by mass with a stable
+  /// radix sort. false: the reference, as the rule came (segment by segment with
+  /// segment_meets, row by row, std::stable_sort); the predictions are the same, bit for bit
+  /// (tests/workcell/in_step_tables_test.cpp).
+  bool in_step_tables = true;
+  bool early_exit = true;       ///< stop as soon as the verdict is known
+  bool safe_absorption = true;  ///< absorb mass that cannot reach the robot any more
   /// The last step by row sums: the successors of a state at step m - 1 are not classified
   /// one by one; their occupied mass is summed per row of the kernel from prefix sums over
   /// the robot's cell intervals, less the few occupied cells where the relative speed is

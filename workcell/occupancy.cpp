@@ -374,20 +374,23 @@ CellSet dilated(const CellSet& cells, int g) {
   return CellSet::from_rows(lo, std::move(rows));
 }
 
-bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                   double dx) {
-  if (cells.empty()) return false;
-  constexpr double guard = 1e-9;
+namespace {
+
+// Calls f(j, i0, i1) for the rows j in [j_min, j_max] of the segment [a, b] widened by
+// `guard` (m), with the columns [i0, i1] of the closed squares the widened segment meets in
+// row j, until f returns true; returns whether it did. One body for segment_meets and
+// segment_rows, so that both compute the same numbers operation for operation.
+template <class F>
+bool for_each_segment_row(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double dx,
+                          double guard, int j_min, int j_max, F&& f) {
   const double y_lo = std::min(a.y(), b.y()) - guard, y_hi = std::max(a.y(), b.y()) + guard;
   // Closed squares: row j's strip [jΔx, (j+1)Δx] meets [y_lo, y_hi] iff j ≥ y_lo/Δx − 1 and
   // j ≤ y_hi/Δx.
-  const int j0 = std::max(static_cast<int>(std::ceil(y_lo / dx - 1)), cells.row_min());
-  const int j1 = std::min(static_cast<int>(std::floor(y_hi / dx)), cells.row_max());
+  const int j0 = std::max(static_cast<int>(std::ceil(y_lo / dx - 1)), j_min);
+  const int j1 = std::min(static_cast<int>(std::floor(y_hi / dx)), j_max);
   const double x_lo = std::min(a.x(), b.x()) - guard, x_hi = std::max(a.x(), b.x()) + guard;
   const double ddy = b.y() - a.y();
   for (int j = j0; j <= j1; ++j) {
-    const auto row = cells.row(j);
-    if (row.empty()) continue;
     // The segment's x-extent within the closed strip, widened by the guard.
     double lo = x_lo, hi = x_hi;
     if (ddy != 0) {
@@ -397,12 +400,34 @@ bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::
       const double xa = a.x() + t0 * (b.x() - a.x()), xb = a.x() + t1 * (b.x() - a.x());
       lo = std::max(x_lo, std::min(xa, xb) - guard), hi = std::min(x_hi, std::max(xa, xb) + guard);
     }
-    const int i0 = static_cast<int>(std::ceil(lo / dx - 1)),
-              i1 = static_cast<int>(std::floor(hi / dx));
-    for (const auto& iv : row)
-      if (iv.lo <= i1 && iv.hi >= i0) return true;
+    if (f(j, static_cast<int>(std::ceil(lo / dx - 1)), static_cast<int>(std::floor(hi / dx))))
+      return true;
   }
   return false;
+}
+
+}  // namespace
+
+bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                   double dx) {
+  if (cells.empty()) return false;
+  return for_each_segment_row(a, b, dx, 1e-9, cells.row_min(), cells.row_max(),
+                              [&](int j, int i0, int i1) {
+                                for (const auto& iv : cells.row(j))
+                                  if (iv.lo <= i1 && iv.hi >= i0) return true;
+                                return false;
+                              });
+}
+
+std::vector<SegmentRow> segment_rows(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double dx,
+                                     double guard) {
+  std::vector<SegmentRow> out;
+  for_each_segment_row(a, b, dx, guard, std::numeric_limits<int>::min(),
+                       std::numeric_limits<int>::max(), [&](int j, int i0, int i1) {
+                         out.push_back({j, i0, i1});
+                         return false;
+                       });
+  return out;
 }
 
 }  // namespace hrisk::workcell

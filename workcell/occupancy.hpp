@@ -137,4 +137,19 @@ CellSet dilated(const CellSet& cells, int g);
 bool segment_meets(const CellSet& cells, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                    double dx);
 
+/// One row of the cells a segment may meet: row j, columns [lo, hi] (empty when lo > hi).
+struct SegmentRow {
+  int j = 0;
+  int lo = 0;
+  int hi = -1;
+  friend bool operator==(const SegmentRow&, const SegmentRow&) = default;
+};
+
+/// The rows and columns segment_meets tests for the segment [a, b], with its 1e-9 m guard
+/// replaced by `guard`: with the default, segment_meets(cells, a, b, dx) is whether some cell
+/// of `cells` lies in one of them (the same arithmetic). Lets a caller test one segment against
+/// many cell sets, or (translated by whole cells) many segments of one shape.
+std::vector<SegmentRow> segment_rows(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double dx,
+                                     double guard = 1e-9);
+
 }  // namespace hrisk::workcell
