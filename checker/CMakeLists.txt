@@ -9,6 +9,7 @@ add_library(hrisk_checker
   state_sets.cpp
   filter.cpp
   signature.cpp
+  step_limit.cpp
   check.cpp
 )
 target_include_directories(hrisk_checker PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)

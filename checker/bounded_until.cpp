@@ -6,8 +6,10 @@
 #include "checker/bounded_until.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <chrono>
+#include <limits>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -22,6 +24,8 @@ StepSets StepSets::per_step(std::vector<models::StateSet> sets) {
   assert(!sets.empty());
   StepSets s;
   s.sets_ = std::move(sets);
+  s.static_from_ = s.sets_.size() - 1;
+  while (s.static_from_ > 0 && s.sets_[s.static_from_ - 1] == s.sets_.back()) --s.static_from_;
   return s;
 }
 
@@ -135,12 +139,22 @@ inline double row_times(const Csr& P, int s, const double* x) {
   return detail::row_times(P.outer, P.inner, P.value, P.nnz, s, x);
 }
 
+// What run_steps did: the steps run, and whether the last one changed nothing.
+struct Ran {
+  std::size_t steps = 0;
+  bool fixed = false;
+};
+
 // Runs `steps` double-buffered steps over `count` items (rows): step(t, in, out, begin, end)
-// computes items [begin, end) of step t = 0 .. steps-1 from `in` into `out`, then the
-// buffers swap; the result ends in x. row(i) is the row of item i, for the split by work.
+// computes items [begin, end) of step t = 0 .. steps-1 from `in` into `out` and returns
+// whether any of them differs from `in`, then the buffers swap; the result ends in x. With
+// stop_at_fixed_point, a step that changed nothing ends the run (the caller guarantees that
+// the step is the same map for all the steps asked for, so every later one would be equal).
+// row(i) is the row of item i, for the split by work.
 template <class Row, class Step>
-void run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
-               std::vector<double>& y, std::size_t steps, Step step) {
+Ran run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
+              std::vector<double>& y, std::size_t steps, bool stop_at_fixed_point, Step step) {
+  Ran ran;
   double* in = x.data();
   double* out = y.data();
   std::size_t work = 0;
@@ -148,8 +162,13 @@ void run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
   const int threads = work >= kMinParallelWork && steps > 0 ? max_threads() : 1;
   if (threads == 1) {
     for (std::size_t t = 0; t < steps; ++t) {
-      step(t, in, out, std::size_t{0}, count);
+      const bool changed = step(t, in, out, std::size_t{0}, count);
       std::swap(in, out);
+      ++ran.steps;
+      if (stop_at_fixed_point && !changed) {
+        ran.fixed = true;
+        break;
+      }
     }
   } else {
     // Contiguous chunks of about equal work: bounds[c] .. bounds[c + 1].
@@ -163,15 +182,25 @@ void run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
     }
     const auto last = static_cast<std::ptrdiff_t>(chunks);
     ThreadChoice choice;
-    for (std::size_t t = 0; t < steps;) {
-      const auto block = choice.next(steps - t);
+    for (std::size_t t = 0; t < steps && !ran.fixed;) {
+      auto block = choice.next(steps - t);
       const auto start = std::chrono::steady_clock::now();
+      std::size_t block_steps = block.steps;
       if (!block.parallel) {
         for (std::size_t b = 0; b < block.steps; ++b) {
-          step(t + b, in, out, std::size_t{0}, count);
+          const bool changed = step(t + b, in, out, std::size_t{0}, count);
           std::swap(in, out);
+          if (stop_at_fixed_point && !changed) {
+            ran.fixed = true;
+            block_steps = b + 1;
+            break;
+          }
         }
       } else {
+        // changed[k]: some chunk of step k changed a value. Every thread reads it after the
+        // step's barrier, so all of them leave the block at the same step.
+        std::vector<std::atomic<bool>> changed(block.steps);
+        for (auto& c : changed) c.store(false, std::memory_order_relaxed);
 #pragma omp parallel num_threads(threads)
         {
           double* a = in;
@@ -180,32 +209,65 @@ void run_steps(const Csr& P, std::size_t count, Row row, std::vector<double>& x,
             // The loop's implicit barrier ends the step.
 #pragma omp for schedule(dynamic, 1)
             for (std::ptrdiff_t c = 0; c < last; ++c)
-              step(t + k, a, b, bounds[static_cast<std::size_t>(c)],
-                   bounds[static_cast<std::size_t>(c) + 1]);
+              if (step(t + k, a, b, bounds[static_cast<std::size_t>(c)],
+                       bounds[static_cast<std::size_t>(c) + 1]))
+                changed[k].store(true, std::memory_order_relaxed);
             std::swap(a, b);
+            if (stop_at_fixed_point && !changed[k].load(std::memory_order_relaxed)) break;
           }
         }
-        if (block.steps % 2 == 1) std::swap(in, out);
+        if (stop_at_fixed_point)
+          for (std::size_t k = 0; k < block.steps; ++k)
+            if (!changed[k].load(std::memory_order_relaxed)) {
+              ran.fixed = true;
+              block_steps = k + 1;
+              break;
+            }
+        if (block_steps % 2 == 1) std::swap(in, out);
       }
+      block.steps = block_steps;
       choice.record(
           block, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-      t += block.steps;
+      t += block_steps;
+      ran.steps += block_steps;
     }
   }
   if (in != x.data()) std::swap(x, y);
+  return ran;
 }
 
 // `steps` products restricted to `rows`: y[s] = (P x)[s] for s in rows, then swap; the other
-// entries keep whatever both buffers hold. The result ends in x.
-void iterate_rows(const TransitionMatrix& matrix, const std::vector<int>& rows,
-                  std::vector<double>& x, std::vector<double>& y, std::size_t steps) {
-  if (steps == 0 || rows.empty()) return;
+// entries keep whatever both buffers hold (equal in both: a step that changes no row of
+// `rows` is a fixed point). The result ends in x.
+Ran iterate_rows(const TransitionMatrix& matrix, const std::vector<int>& rows,
+                 std::vector<double>& x, std::vector<double>& y, std::size_t steps,
+                 bool stop_at_fixed_point) {
+  if (steps == 0) return {};
+  if (rows.empty()) return {0, true};
   const Csr P(matrix);
-  run_steps(
-      P, rows.size(), [&](std::size_t i) { return rows[i]; }, x, y, steps,
+  return run_steps(
+      P, rows.size(), [&](std::size_t i) { return rows[i]; }, x, y, steps, stop_at_fixed_point,
       [&](std::size_t, const double* in, double* out, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) out[rows[i]] = row_times(P, rows[i], in);
+        bool changed = false;
+        for (std::size_t i = begin; i < end; ++i) {
+          const auto r = static_cast<std::size_t>(rows[i]);
+          const double v = row_times(P, rows[i], in);
+          changed = changed || v != in[r];
+          out[r] = v;
+        }
+        return changed;
       });
+}
+
+// Runs `wanted` steps of one map, at most `budget` of them, stopping at a fixed point: adds
+// the steps run to `done` and returns false when the budget ran out first.
+template <class Run>
+bool within(std::size_t wanted, std::uint64_t budget, std::size_t& done, Run run) {
+  const std::uint64_t left = budget - std::min<std::uint64_t>(budget, done);
+  const auto steps = static_cast<std::size_t>(std::min<std::uint64_t>(wanted, left));
+  const Ran ran = run(steps);
+  done += ran.steps;
+  return ran.fixed || steps == wanted;
 }
 
 // Breadth-first distances to psi through `through` states, as detail::distance_to computes
@@ -254,11 +316,12 @@ std::vector<std::uint32_t> distances(const TransitionMatrix& matrix, const model
 }
 
 // Static sets: only rows of `active` states change; the others keep their fixed value, set
-// once in both buffers.
-std::vector<double> backward_static(const TransitionMatrix& P, const models::StateSet& phi,
-                                    const models::StateSet& psi, std::size_t lower,
-                                    std::size_t upper) {
+// once in both buffers. Each phase is one map, so each may stop at a fixed point.
+BoundedValues backward_static(const TransitionMatrix& P, const models::StateSet& phi,
+                              const models::StateSet& psi, std::size_t lower, std::size_t upper,
+                              std::uint64_t budget) {
   const std::size_t n = phi.size();
+  BoundedValues out;
   // Phase 1 (steps lower..upper): psi states are 1; phi & !psi states that can reach psi
   // within upper - lower steps iterate; the rest are 0.
   const models::StateSet through = detail::unsettled(phi, psi);
@@ -273,56 +336,101 @@ std::vector<double> backward_static(const TransitionMatrix& P, const models::Sta
       active.push_back(static_cast<int>(s));
   }
   std::vector<double> y = x;
-  iterate_rows(P, active, x, y, span);
-  if (lower == 0) return x;
-  // Phase 2 (steps 0..lower-1): phi must hold, psi does not count by itself.
+  out.complete = within(span, budget, out.products, [&](std::size_t steps) {
+    return iterate_rows(P, active, x, y, steps, true);
+  });
+  if (!out.complete || lower == 0) {
+    out.values = std::move(x);
+    return out;
+  }
+  // Phase 2 (steps 0..lower-1): phi must hold, psi does not count by itself. Its first step
+  // also sets the rows outside phi to 0, so the fixed point is looked for from the second on.
   active.clear();
   for (std::size_t s = 0; s < n; ++s)
     if (phi[s]) active.push_back(static_cast<int>(s));
   y.assign(n, 0.0);
-  iterate_rows(P, active, x, y, 1);
+  out.complete = within(1, budget, out.products, [&](std::size_t steps) {
+    return iterate_rows(P, active, x, y, steps, false);
+  });
   y.assign(n, 0.0);  // rows outside phi must stay 0 from now on
-  iterate_rows(P, active, x, y, lower - 1);
-  return x;
+  out.complete = out.complete && within(lower - 1, budget, out.products, [&](std::size_t steps) {
+                   return iterate_rows(P, active, x, y, steps, true);
+                 });
+  out.values = std::move(x);
+  return out;
 }
 
-std::vector<double> backward_varying(const TransitionMatrix& matrix, const StepSets& phi,
-                                     const StepSets& psi, std::size_t lower, std::size_t upper) {
+// Time-varying sets: every row at every step, in stretches of steps that share one map (the
+// same sets, psi counting or not); the stretches from the step where both sets stop changing
+// may stop at a fixed point, the earlier ones run in full.
+BoundedValues backward_varying(const TransitionMatrix& matrix, const StepSets& phi,
+                               const StepSets& psi, std::size_t lower, std::size_t upper,
+                               std::uint64_t budget) {
   const std::size_t n = phi.num_states();
+  BoundedValues out;
   std::vector<double> x(n, 0.0), y(n, 0.0);
   {
     const auto& g = psi.at(upper);
     for (std::size_t s = 0; s < n; ++s) x[s] = g[s] ? 1.0 : 0.0;
   }
   const Csr P(matrix);
-  // Step b computes the values at time t = upper - 1 - b.
-  run_steps(
-      P, n, [](std::size_t s) { return static_cast<int>(s); }, x, y, upper,
-      [&](std::size_t b, const double* in, double* out, std::size_t begin, std::size_t end) {
-        const std::size_t t = upper - 1 - b;
-        const auto& f = phi.at(t);
-        const auto& g = psi.at(t);
-        const bool psi_counts = t >= lower;
-        for (std::size_t s = begin; s < end; ++s) {
-          if (psi_counts && g[s])
-            out[s] = 1.0;
-          else if (f[s])
-            out[s] = row_times(P, static_cast<int>(s), in);
-          else
-            out[s] = 0.0;
-        }
-      });
-  return x;
+  // Runs the steps computing the values at times from, from - 1, ..., bottom.
+  auto stretch = [&](std::size_t from, std::size_t bottom, bool may_stop) {
+    return within(from - bottom + 1, budget, out.products, [&](std::size_t steps) {
+      return run_steps(
+          P, n, [](std::size_t s) { return static_cast<int>(s); }, x, y, steps, may_stop,
+          [&](std::size_t b, const double* in, double* o, std::size_t begin, std::size_t end) {
+            const std::size_t t = from - b;
+            const auto& f = phi.at(t);
+            const auto& g = psi.at(t);
+            const bool psi_counts = t >= lower;
+            bool changed = false;
+            for (std::size_t s = begin; s < end; ++s) {
+              double v = 0.0;
+              if (psi_counts && g[s])
+                v = 1.0;
+              else if (f[s])
+                v = row_times(P, static_cast<int>(s), in);
+              changed = changed || v != in[s];
+              o[s] = v;
+            }
+            return changed;
+          });
+    });
+  };
+  const std::size_t fixed_from = std::max(phi.static_from(), psi.static_from());
+  // Times upper-1 .. 0, cut where the map changes: at fixed_from and at lower.
+  std::size_t top = upper;  // one past the next time to compute
+  auto run_down_to = [&](std::size_t bottom, bool may_stop) {
+    if (top > bottom && out.complete) out.complete = stretch(top - 1, bottom, may_stop);
+    top = std::min(top, bottom);
+  };
+  if (fixed_from <= lower) {
+    run_down_to(lower, true);
+    run_down_to(fixed_from, true);
+  } else {
+    run_down_to(fixed_from, true);
+  }
+  run_down_to(0, false);
+  out.values = std::move(x);
+  return out;
 }
 
 }  // namespace
 
-std::vector<double> bounded_until(const TransitionMatrix& matrix, const StepSets& phi,
-                                  const StepSets& psi, std::size_t lower, std::size_t upper) {
+BoundedValues bounded_until(const TransitionMatrix& matrix, const StepSets& phi,
+                            const StepSets& psi, std::size_t lower, std::size_t upper,
+                            std::uint64_t max_products) {
   assert(lower <= upper);
   if (phi.is_static() && psi.is_static())
-    return backward_static(matrix, phi.at(0), psi.at(0), lower, upper);
-  return backward_varying(matrix, phi, psi, lower, upper);
+    return backward_static(matrix, phi.at(0), psi.at(0), lower, upper, max_products);
+  return backward_varying(matrix, phi, psi, lower, upper, max_products);
+}
+
+std::vector<double> bounded_until(const TransitionMatrix& matrix, const StepSets& phi,
+                                  const StepSets& psi, std::size_t lower, std::size_t upper) {
+  return bounded_until(matrix, phi, psi, lower, upper, std::numeric_limits<std::uint64_t>::max())
+      .values;
 }
 
 // Long because the forward loop switches from a sparse frontier to a dense sweep mid-run and both

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -9,10 +10,25 @@
 
 namespace hrisk::checker {
 
+/// What bounded_until computed within a budget of products.
+struct BoundedValues {
+  std::vector<double> values;  // valid only when complete
+  std::size_t products = 0;    // matrix-vector products run
+  bool complete = true;        // false: the bound needs more than max_products
+};
+
 /// P(phi U[lower, upper] psi) for every state, by backward iteration (upper - lower + lower
 /// sparse matrix-vector products): psi must hold at some step t in [lower, upper] and phi at
 /// every step before t. Sets may vary with the step (StepSets). Static sets restrict the
-/// products to the states that can still reach psi. `lower <= upper` required.
+/// products to the states that can still reach psi. A stretch of steps with the same sets
+/// stops at a fixed point (an iterate equal to the previous one: every later one is equal),
+/// so the values are those of the full iteration, bit for bit. At most `max_products`
+/// products; a bound that needs more comes back incomplete. `lower <= upper` required.
+BoundedValues bounded_until(const models::TransitionMatrix& matrix, const StepSets& phi,
+                            const StepSets& psi, std::size_t lower, std::size_t upper,
+                            std::uint64_t max_products);
+
+/// As above without a limit on the products.
 std::vector<double> bounded_until(const models::TransitionMatrix& matrix, const StepSets& phi,
                                   const StepSets& psi, std::size_t lower, std::size_t upper);
 

@@ -11,6 +11,7 @@
 #include "checker/next.hpp"
 #include "checker/rewards.hpp"
 #include "checker/state_sets.hpp"
+#include "checker/step_limit.hpp"
 #include "checker/until.hpp"
 #include "properties/canonical.hpp"
 #include "properties/evaluate.hpp"
@@ -91,9 +92,13 @@ class Checker {
 
   void run_prob_op(const p::ProbOp& op, Result& result) {
     const auto path = p::canonicalise(*op.path);
+    check_horizon(path);
     const auto& init = model_.initial_states();
+    // The forward path only within the step limit: beyond it the backward one may still end
+    // at a fixed point, or refuses the bound as hrisk-mpi does.
     const bool bounded_from_zero = path.kind == p::CanonicalPath::Kind::until && path.upper &&
-                                   path.lower == 0 && *path.upper >= 0;
+                                   path.lower == 0 && *path.upper >= 0 &&
+                                   static_cast<std::uint64_t>(*path.upper) <= limits().limit();
     if (op.comparison != p::Comparison::query && init.size() == 1 && options_.allow_forward &&
         bounded_from_zero) {
       run_forward(op, path, result);
@@ -148,18 +153,35 @@ class Checker {
                          : std::pair{fwd.reached, fwd.reached + fwd.undecided};
   }
 
-  /// The products a step bound may take on this model: `max_work` matrix entries in all.
-  std::uint64_t step_limit() const {
-    const std::uint64_t entries = model_.num_transitions() + model_.num_states();
-    return std::max<std::uint64_t>(1000, options_.max_work / std::max<std::uint64_t>(1, entries));
+  /// The step-limit rule on this model (checker/step_limit.hpp, shared with hrisk-mpi).
+  StepLimit limits() const {
+    return {model_.num_transitions(), model_.num_states(), options_.max_work};
   }
 
-  std::string too_many_steps(std::int64_t bound) const {
-    return "a step bound of " + std::to_string(bound) + " needs more than " +
-           std::to_string(step_limit()) + " matrix-vector products on this model (" +
-           std::to_string(model_.num_transitions()) +
-           " transitions) and no fixed point ended them sooner; raise --max-work (now " +
-           std::to_string(options_.max_work) + " matrix entries) if that is meant";
+  /// Per-step sets or rewards are computed for every step up to the bound, and a fixed point
+  /// only counts where they stop changing: a time-varying bound beyond the limit is refused
+  /// before anything is allocated.
+  void check_varying_bound(bool varying, std::uint64_t bound) const {
+    if (varying && bound > limits().limit()) throw EvaluationError{limits().message(bound)};
+  }
+
+  /// A bound beyond the horizon the model was built for has no meaning on it.
+  void check_horizon(std::uint64_t bound) const {
+    if (options_.horizon && bound > *options_.horizon)
+      throw EvaluationError{"a step bound of " + std::to_string(bound) +
+                            " is beyond the horizon of " + std::to_string(*options_.horizon) +
+                            " steps this model was built for (its states at that step are "
+                            "absorbing): bound the property by at most " +
+                            std::to_string(*options_.horizon) + " steps"};
+  }
+
+  /// The horizon rule for a path formula: its largest step bound (the lower one when it has
+  /// no upper one).
+  void check_horizon(const p::CanonicalPath& path) const {
+    if (!options_.horizon) return;
+    if (path.kind == p::CanonicalPath::Kind::next) return check_horizon(1);
+    const std::int64_t most = path.upper ? std::max(*path.upper, path.lower) : path.lower;
+    check_horizon(static_cast<std::uint64_t>(std::max<std::int64_t>(0, most)));
   }
 
   /// Per-state query values of a nested P, R or S operator.
@@ -212,6 +234,7 @@ class Checker {
     const std::size_t n = model_.num_states();
     RewardVectors out;
     const auto& resolved = *op.resolved;
+    const bool varying = varying_rewards(op);
     if (resolved.model_index) {
       const auto& structure = model_.rewards().at(*resolved.model_index);
       out.state = StepRewards(structure.state);
@@ -226,10 +249,6 @@ class Checker {
       }
       return out;
     }
-    bool varying = false;
-    for (const auto& item : resolved.items)
-      varying = varying || StateFormulaEvaluator::time_varying(*item.guard) ||
-                StateFormulaEvaluator::time_varying(*item.value);
     auto at_step = [&](std::size_t step) {
       std::vector<double> r(n, 0.0);
       for (const auto& item : resolved.items) {
@@ -257,22 +276,40 @@ class Checker {
     return out;
   }
 
+  /// True if the state rewards of `op` use time-varying atoms.
+  static bool varying_rewards(const p::RewardOp& op) {
+    const auto& resolved = *op.resolved;
+    if (resolved.model_index) return false;
+    for (const auto& item : resolved.items)
+      if (StateFormulaEvaluator::time_varying(*item.guard) ||
+          StateFormulaEvaluator::time_varying(*item.value))
+        return true;
+    return false;
+  }
+
   std::vector<double> reward_values(const p::RewardOp& op) {
     const auto& P = model_.transitions();
-    const auto k = op.path.bound ? static_cast<std::size_t>(p::literal_value(*op.path.bound)) : 0;
+    const std::uint64_t k = op.path.bound ? step_count(p::literal_value(*op.path.bound)) : 0;
     std::vector<double> x;
     top_error_bound_.reset();
     top_iterations_ = 0;
+    if (op.path.bound) check_horizon(k);
+    auto bounded = [&](BoundedRewards r, const char* method) {
+      if (!r.complete) throw EvaluationError{limits().message(k)};
+      top_method_ = method;
+      top_iterations_ = r.products;
+      return std::move(r.values);
+    };
     switch (op.path.kind) {
       case p::RewardPathKind::cumulative:
-        x = cumulative_reward(P, reward_vectors(op, k), k);
-        top_method_ = "reward-cumulative";
-        top_iterations_ = k;
+        check_varying_bound(varying_rewards(op), k);
+        x = bounded(cumulative_reward(P, reward_vectors(op, k), k, limits().limit()),
+                    "reward-cumulative");
         break;
       case p::RewardPathKind::instantaneous:
-        x = instantaneous_reward(P, reward_vectors(op, k).state, k);
-        top_method_ = "reward-instantaneous";
-        top_iterations_ = k;
+        check_varying_bound(varying_rewards(op), k);
+        x = bounded(instantaneous_reward(P, reward_vectors(op, k).state, k, limits().limit()),
+                    "reward-instantaneous");
         break;
       case p::RewardPathKind::reachability: {
         const auto target = evaluator_.states(*op.path.target, 0);
@@ -326,6 +363,7 @@ class Checker {
   /// operators are computed first, so the outermost one is recorded last.
   std::vector<double> path_values(const p::ProbOp& op) {
     const auto path = p::canonicalise(*op.path);
+    check_horizon(path);
     const auto& P = model_.transitions();
     const std::size_t n = model_.num_states();
     std::vector<double> x;
@@ -343,11 +381,16 @@ class Checker {
       } else {
         const auto upper = static_cast<std::size_t>(*path.upper);
         const auto lower = static_cast<std::size_t>(path.lower);
+        check_varying_bound(StateFormulaEvaluator::time_varying(*path.phi) ||
+                                StateFormulaEvaluator::time_varying(*path.psi),
+                            upper);
         auto phi = evaluator_.step_sets(*path.phi, upper);
         auto psi = evaluator_.step_sets(*path.psi, upper);
-        x = bounded_until(P, phi, psi, lower, upper);
+        auto bounded = bounded_until(P, phi, psi, lower, upper, limits().limit());
+        if (!bounded.complete) throw EvaluationError{limits().message(upper)};
+        x = std::move(bounded.values);
         method = "bounded-backward";
-        iterations = upper;
+        iterations = bounded.products;
       }
     } else {
       if (StateFormulaEvaluator::time_varying(*path.phi) ||
@@ -372,10 +415,10 @@ class Checker {
       // a fixed point (identical iterates stay identical); a bound that reaches none within
       // the limit is refused rather than run for hours.
       std::vector<double> y(n, 0.0);
-      const std::uint64_t limit = step_limit();
+      const std::uint64_t limit = limits().limit();
       for (std::int64_t step = 0; step < path.lower; ++step) {
         if (static_cast<std::uint64_t>(step) >= limit)
-          throw EvaluationError{too_many_steps(path.lower)};
+          throw EvaluationError{limits().message(static_cast<std::uint64_t>(path.lower))};
         for (std::size_t s = 0; s < n; ++s) {
           double sum = 0;
           if (phi[s])

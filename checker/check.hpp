@@ -28,6 +28,9 @@ struct CheckOptions {
   /// times transitions plus states): about 10-30 s on this kind of machine. Iterations that
   /// reach a fixed point stop there; more is refused with an error naming the limit.
   std::uint64_t max_work = 20'000'000'000ULL;
+  /// The steps the model was built for, when it was (a local DTMC's states first reached at
+  /// its horizon are absorbing): a step bound beyond it is an error, not a number.
+  std::optional<std::uint64_t> horizon;
 };
 
 /// The outcome of checking one property.

@@ -134,33 +134,54 @@ std::vector<double> stationary(const TransitionMatrix& P, const std::vector<int>
 
 }  // namespace
 
-std::vector<double> cumulative_reward(const TransitionMatrix& P, const RewardVectors& rewards,
-                                      std::size_t k) {
+BoundedRewards cumulative_reward(const TransitionMatrix& P, const RewardVectors& rewards,
+                                 std::size_t k, std::uint64_t max_products) {
   const auto n = static_cast<std::size_t>(P.rows());
+  BoundedRewards out;
   std::vector<double> v(n, 0.0), next(n);
+  // v -> P v + r is one map when r does not vary: an unchanged v stays unchanged.
+  const bool may_stop = !rewards.state.time_varying();
   for (std::size_t step = k; step-- > 0;) {
+    if (out.products >= max_products) {
+      out.complete = false;
+      return out;
+    }
     multiply(P, v, next);
+    ++out.products;
     const auto& r = rewards.state.at(step);
     for (std::size_t s = 0; s < n; ++s) {
       next[s] += r.empty() ? 0.0 : r[s];
       if (!rewards.transition.empty()) next[s] += rewards.transition[s];
     }
     std::swap(v, next);
+    if (may_stop && v == next) break;
   }
-  return v;
+  out.values = std::move(v);
+  return out;
 }
 
-std::vector<double> instantaneous_reward(const TransitionMatrix& P, const StepRewards& rewards,
-                                         std::size_t k) {
+BoundedRewards instantaneous_reward(const TransitionMatrix& P, const StepRewards& rewards,
+                                    std::size_t k, std::uint64_t max_products) {
   const auto n = static_cast<std::size_t>(P.rows());
+  BoundedRewards out;
   std::vector<double> v = rewards.at(k);
-  if (v.empty()) return std::vector<double>(n, 0.0);
+  if (v.empty()) {
+    out.values.assign(n, 0.0);
+    return out;
+  }
   std::vector<double> next(n);
   for (std::size_t step = 0; step < k; ++step) {
+    if (out.products >= max_products) {
+      out.complete = false;
+      return out;
+    }
     multiply(P, v, next);
+    ++out.products;
     std::swap(v, next);
+    if (v == next) break;  // v -> P v: an unchanged v stays unchanged
   }
-  return v;
+  out.values = std::move(v);
+  return out;
 }
 
 SolvedValues reachability_reward(const TransitionMatrix& P, const RewardVectors& rewards,

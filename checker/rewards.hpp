@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -43,14 +44,26 @@ struct SolvedValues {
   std::size_t iterations = 0;
 };
 
-/// R [ C<=k ]: state rewards of steps 0..k-1 plus transition rewards of the first k steps
-/// (PRISM's semantics), by k backward matrix-vector products.
-std::vector<double> cumulative_reward(const models::TransitionMatrix& matrix,
-                                      const RewardVectors& rewards, std::size_t k);
+/// What a step-bounded reward computation found within a budget of products.
+struct BoundedRewards {
+  std::vector<double> values;  // valid only when complete
+  std::size_t products = 0;    // matrix-vector products run
+  bool complete = true;        // false: k needs more than max_products
+};
 
-/// R [ I=k ]: the expected state reward at step k.
-std::vector<double> instantaneous_reward(const models::TransitionMatrix& matrix,
-                                         const StepRewards& rewards, std::size_t k);
+/// R [ C<=k ]: state rewards of steps 0..k-1 plus transition rewards of the first k steps
+/// (PRISM's semantics), by k backward matrix-vector products; with rewards that do not vary
+/// with the step, stopped at a fixed point (bit for bit the full iteration's values). At most
+/// `max_products` products.
+BoundedRewards cumulative_reward(const models::TransitionMatrix& matrix,
+                                 const RewardVectors& rewards, std::size_t k,
+                                 std::uint64_t max_products);
+
+/// R [ I=k ]: the expected state reward at step k, by k products stopped at a fixed point.
+/// At most `max_products` products.
+BoundedRewards instantaneous_reward(const models::TransitionMatrix& matrix,
+                                    const StepRewards& rewards, std::size_t k,
+                                    std::uint64_t max_products);
 
 /// R [ F target ]: the reward cumulated until target first holds; 0 in target states and
 /// infinity where reaching target is not certain (PRISM's semantics).

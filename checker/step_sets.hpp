@@ -21,10 +21,13 @@ class StepSets {
     return step < sets_.size() ? sets_[step] : sets_.back();
   }
   bool is_static() const { return sets_.size() == 1; }
+  /// The first step from which at(t) no longer changes (0 for a static set).
+  std::size_t static_from() const { return static_from_; }
   std::size_t num_states() const { return sets_.empty() ? 0 : sets_.front().size(); }
 
  private:
   std::vector<models::StateSet> sets_;
+  std::size_t static_from_ = 0;
 };
 
 }  // namespace hrisk::checker

@@ -87,7 +87,10 @@ bool general_path(const PredictCommand& o, const CellSetup& cell, const models::
   }
   auto& list = j["properties"] = nlohmann::ordered_json::array();
   for (const auto& prop : props.properties) {
-    auto r = hrisk::check(local->dtmc, prop, &*env);
+    // The local DTMC holds `options.steps` steps: a longer bound is an error, not a number.
+    hrisk::CheckOptions check_options;
+    check_options.horizon = options.steps;
+    auto r = hrisk::check(local->dtmc, prop, &*env, check_options);
     nlohmann::ordered_json pj{{"property", prop.text}};
     if (!r.error.empty())
       pj["error"] = r.error;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "checker/state_sets.hpp"
+#include "checker/step_limit.hpp"
 #include "distributed/blocks.hpp"
 #include "properties/canonical.hpp"
 #include "properties/evaluate.hpp"
@@ -365,10 +366,10 @@ class Engine {
     }
   }
 
-  std::uint64_t step_limit() const {
-    const std::uint64_t entries =
-        model_.num_transitions + static_cast<std::uint64_t>(model_.num_states);
-    return std::max<std::uint64_t>(1000, options_.max_work / std::max<std::uint64_t>(1, entries));
+  /// The step-limit rule on this model (checker/step_limit.hpp, shared with hrisk check).
+  checker::StepLimit limits() const {
+    return {model_.num_transitions, static_cast<std::uint64_t>(model_.num_states),
+            options_.max_work};
   }
 
   /// Probabilities of the path formula of `op` on the owned rows; records how it ran
@@ -390,13 +391,7 @@ class Engine {
       } else {
         const auto upper = static_cast<std::size_t>(*path.upper);
         const auto lower = static_cast<std::size_t>(path.lower);
-        if (upper > step_limit())
-          throw EvaluationError{"a step bound of " + std::to_string(upper) + " needs more than " +
-                                std::to_string(step_limit()) +
-                                " matrix-vector products on this model; raise --max-work if that "
-                                "is meant"};
-        x = bounded_until(values(*path.phi), values(*path.psi), lower, upper);
-        iterations = upper;
+        x = bounded_until(values(*path.phi), values(*path.psi), lower, upper, iterations);
       }
     } else {
       const auto phi = values(*path.phi);
@@ -413,11 +408,8 @@ class Engine {
       }
       // U[a, inf): a further `lower` products in which phi must hold, stopped at a fixed point.
       for (std::int64_t step = 0; step < path.lower; ++step) {
-        if (static_cast<std::uint64_t>(step) >= step_limit())
-          throw EvaluationError{"a step bound of " + std::to_string(path.lower) +
-                                " needs more than " + std::to_string(step_limit()) +
-                                " matrix-vector products on this model; raise --max-work if that "
-                                "is meant"};
+        if (static_cast<std::uint64_t>(step) >= limits().limit())
+          throw EvaluationError{limits().message(static_cast<std::uint64_t>(path.lower))};
         auto y = multiply(x);
         for (std::size_t s = 0; s < local_; ++s) y[s] = phi[s] != 0 ? y[s] : 0.0;
         const bool fixed = !any_rank(x != y, comm_);
@@ -484,7 +476,8 @@ class Engine {
   /// rows fixed at 1 and the others at 0, then lower products over the phi rows with the
   /// others at 0 (checker/bounded_until.cpp's two phases). Only the rows that change are
   /// multiplied (Blocks::multiply), into two buffers that swap.
-  Local bounded_until(const Local& phi, const Local& psi, std::size_t lower, std::size_t upper) {
+  Local bounded_until(const Local& phi, const Local& psi, std::size_t lower, std::size_t upper,
+                      std::size_t& products) {
     auto& B = blocks();
     auto x = vec(), y = vec();
     Local fixed(local_);
@@ -497,20 +490,29 @@ class Engine {
     }
     set(x.get(), fixed);
     set(y.get(), fixed);
-    for (std::size_t t = 0; t < upper - lower; ++t) {
-      B.multiply(x.get(), active, y.get());
-      std::swap(x, y);
-    }
-    for (std::size_t t = 0; t < lower; ++t) {
-      B.multiply(x.get(), in_phi, y.get());
-      if (t < 2) {  // each buffer's rows outside phi once: from psi's 1 to 0
-        PetscScalar* out;
-        ok(VecGetArray(y.get(), &out), "VecGetArray");
-        for (PetscInt s : outside_phi) out[s] = 0.0;
-        ok(VecRestoreArray(y.get(), &out), "VecRestoreArray");
+    // Each phase is one map: an iterate equal to the previous one (on every rank) ends it,
+    // and at most limits().limit() products in all (checker::bounded_until's rule).
+    const std::uint64_t limit = limits().limit();
+    products = 0;
+    auto phase = [&](std::size_t steps, const std::vector<PetscInt>& rows, bool zero_outside) {
+      for (std::size_t t = 0; t < steps; ++t) {
+        if (products >= limit) throw EvaluationError{limits().message(upper)};
+        B.multiply(x.get(), rows, y.get());
+        if (zero_outside && t < 2) {  // each buffer's rows outside phi once: from psi's 1 to 0
+          PetscScalar* out;
+          ok(VecGetArray(y.get(), &out), "VecGetArray");
+          for (PetscInt s : outside_phi) out[s] = 0.0;
+          ok(VecRestoreArray(y.get(), &out), "VecRestoreArray");
+        }
+        ++products;
+        PetscBool same = PETSC_FALSE;
+        ok(VecEqual(x.get(), y.get(), &same), "VecEqual");
+        std::swap(x, y);
+        if (same == PETSC_TRUE) break;
       }
-      std::swap(x, y);
-    }
+    };
+    phase(upper - lower, active, false);
+    phase(lower, in_phi, true);
     return get(x.get());
   }
 

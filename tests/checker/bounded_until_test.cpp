@@ -352,3 +352,68 @@ TEST(ForwardBoundedUntil, DropsMassThatCanNoLongerReachTheGoal) {
 
 }  // namespace
 }  // namespace hrisk::checker
+
+namespace hrisk::checker {
+namespace {
+
+// The die's values stop changing after some 60 products: the iteration stops there with the
+// full iteration's values, bit for bit, with and without a lower bound, on the static path
+// and on the time-varying one (sets that stop changing after step 5).
+TEST(BoundedUntil, AFixedPointEndsTheIterationWithTheFullIterationsValues) {
+  auto die = testing::knuth_yao_die();
+  const auto& P = die.transitions();
+  const auto& six = *die.find_label("six");
+  models::StateSet not_six = six;
+  not_six.flip();
+  std::vector<models::StateSet> late(5, models::StateSet(13, false));
+  late.push_back(six);
+  const auto varying = StepSets::per_step(late);
+  for (std::size_t k : {100, 1000, 5000}) {
+    for (std::size_t lower : {std::size_t{0}, std::size_t{3}, k / 2, k}) {
+      SCOPED_TRACE("U[" + std::to_string(lower) + "," + std::to_string(k) + "]");
+      const auto full = serial_reference(P, all(13), six, lower, k);
+      const auto r = bounded_until(P, all(13), six, lower, k, 1'000'000);
+      EXPECT_TRUE(r.complete);
+      EXPECT_EQ(r.values, full);
+      EXPECT_LT(r.products, 300u);
+      EXPECT_EQ(bounded_until(P, not_six, six, lower, k, 1'000'000).values,
+                serial_reference(P, not_six, six, lower, k));
+      const auto v = bounded_until(P, all(13), varying, lower, k, 1'000'000);
+      EXPECT_EQ(v.values, serial_reference(P, all(13), varying, lower, k));
+      EXPECT_LT(v.products, 400u);
+    }
+  }
+}
+
+TEST(BoundedUntil, ABoundWithoutAFixedPointWithinTheBudgetIsIncomplete) {
+  auto chain = testing::gamblers_ruin(400, 0.5, 200);
+  const auto& rich = *chain.find_label("rich");
+  const auto r = bounded_until(chain.transitions(), all(401), rich, 0, 5000, 1000);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.products, 1000u);
+  EXPECT_TRUE(bounded_until(chain.transitions(), all(401), rich, 0, 1000, 1000).complete);
+  EXPECT_FALSE(bounded_until(chain.transitions(), all(401), rich, 2, 1001, 1000).complete);
+}
+
+// On a model big enough for threads: the fixed point is found at the same step whatever the
+// number of threads, and the values are the full iteration's.
+TEST(BoundedUntil, ParallelFixedPointIsBitIdenticalToTheSerialIteration) {
+  const std::size_t n = 40000;
+  auto chain = random_chain(n, 1234);
+  const auto& P = chain.transitions();
+  const auto phi = random_sets(n, 1, 0.5, 5)[0];
+  const auto psi = random_sets(n, 1, 0.05, 6)[0];
+  const std::size_t k = 400;
+  const auto expected = serial_reference(P, phi, psi, 0, k);
+  std::size_t products = 0;
+  for_thread_counts([&](int threads) {
+    const auto r = bounded_until(P, phi, psi, 0, k, k);
+    EXPECT_EQ(r.values, expected) << threads << " threads";
+    EXPECT_LT(r.products, k) << threads << " threads";
+    if (products == 0) products = r.products;
+    EXPECT_EQ(r.products, products) << threads << " threads";
+  });
+}
+
+}  // namespace
+}  // namespace hrisk::checker

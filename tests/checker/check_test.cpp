@@ -174,5 +174,101 @@ TEST(Check, AStepBoundBeyondTheWorkLimitIsRefusedWithTheLimit) {
             "entries) if that is meant");
 }
 
+const char* const kFlips = "rewards \"flips\" !\"done\" : 1; endrewards\n";
+
+// Issue 26's step bounds on the die, each of which ran for hours: the values stop changing,
+// the iteration stops there (the iterations reported prove it, no clock needed) and the
+// answer is the limit's.
+TEST(Check, StepBoundsAtTheEndOfTheIntegersEndAtAFixedPoint) {
+  auto die = testing::knuth_yao_die();
+  auto expect = [&](const std::string& text, double value, std::size_t most) {
+    SCOPED_TRACE(text);
+    const auto r = check_text(text, die);
+    EXPECT_EQ(r.error, "");
+    EXPECT_NEAR(r.value, value, 1e-15);
+    EXPECT_LE(r.iterations, most);
+    return r;
+  };
+  expect("P=? [ F<=9223372036854775807 \"six\" ]", 1.0 / 6, 200);
+  expect("P=? [ G<=10000000000000 !\"six\" ]", 5.0 / 6, 200);
+  expect("P=? [ F[9223372036854775806, 9223372036854775807] \"six\" ]", 1.0 / 6, 400);
+  // (The probability of not yet six decays to 0 through the subnormals: some 1,100 products.)
+  expect("P=? [ !\"six\" U[9223372036854775806, 9223372036854775807] \"six\" ]", 0.0, 1200);
+  expect(std::string(kFlips) + "R=? [ C<=9223372036854775807 ]", 11.0 / 3, 300);
+  // (1/4)^(k/3) reaches 0 (below the smallest subnormal) after some 1,100 products.
+  expect(std::string(kFlips) + "R=? [ I=9223372036854775807 ]", 0.0, 2000);
+  // A top-level bound beyond the limit goes backward (the forward path has no fixed point).
+  const auto r = check_text("P>=0.1 [ F<=9223372036854775807 \"six\" ]", die);
+  EXPECT_EQ(r.value, 1.0);
+  EXPECT_EQ(r.method, "bounded-backward");
+  EXPECT_NEAR(*r.probability, 1.0 / 6, 1e-15);
+}
+
+// Where both are feasible, the fixed point's answer is the full iteration's, bit for bit:
+// the die's values are constant from some 60 products on.
+TEST(Check, TheFixedPointGivesTheFullIterationsValue) {
+  auto die = testing::knuth_yao_die();
+  for (const char* bound : {"F<=", "G<="}) {
+    const std::string op = std::string(bound) == "F<=" ? "\"six\" ]" : "!\"six\" ]";
+    const auto at_200 = check_text("P=? [ " + std::string(bound) + "200 " + op, die);
+    const auto at_big = check_text("P=? [ " + std::string(bound) + "1000000000 " + op, die);
+    EXPECT_EQ(at_200.values, at_big.values) << bound;
+    EXPECT_EQ(at_200.iterations, at_big.iterations) << bound;
+    EXPECT_LT(at_200.iterations, 200u) << bound;
+  }
+  const auto c_200 = check_text(std::string(kFlips) + "R=? [ C<=200 ]", die);
+  const auto c_big = check_text(std::string(kFlips) + "R=? [ C<=1000000000 ]", die);
+  EXPECT_EQ(c_200.values, c_big.values);
+  EXPECT_LT(c_200.iterations, 200u);
+}
+
+// --max-work bounds every step-bounded operator: on a chain whose values keep changing for
+// longer than the 1000 products of the floor, each is refused with the one message.
+TEST(Check, MaxWorkBoundsEveryStepBoundedOperator) {
+  auto chain = testing::gamblers_ruin(400, 0.5, 200);
+  CheckOptions options;
+  options.max_work = 1;
+  auto message = [](const std::string& bound) {
+    return "a step bound of " + bound +
+           " needs more than 1000 matrix-vector products on this model (800 transitions) and "
+           "no fixed point ended them sooner; raise --max-work (now 1 matrix entries) if that "
+           "is meant";
+  };
+  const std::string rewards = "rewards \"r\" \"rich\" : 1; endrewards\n";
+  for (const auto& [text, bound] : std::vector<std::pair<std::string, std::string>>{
+           {"P=? [ F<=1000000 \"rich\" ]", "1000000"},
+           {"P>=0.5 [ F<=1000000 \"rich\" ]", "1000000"},
+           {"P=? [ G<=5000 !\"rich\" ]", "5000"},
+           {"P=? [ F[10, 5000] \"rich\" ]", "5000"},
+           {"P=? [ F>=5000 \"rich\" ]", "5000"},
+           {rewards + "R=? [ C<=5000 ]", "5000"},
+           {rewards + "R=? [ I=5000 ]", "5000"},
+       }) {
+    SCOPED_TRACE(text);
+    EXPECT_EQ(check_text(text, chain, nullptr, options).error, message(bound));
+  }
+  // Within the limit they answer.
+  EXPECT_EQ(check_text("P=? [ F<=1000 \"rich\" ]", chain, nullptr, options).error, "");
+  EXPECT_EQ(check_text(rewards + "R=? [ C<=1000 ]", chain, nullptr, options).error, "");
+}
+
+// Time-varying sets are computed per step up to the bound, and a fixed point counts only
+// where they stop changing: beyond the limit the bound is refused before any is allocated.
+TEST(Check, ATimeVaryingBoundBeyondTheLimitIsRefusedAtOnce) {
+  auto ring = lazy_ring();
+  MovingTarget env;
+  CheckOptions options;
+  options.max_work = 1;
+  EXPECT_EQ(check_text("P=? [ F<=9223372036854775807 here ]", ring, &env, options).error,
+            "a step bound of 9223372036854775807 needs more than 1000 matrix-vector products on "
+            "this model (8 transitions) and no fixed point ended them sooner; raise --max-work "
+            "(now 1 matrix entries) if that is meant");
+  EXPECT_NE(
+      check_text("rewards \"d\" true : dist; endrewards\nR=? [ C<=5000 ]", ring, &env, options)
+          .error.find("a step bound of 5000 needs more than 1000"),
+      std::string::npos);
+  EXPECT_EQ(check_text("P=? [ F<=1000 here ]", ring, &env, options).error, "");
+}
+
 }  // namespace
 }  // namespace hrisk::checker

@@ -112,6 +112,26 @@ TEST_F(Cell, PredictGeneralPathAgreesWithTheFastPath) {
   }
 }
 
+// The local DTMC holds the predictor's horizon of steps: a bound beyond it is an error for
+// that property (its states at the horizon are absorbing), not a number; within it, a value.
+TEST_F(Cell, PredictRefusesABoundBeyondTheLocalDtmcsHorizon) {
+  hrisk::testing::TempDir dir;
+  const auto props = dir.write("p.pctl",
+                               "label \"impact\" = moving & !\"truncated\";\n"
+                               "P=? [ F<=100000000 \"impact\" ]\nP=? [ F<=2 \"impact\" ]\n");
+  auto r = sh("timeout 60 " +
+              hrisk("predict --state 1.5,1.2,0.5,0.3 --time 3 --json --props " + props.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto error = j["properties"][0]["error"].get<std::string>();
+  EXPECT_EQ(error.rfind("a step bound of 100000000 is beyond the horizon of ", 0), 0u) << error;
+  EXPECT_NE(error.find(" steps this model was built for (its states at that step are absorbing)"),
+            std::string::npos)
+      << error;
+  EXPECT_FALSE(j["properties"][0].contains("value"));
+  EXPECT_TRUE(j["properties"][1].contains("value")) << j.dump();
+}
+
 TEST_F(Cell, PredictRejectsBadStatesAndMismatchedFiles) {
   auto bad = sh(hrisk("predict --state 1,2,nan,0"));
   EXPECT_EQ(bad.exit_code, 1);

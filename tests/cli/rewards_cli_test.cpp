@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tests/cli/run.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace hrisk::models {
 namespace {
@@ -54,6 +55,26 @@ TEST(PrismRewards, CliReadsSiblingsOrTheGivenFiles) {
   EXPECT_EQ(wrong.out, (die / "die1.srew").string() +
                            ":2: error: this is a state rewards file (its header says '# State "
                            "rewards'), expected transition rewards\n");
+}
+
+// Issue 26's step bounds on the die (each ran for hours) answer at once at a fixed point:
+// under timeout(1) a hang is a failure (exit 124), not a stalled suite.
+TEST(StepLimit, IssueTwentySixsBoundsOnTheDieAnswerAtAFixedPoint) {
+  ::hrisk::testing::TempDir dir;
+  const std::string src = HRISK_SOURCE_DIR;
+  const auto props = dir.write("p.pctl",
+                               "rewards \"flips\" !\"done\" : 1; endrewards\n"
+                               "P=? [ F<=9223372036854775807 \"six\" ]\n"
+                               "P=? [ G<=10000000000000 !\"six\" ]\n"
+                               "P=? [ F[9223372036854775806, 9223372036854775807] \"six\" ]\n"
+                               "R=? [ C<=9223372036854775807 ]\n"
+                               "R=? [ I=9223372036854775807 ]\n");
+  auto r = ::hrisk::testing::sh("timeout 10 " + ::hrisk::testing::hrisk_binary() + " check " + src +
+                                "/examples/die.tra --props " + props.string() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  for (const char* value : {"0.16666666666666", "0.83333333333333", "3.66666666666666"})
+    EXPECT_NE(r.out.find(value), std::string::npos) << value << "\n" << r.out;
+  EXPECT_EQ(r.out.find("error"), std::string::npos) << r.out;
 }
 
 }  // namespace

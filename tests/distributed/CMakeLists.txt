@@ -8,6 +8,7 @@ target_link_libraries(distributed_test PRIVATE hrisk_models nlohmann_json::nlohm
 target_include_directories(distributed_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(distributed_test PRIVATE
   HRISK_SHARED_DIR="${HRISK_SHARED_DIR}"
+  HRISK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HRISK_BINARY="$<TARGET_FILE:hrisk>"
   HRISK_MPI_BINARY="$<TARGET_FILE:hrisk-mpi>"
   HRISK_MPIEXEC="${MPIEXEC_EXECUTABLE}"

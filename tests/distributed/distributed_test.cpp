@@ -512,5 +512,53 @@ TEST(DistributedCheck, AgreesWithTheSerialEngineOnRandomModels) {
   }
 }
 
+// The one step-limit rule (checker/step_limit.hpp) in both engines: issue 26's step bounds on
+// the die end at a fixed point with the serial engine's value, and a bound that reaches none
+// within --max-work is refused by both with the same message (mpi()'s timeout turns an
+// iteration that runs for hours into a failure).
+TEST(DistributedCheck, StepBoundsEndAtAFixedPointOrAreRefusedAsByTheSerialEngine) {
+  TempDir dir;
+  const std::string die = std::string(HRISK_SOURCE_DIR) + "/examples/die.tra";
+  const auto props = dir.write("p.pctl",
+                               "P=? [ F<=9223372036854775807 \"six\" ]\n"
+                               "P=? [ G<=10000000000000 !\"six\" ]\n"
+                               "P=? [ F[9223372036854775806, 9223372036854775807] \"six\" ]\n"
+                               "P>=0.1 [ F<=9223372036854775807 \"six\" ]\n"
+                               "P=? [ F>=9223372036854775807 \"six\" ]\n");
+  // A chain 0 -> 399 that takes some 800 steps: no fixed point within 1000 products.
+  const auto tra = dir.write("m.tra", chain(400));
+  dir.write("m.lab", "0=\"init\" 1=\"end\"\n0: 0\n399: 1\n");
+  const auto slow = dir.write("q.pctl",
+                              "P=? [ F<=5000 \"end\" ]\nP=? [ F[10,5000] \"end\" ]\n"
+                              "P=? [ F<=1000 \"end\" ]\n");
+  for (const auto& args : {die + " --props " + props.string() + " --json",
+                           tra.string() + " --props " + slow.string() + " --json --max-work 1"}) {
+    SCOPED_TRACE(args);
+    auto serial = testing::hrisk_apart("check " + args, dir.path());
+    auto distributed = mpi(args, dir.path());
+    const auto s = nlohmann::json::parse(serial.out), d = nlohmann::json::parse(distributed.out);
+    EXPECT_EQ(serial.exit_code, distributed.exit_code) << serial.err << distributed.err;
+    ASSERT_EQ(s["results"].size(), d["results"].size());
+    for (std::size_t i = 0; i < s["results"].size(); ++i) {
+      const auto& a = s["results"][i];
+      const auto& b = d["results"][i];
+      SCOPED_TRACE(a["property"].get<std::string>());
+      ASSERT_EQ(a.contains("error"), b.contains("error")) << a.dump() << "\n" << b.dump();
+      if (a.contains("error")) {
+        EXPECT_EQ(a["error"], b["error"]);
+        EXPECT_NE(a["error"].get<std::string>().find(
+                      "needs more than 1000 matrix-vector products on this model (799 "
+                      "transitions) and no fixed point ended them sooner"),
+                  std::string::npos)
+            << a.dump();
+      } else if (a["value"].is_boolean()) {
+        EXPECT_EQ(a["value"], b["value"]);
+      } else {
+        EXPECT_NEAR(a["value"].get<double>(), b["value"].get<double>(), 1e-15);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hrisk::distributed
