@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "abstraction/detail/sha256.hpp"
+#include "base/mapped_file.hpp"
 
 namespace hrisk::abstraction {
 
@@ -214,9 +215,9 @@ void make_tracks(const ParsedFile& f, double step, double seconds_per_unit,
           break;
         }
         if (d < 0.5 * step) {
-          error(r.line,
-                fmt::format("irregular sampling in track {}: step {} after line {}, expected {}",
-                            id, d, p.line, step));
+          error(r.line, fmt::format("irregular sampling in track {}: step {:.12g} after line {}, "
+                                    "expected {:.12g}",
+                                    id, d, p.line, step));
           bad = true;
           break;
         }
@@ -272,16 +273,18 @@ void load_one(const std::string& name, const std::string& text, const LoadOption
     if (std::abs(*options.dt - step) > 1e-3 * step)
       result.errors.push_back(input_error(
           name, 0,
-          fmt::format("--dt {} s does not match the data's time step {} s (use --resample to "
+          fmt::format("--dt {:.12g} s does not match the data's time step {:.12g} s (use "
+                      "--resample to "
                       "change the step)",
                       *options.dt, step)));
     dt = *options.dt;
   }
   if (result.set.dt > 0.0 && std::abs(result.set.dt - dt) > 1e-6 * dt) {
-    result.errors.push_back(
-        input_error(name, 0,
-                    fmt::format("time step {} s differs from the {} s of the files before it", dt,
-                                result.set.dt)));
+    result.errors.push_back(input_error(
+        name, 0,
+        fmt::format("time step {:.12g} s differs from the {:.12g} s of the files before "
+                    "it",
+                    dt, result.set.dt)));
     return;
   }
   result.set.dt = dt;
@@ -304,15 +307,17 @@ LoadResult load_trajectories(const std::vector<std::string>& paths, const LoadOp
     result.errors.push_back(input_error("--dt", 0, "the sampling time must be > 0"));
     return result;
   }
+  // ETH/UCY's largest file is ~100 KB and a day of a tracker at 25 Hz a few hundred MB.
+  constexpr std::size_t kMaxTrajectoryBytes = std::size_t{1} << 30;
   for (const std::string& path : paths) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      result.errors.push_back(input_error(path, 0, "cannot open the file"));
+    base::MappedFile file;
+    if (auto err = file.open(path, base::MappedFile::Access::sequential,
+                             {.max_bytes = kMaxTrajectoryBytes})) {
+      result.errors.push_back(
+          input_error(path, 0, err->starts_with("cannot open") ? "cannot open the file" : *err));
       continue;
     }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    load_one(path, ss.str(), options, result);
+    load_one(path, std::string(file.text()), options, result);
     if (result.errors.size() >= kMaxErrors) break;
   }
   return result;

@@ -9,11 +9,18 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "base/mapped_file.hpp"
+
 namespace hrisk::abstraction {
 
 using nlohmann::json;
 
 namespace {
+
+/// What can start a motion model's JSON: blanks, its object, or a UTF-8 byte-order mark.
+bool can_start_json(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '{' || c == '\xef';
+}
 
 constexpr const char* kFormat = "hrisk-motion-model";
 
@@ -211,7 +218,7 @@ MotionModelFile read_model(const json& j) {
   MotionModelFit& f = m.fit;
   m.generator = string_field(j, root, "generator");
   f.dt = number_field(j, root, "dt");
-  if (!(f.dt > 0.0)) fail("$.dt", fmt::format("must be > 0 (found {})", f.dt));
+  if (!(f.dt > 0.0)) fail("$.dt", fmt::format("must be > 0 (found {:.12g})", f.dt));
   f.standing_speed = number_field(j, root, "standing_speed");
   if (f.standing_speed < 0.0) fail("$.standing_speed", "must be >= 0");
   const json& support = array_field(j, root, "support");
@@ -355,16 +362,18 @@ MotionModelLoad parse_motion_model(const std::string& name, const std::string& t
 }
 
 MotionModelLoad load_motion_model(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // A fitted model is ~100 KB; the cap bounds the JSON tree (about ten times the text).
+  constexpr std::size_t kMaxMotionModelBytes = std::size_t{256} << 20;
+  base::MappedFile file;
+  if (auto err = file.open(path, base::MappedFile::Access::sequential,
+                           {.max_bytes = kMaxMotionModelBytes, .can_start = &can_start_json})) {
     MotionModelLoad r;
-    r.diagnostic = Diagnostic{.message = "cannot open the file", .file = path};
+    r.diagnostic = Diagnostic{
+        .message = err->starts_with("cannot open") ? "cannot open the file" : *err, .file = path};
     r.error = headline(r.diagnostic);
     return r;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_motion_model(path, ss.str());
+  return parse_motion_model(path, std::string(file.text()));
 }
 
 }  // namespace hrisk::abstraction

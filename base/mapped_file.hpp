@@ -11,9 +11,24 @@
 
 namespace hrisk::base {
 
+/// What may be read: caps on the size, and a check of a pipe's first byte.
+struct ReadLimits {
+  /// A file or pipe longer than this is refused (0: no cap). For inputs that are copied
+  /// into memory whole (YAML, JSON, trajectories).
+  std::size_t max_bytes = 0;
+  /// A pipe is read into memory; one longer than this is refused (0: no cap). The model
+  /// readers pass the model's memory limit: a buffer beyond it could not hold the model.
+  std::size_t max_stream_bytes = 0;
+  /// Whether `c` can be the first byte of the format: a pipe whose first byte cannot is read
+  /// no further than its first block, so that the parser reports the bad first line at once
+  /// instead of after gigabytes (`cat /dev/zero |`). Null: no check.
+  bool (*can_start)(char c) = nullptr;
+};
+
 /// The bytes of a file: mmap for regular files (no copy, and no read of bytes nobody looks
 /// at, so a 2 GB garbage file costs nothing beyond its first bad line); read into a buffer
-/// where mapping is impossible (pipes, character devices, /proc files, a failed mmap).
+/// for pipes (and where stat knows no size, /proc files, or mmap fails). Anything else (a
+/// character device such as /dev/zero, a socket, a block device) is refused at once.
 class MappedFile {
  public:
   MappedFile() = default;
@@ -27,9 +42,10 @@ class MappedFile {
   /// costs far more than reading the page cache).
   enum class Access { sequential, in_place };
 
-  /// Opens `path`; on failure returns the message ("cannot open: no such file", ...).
+  /// Opens `path`; on failure returns the message ("cannot open: no such file", "not a
+  /// regular file or a pipe (a character device)", ...).
   std::optional<std::string> open(const std::filesystem::path& path,
-                                  Access access = Access::sequential);
+                                  Access access = Access::sequential, ReadLimits limits = {});
   std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
   /// Whether text() is a mapping (page-aligned, lives until close) rather than a read buffer.
   bool mapped() const { return mapped_; }
@@ -51,5 +67,8 @@ class MappedFile {
 /// transparent huge pages where the kernel allows them (a 120 MB CSR then costs ~60 page
 /// faults instead of ~30,000; in a VM each fault is several microseconds of system time).
 void advise_huge_pages(void* p, std::size_t bytes);
+
+/// A byte count for messages: "64 MiB", "4 GiB", else "N bytes".
+std::string byte_limit_text(std::size_t bytes);
 
 }  // namespace hrisk::base

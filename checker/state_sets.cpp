@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <variant>
 
 #include "checker/filter.hpp"
 #include "properties/evaluate.hpp"
@@ -10,6 +13,47 @@
 namespace hrisk::checker {
 
 namespace p = hrisk::properties;
+
+namespace {
+
+/// `x OP k` or `k OP x` for an integer model variable x and an integer literal k, compared as
+/// 64-bit integers (booleans as 0/1); nothing for any other operands. Doubles hold integers
+/// exactly only up to 2^53: `x = 9007199254740992` must not hold where x is ...993.
+std::optional<std::vector<double>> exact_integer_comparison(const models::Dtmc& model,
+                                                            const p::Binary& node) {
+  if (node.op < p::BinaryOp::eq || node.op > p::BinaryOp::ge) return std::nullopt;
+  const auto* lhs_id = std::get_if<p::Identifier>(&node.lhs->node);
+  const auto* rhs_id = std::get_if<p::Identifier>(&node.rhs->node);
+  const auto* lhs_lit = std::get_if<p::Literal>(&node.lhs->node);
+  const auto* rhs_lit = std::get_if<p::Literal>(&node.rhs->node);
+  const bool variable_left = lhs_id != nullptr && rhs_lit != nullptr;
+  if (!variable_left && !(rhs_id != nullptr && lhs_lit != nullptr)) return std::nullopt;
+  const auto& id = variable_left ? *lhs_id : *rhs_id;
+  const auto* k = std::get_if<std::int64_t>(&(variable_left ? rhs_lit : lhs_lit)->value);
+  if (id.kind != p::NameKind::variable || k == nullptr) return std::nullopt;
+  const auto* v = model.find_variable(id.name);
+  if (v == nullptr || v->type != models::StateVariable::Type::integer ||
+      v->integers.size() != model.num_states())
+    return std::nullopt;
+  std::vector<double> out(v->integers.size());
+  for (std::size_t s = 0; s < out.size(); ++s) {
+    const std::int64_t a = variable_left ? v->integers[s] : *k;
+    const std::int64_t b = variable_left ? *k : v->integers[s];
+    bool holds = false;
+    switch (node.op) {
+      case p::BinaryOp::eq: holds = a == b; break;
+      case p::BinaryOp::ne: holds = a != b; break;
+      case p::BinaryOp::lt: holds = a < b; break;
+      case p::BinaryOp::le: holds = a <= b; break;
+      case p::BinaryOp::gt: holds = a > b; break;
+      default: holds = a >= b; break;
+    }
+    out[s] = holds ? 1.0 : 0.0;
+  }
+  return out;
+}
+
+}  // namespace
 
 StateFormulaEvaluator::StateFormulaEvaluator(const models::Dtmc& model,
                                              const models::Environment* environment,
@@ -78,6 +122,7 @@ std::vector<double> StateFormulaEvaluator::values(const p::Expr& expr, std::size
           for (auto& x : v) x = node.op == p::UnaryOp::logical_not ? (x == 0 ? 1.0 : 0.0) : -x;
           return v;
         } else if constexpr (std::is_same_v<T, p::Binary>) {
+          if (auto exact = exact_integer_comparison(model_, node)) return std::move(*exact);
           auto a = values(*node.lhs, step);
           auto b = values(*node.rhs, step);
           for (std::size_t s = 0; s < n; ++s) a[s] = p::apply(node.op, a[s], b[s]);

@@ -1,10 +1,17 @@
 #include "diagnostics/diagnostic.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace hrisk {
 
 namespace {
+
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+/// What format() echoes of a source line, and how many notes it prints.
+constexpr std::size_t kMaxEchoedCodePoints = 120;
+constexpr std::size_t kMaxNotes = 10;
 
 bool is_continuation(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
 
@@ -27,7 +34,9 @@ std::size_t code_points(std::string_view s) {
 LineColumn line_column(std::string_view text, std::size_t offset) {
   offset = std::min(offset, text.size());
   LineColumn lc;
-  for (std::size_t i = 0; i < offset; ++i) {
+  // A leading UTF-8 byte-order mark is not a column (the parsers skip it).
+  const std::size_t start = text.starts_with(kBom) && offset >= kBom.size() ? kBom.size() : 0;
+  for (std::size_t i = start; i < offset; ++i) {
     if (text[i] == '\n') {
       ++lc.line;
       lc.column = 1;
@@ -58,6 +67,10 @@ Diagnostic locate(Diagnostic d, const Source& source) {
   if (last == std::string_view::npos) last = text.size();
   std::string_view line = text.substr(first, last - first);
   if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (first == 0 && line.starts_with(kBom)) {
+    line.remove_prefix(kBom.size());
+    first = kBom.size();
+  }
   d.file = source.name;
   d.line = lc.line;
   d.column = lc.column;
@@ -82,25 +95,62 @@ std::string headline(const Diagnostic& d) {
   return out;
 }
 
+namespace {
+
+/// The byte offset of the code point `index` (0-based) of `s`, or s.size().
+std::size_t byte_of(std::string_view s, std::size_t index) {
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (is_continuation(s[i])) continue;
+    if (index-- == 0) return i;
+  }
+  return s.size();
+}
+
+/// The part of a long source line around `column` that a diagnostic echoes, with "…" where
+/// it is cut, and the column within it: a 100,000-operand line would otherwise be echoed
+/// whole, and padded as long again for the caret.
+struct Window {
+  std::string text;
+  std::size_t column = 0;  // the caret's column in text
+  bool cut_end = false;    // text ends with the "…" of a cut
+};
+Window shown_window(std::string_view line, std::size_t column) {
+  const std::size_t total = code_points(line);
+  if (total <= kMaxEchoedCodePoints) return {std::string(line), column, false};
+  const std::size_t at = column > 0 ? std::min(column - 1, total) : 0;  // 0-based code point
+  const std::size_t from = at > kMaxEchoedCodePoints / 3 ? at - kMaxEchoedCodePoints / 3 : 0;
+  const std::size_t to = std::min(total, from + kMaxEchoedCodePoints);
+  const std::size_t b = byte_of(line, from), e = byte_of(line, to);
+  std::string shown = (from > 0 ? "\u2026" : "") + std::string(line.substr(b, e - b)) +
+                      (to < total ? "\u2026" : "");
+  return {std::move(shown), column > 0 ? column - from + (from > 0 ? 1 : 0) : 0, to < total};
+}
+
+}  // namespace
+
 std::string format(const Diagnostic& d) {
   std::string out = headline(d) + '\n';
   // The caret under the column, padded per code point (tabs kept, whatever the tab width).
   if (d.line > 0 && (d.column > 0 || !d.source_line.empty())) {
-    out += "  " + d.source_line + "\n  ";
+    const auto [line, at, cut_end] = shown_window(d.source_line, d.column);
+    out += "  " + line + "\n  ";
     std::size_t column = 1;
-    for (std::size_t i = 0; i < d.source_line.size() && column < d.column; ++i) {
-      if (is_continuation(d.source_line[i])) continue;
-      out += d.source_line[i] == '\t' ? '\t' : ' ';
+    for (std::size_t i = 0; i < line.size() && column < at; ++i) {
+      if (is_continuation(line[i])) continue;
+      out += line[i] == '\t' ? '\t' : ' ';
       ++column;
     }
     out += '^';
-    const std::size_t rest = code_points(d.source_line) >= d.column
-                                 ? code_points(d.source_line) - d.column
-                                 : 0;  // code points after the caret's on that line
+    const std::size_t cut = cut_end ? 1 : 0;
+    const std::size_t rest = code_points(line) >= at + cut ? code_points(line) - at - cut
+                                                           : 0;  // after the caret's, shown
     out.append(std::min(d.length > 0 ? d.length - 1 : 0, rest), '~');
     out += '\n';
   }
-  for (const Diagnostic& note : d.notes) out += format(note);
+  const std::size_t notes = std::min(d.notes.size(), kMaxNotes);
+  for (std::size_t k = 0; k < notes; ++k) out += format(d.notes[k]);
+  if (d.notes.size() > notes)
+    out += "note: " + std::to_string(d.notes.size() - notes) + " more notes not shown\n";
   return out;
 }
 

@@ -175,7 +175,10 @@ ParseResult parse(std::string_view text) {
     end = open;
   }
 
-  It p = skip_space(text.data(), end);
+  // A UTF-8 byte-order mark, as Windows editors write it: skipped, as compilers skip it (the
+  // diagnostics' columns do not count it either).
+  const bool bom = text.starts_with("\xEF\xBB\xBF");
+  It p = skip_space(text.data() + (bom ? 3 : 0), end);
   while (p < end) {
     if (diags.size() >= max_errors) {
       diags.push_back(

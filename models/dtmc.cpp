@@ -82,6 +82,19 @@ void DtmcBuilder::set_label(const std::string& name, StateSet states) {
 }
 
 void DtmcBuilder::add_variable(StateVariable variable) {
+  if (variable.type != StateVariable::Type::integer) {
+    variable.integers.clear();
+  } else if (variable.integers.empty()) {
+    // Built from doubles (tests, the abstraction): rounded, saturated at the int64 range.
+    constexpr double kTwo63 = 9223372036854775808.0;
+    variable.integers.reserve(variable.values.size());
+    for (double x : variable.values)
+      variable.integers.push_back(!(x < kTwo63)     ? std::numeric_limits<std::int64_t>::max()
+                                  : !(x >= -kTwo63) ? std::numeric_limits<std::int64_t>::min()
+                                                    : static_cast<std::int64_t>(std::llround(x)));
+  } else if (variable.values.empty()) {
+    variable.values.assign(variable.integers.begin(), variable.integers.end());
+  }
   variables_.push_back(std::move(variable));
 }
 
@@ -254,7 +267,7 @@ std::optional<BuildProblem> DtmcBuilder::attach_labels(Dtmc& dtmc) {
   for (auto& [name, set] : labels_)
     if (name != "init" && name != "deadlock") dtmc.labels_.emplace_back(name, std::move(set));
   for (auto& v : variables_) {
-    if (v.values.size() != n_) {
+    if (v.values.size() != n_ || (!v.integers.empty() && v.integers.size() != n_)) {
       return BuildProblem{"variable " + v.name + " has " + std::to_string(v.values.size()) +
                               " values, expected " + std::to_string(n_),
                           std::nullopt};

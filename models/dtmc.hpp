@@ -22,12 +22,17 @@ namespace hrisk::models {
 /// Row-major CSR transition matrix: row i holds the distribution of the successors of state i.
 using TransitionMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
-/// A state variable (from a PRISM `.sta` file): `bool` values are stored as 0/1.
+/// A state variable (from a PRISM `.sta` file): `bool` values are stored as 0/1. An integer
+/// variable also keeps its exact 64-bit values (`integers`): a double holds integers exactly
+/// only up to 2^53, so comparisons with integer literals and the export use `integers`.
 struct StateVariable {
   enum class Type { integer, real, boolean };
   std::string name;
   Type type = Type::integer;
   std::vector<double> values;  // one per state
+  /// The exact values of an integer variable, one per state (empty for the other types).
+  /// DtmcBuilder::add_variable fills in whichever of `values` and `integers` is missing.
+  std::vector<std::int64_t> integers = {};
 };
 
 /// A reward structure of a model (PRISM's semantics): a reward per state, earned in each step

@@ -26,6 +26,7 @@
 #include <string_view>
 #include <system_error>
 #include <thread>
+#include <tuple>
 #include <unordered_set>
 
 namespace hrisk::models {
@@ -940,6 +941,13 @@ std::optional<detail::ParsedLabels> detail::parse_lab(std::string_view text, std
 }
 
 namespace {
+/// An optional '-', then digits only: an integer, whatever its size.
+bool is_integer_text(std::string_view s) {
+  if (!s.empty() && s.front() == '-') s.remove_prefix(1);
+  return !s.empty() && std::all_of(s.begin(), s.end(),
+                                   [](char c) { return static_cast<unsigned char>(c - '0') <= 9; });
+}
+
 std::string_view strip_blanks(std::string_view s) {
   while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
@@ -957,6 +965,7 @@ std::optional<detail::StaHeader> detail::parse_sta_header(std::string_view text,
   StaHeader h;
   h.line = lines.number();
   h.body = text.size() - lines.rest().size();
+  const std::string_view raw = line;
   line = strip_blanks(line);
   if (line.size() < 2 || line.front() != '(' || line.back() != ')') {
     r.error(h.line, "expected a header naming the variables in parentheses, e.g. (x,y), found " +
@@ -971,7 +980,19 @@ std::optional<detail::StaHeader> detail::parse_sta_header(std::string_view text,
       r.error(h.line, "expected a variable name, found " + quote(name));
       return std::nullopt;
     }
+    const auto column = [&](std::string_view part) {
+      return code_point_column(raw, static_cast<std::size_t>(part.data() - raw.data()) + 1);
+    };
+    if (auto first = std::find(h.names.begin(), h.names.end(), name); first != h.names.end()) {
+      const auto at = static_cast<std::size_t>(first - h.names.begin());
+      r.error_at(h.line, column(name), name.size(), raw,
+                 "variable " + std::string(name) +
+                     " is named twice in the header (first at column " +
+                     std::to_string(h.columns[at]) + ")");
+      return std::nullopt;
+    }
     h.names.emplace_back(name);
+    h.columns.push_back(column(name));
     if (comma == std::string_view::npos) break;
     inner.remove_prefix(comma + 1);
   }
@@ -1015,6 +1036,10 @@ detail::StaLine detail::parse_sta_line(std::string_view line, std::size_t n, con
     } else if (parse_number(tok, iv)) {
       kind = StaKind::integer;
       value = static_cast<double>(iv);
+    } else if (is_integer_text(tok)) {
+      return fail(sta_value_order(v), "integer " + std::string(tok) + " for variable " +
+                                          h.names[v] +
+                                          " is outside the 64-bit range [-2^63, 2^63-1]");
     } else if (parse_number(tok, value) && std::isfinite(value)) {
       kind = StaKind::real;
     } else {
@@ -1023,6 +1048,7 @@ detail::StaLine detail::parse_sta_line(std::string_view line, std::size_t n, con
                       ", found " + quote(tok));
     }
     out.values.push_back(value);
+    out.integers.push_back(kind == StaKind::integer ? iv : 0);
     out.kinds.push_back(kind);
   }
   return out;
@@ -1051,7 +1077,8 @@ std::optional<std::vector<StateVariable>> detail::parse_sta(std::string_view tex
   const std::size_t k = h->names.size();
   std::vector<StateVariable> vars;
   for (const auto& name : h->names)
-    vars.push_back({name, StateVariable::Type::integer, std::vector<double>(n, 0.0)});
+    vars.push_back({name, StateVariable::Type::integer, std::vector<double>(n, 0.0),
+                    std::vector<std::int64_t>(n, 0)});
   std::vector<std::optional<StaKind>> kind(k);  // the column's first value's kind; real wins
   std::vector<bool> seen(n, false);
   std::size_t seen_count = 0;
@@ -1078,6 +1105,7 @@ std::optional<std::vector<StateVariable>> detail::parse_sta(std::string_view tex
         return std::nullopt;
       }
       vars[v].values[parsed.state] = parsed.values[v];
+      vars[v].integers[parsed.state] = parsed.integers[v];
     }
     if (parsed.error) {
       r.error(ln, *parsed.error);
@@ -1092,10 +1120,13 @@ std::optional<std::vector<StateVariable>> detail::parse_sta(std::string_view tex
             sta_missing_message(seen_count, n, static_cast<std::size_t>(missing)));
     return std::nullopt;
   }
-  for (std::size_t v = 0; v < k; ++v)
+  for (std::size_t v = 0; v < k; ++v) {
     vars[v].type = kind[v] == StaKind::real      ? StateVariable::Type::real
                    : kind[v] == StaKind::boolean ? StateVariable::Type::boolean
                                                  : StateVariable::Type::integer;
+    if (vars[v].type != StateVariable::Type::integer)
+      std::vector<std::int64_t>().swap(vars[v].integers);
+  }
   return vars;
 }
 
@@ -1113,6 +1144,29 @@ void read_sta(std::string_view text, DtmcBuilder& builder, Reporter& r) {
 
 std::string display(const std::filesystem::path& p) { return p.string(); }
 
+/// Warns where a model reads `model.srew` while a `model1.srew` lies beside it too (the same for
+/// `.trew`): sibling_paths takes the first and ignores the numbered ones, which a user who
+/// exported several structures by hand may have meant.
+void warn_ignored_reward_siblings(const ExplicitPaths& paths, std::vector<FileIssue>& issues) {
+  for (auto [ext, list] :
+       {std::pair{".srew", &paths.state_rewards}, std::pair{".trew", &paths.transition_rewards}}) {
+    auto plain = paths.tra;
+    plain.replace_extension(ext);
+    if (list->size() != 1 || list->front() != plain) continue;
+    const auto numbered = paths.tra.parent_path() / (paths.tra.stem().string() + "1" + ext);
+    std::error_code ec;
+    if (!std::filesystem::exists(numbered, ec)) continue;
+    issues.push_back({.severity = Severity::warning,
+                      .message = "not read: " + plain.string() + " is the model's " +
+                                 (std::string(ext) == ".srew" ? "state" : "transition") +
+                                 " reward file, and a numbered file is read only where there is "
+                                 "none (PRISM exports one or the other); give the reward files "
+                                 "explicitly to read " +
+                                 numbered.filename().string(),
+                      .file = numbered.string()});
+  }
+}
+
 }  // namespace
 
 LoadResult load_prism_explicit(const ExplicitPaths& paths, const BuildOptions& options) {
@@ -1127,18 +1181,23 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
   {
     Reporter r{tra_file, result.issues};
     MappedFile file;
-    if (auto err = file.open(paths.tra)) {
+    if (auto err = file.open(
+            paths.tra, MappedFile::Access::sequential,
+            detail::model_read_limits(options.memory_limit, &detail::can_start_numbers))) {
       r.error(0, *err);
       return result;
     }
     if (!read_tra(file, options, parallel_bytes, r, tra)) return result;
   }
   DtmcBuilder builder(tra.num_states);
-  for (auto [path, reader] : {std::pair{paths.lab, &read_lab}, std::pair{paths.sta, &read_sta}}) {
+  for (auto [path, reader, can_start] :
+       {std::tuple{paths.lab, &read_lab, &detail::can_start_numbers},
+        std::tuple{paths.sta, &read_sta, &detail::can_start_sta}}) {
     if (!path) continue;
     Reporter r{display(*path), result.issues};
     MappedFile file;
-    if (auto err = file.open(*path)) {
+    if (auto err = file.open(*path, MappedFile::Access::sequential,
+                             detail::model_read_limits(options.memory_limit, can_start))) {
       r.error(0, *err);
       return result;
     }
@@ -1156,6 +1215,7 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
     result.issues.push_back({.message = p.message, .file = tra_file, .state = p.state});
   if (!model) return result;
   detail::warn_fixed_deadlocks(*model, tra_file, result.issues);
+  warn_ignored_reward_siblings(paths, result.issues);
   if (!detail::attach_reward_files(paths.state_rewards, paths.transition_rewards, *model,
                                    result.issues))
     return result;
@@ -1175,7 +1235,11 @@ void append_value(std::string& out, const StateVariable& v, std::size_t s) {
   double x = v.values[s];
   switch (v.type) {
     case StateVariable::Type::boolean: out += x != 0.0 ? "true" : "false"; break;
-    case StateVariable::Type::integer: out += std::to_string(static_cast<std::int64_t>(x)); break;
+    case StateVariable::Type::integer:
+      // Exact: above 2^53 the double is not the value the file gave.
+      out += s < v.integers.size() ? std::to_string(v.integers[s])
+                                   : std::to_string(static_cast<std::int64_t>(x));
+      break;
     case StateVariable::Type::real: append_double(out, x); break;
   }
 }

@@ -255,7 +255,8 @@ bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
       if (i >= files.size()) continue;
       Reporter r{files[i].string(), issues};
       base::MappedFile file;
-      if (auto err = file.open(files[i])) {
+      if (auto err = file.open(files[i], base::MappedFile::Access::sequential,
+                               model_read_limits(0, &can_start_numbers))) {
         r.error(0, *err);
         return false;
       }

@@ -107,7 +107,9 @@ LoadResult load_storm_drn(const std::filesystem::path& path, const BuildOptions&
   LoadResult result;
   Reporter r{path.string(), result.issues};
   base::MappedFile file;
-  if (auto err = file.open(path)) {
+  if (auto err =
+          file.open(path, base::MappedFile::Access::sequential,
+                    detail::model_read_limits(options.memory_limit, &detail::can_start_drn))) {
     r.error(0, *err);
     return result;
   }

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cstdio>
 
+#include "base/system_memory.hpp"
+
 namespace hrisk::models::detail {
 
 std::string quote(std::string_view token) {
@@ -37,6 +39,27 @@ bool is_identifier(std::string_view s) {
   return std::all_of(s.begin(), s.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
   });
+}
+
+namespace {
+bool is_space_or_comment(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '#';
+}
+}  // namespace
+
+bool can_start_numbers(char c) {
+  return is_space_or_comment(c) || static_cast<unsigned char>(c - '0') <= 9;
+}
+
+bool can_start_sta(char c) { return is_space_or_comment(c) || c == '('; }
+
+bool can_start_drn(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '@' || c == '/';
+}
+
+base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char)) {
+  return {.max_stream_bytes = memory_limit > 0 ? memory_limit : base::physical_memory(),
+          .can_start = can_start};
 }
 
 bool Lines::next(std::string_view& line) {

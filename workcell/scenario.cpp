@@ -11,6 +11,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "base/mapped_file.hpp"
+
 namespace hrisk::workcell {
 
 constexpr std::size_t kMaxHorizonSteps = 64;
@@ -634,15 +636,19 @@ ScenarioResult parse_scenario(const std::string& text, const std::string& file) 
 }
 
 ScenarioResult load_scenario(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  // A scenario is a few kilobytes; 16 MiB is far beyond any, and refuses /dev/zero at once
+  // (devices are refused by MappedFile, a pipe stops at the cap).
+  constexpr std::size_t kMaxScenarioBytes = std::size_t{16} << 20;
+  base::MappedFile file;
+  if (auto err =
+          file.open(path, base::MappedFile::Access::sequential, {.max_bytes = kMaxScenarioBytes})) {
     ScenarioResult result;
-    result.issues.push_back({.message = "cannot open the file", .file = path.string()});
+    result.issues.push_back(
+        {.message = err->starts_with("cannot open") ? "cannot open the file" : *err,
+         .file = path.string()});
     return result;
   }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_scenario(buffer.str(), path.string());
+  return parse_scenario(std::string(file.text()), path.string());
 }
 
 }  // namespace hrisk::workcell

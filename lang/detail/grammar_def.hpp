@@ -26,7 +26,9 @@
 #include <boost/fusion/include/at_c.hpp>
 #include <boost/spirit/home/x3.hpp>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -179,7 +181,14 @@ const auto make_number = [](auto& ctx) {
     double value = 0;
     auto [p, ec] = std::from_chars(r.begin(), r.end(), value);
     if (ec != std::errc() || p != r.end()) {
-      throw SyntaxError{r.begin(), "number '" + std::string(text) + "' is out of range"};
+      // from_chars says only "out of range"; strtod tells underflow (0 or subnormal) from
+      // overflow (infinity).
+      const double approx = std::strtod(std::string(text).c_str(), nullptr);
+      throw SyntaxError{
+          r.begin(), "number '" + std::string(text) +
+                         (std::isinf(approx) ? "' overflows a double (the largest is about 1.8e308)"
+                                             : "' underflows a double (the smallest positive is "
+                                               "about 4.9e-324); write 0 if 0 is meant")};
     }
     x3::_val(ctx) = make_node(st, span, Literal{value}, 0);
   }

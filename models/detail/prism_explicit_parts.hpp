@@ -60,12 +60,14 @@ std::optional<ParsedLabels> parse_lab(std::string_view text, std::size_t n, Repo
 /// A `.sta` file's header: the variables' names in order.
 struct StaHeader {
   std::vector<std::string> names;
-  std::size_t line = 0;  // the header's line number
-  std::size_t body = 0;  // the byte after the header line
+  std::vector<std::size_t> columns;  // each name's 1-based column in the header line
+  std::size_t line = 0;              // the header's line number
+  std::size_t body = 0;              // the byte after the header line
 };
 
 /// Parses the header of a `.sta` file (its first line that is neither blank nor a comment).
-/// Reports the first error to `r`, then returns nothing.
+/// Reports the first error to `r` (a name given twice at its line and column), then returns
+/// nothing.
 std::optional<StaHeader> parse_sta_header(std::string_view text, Reporter& r);
 
 enum class StaKind { integer, real, boolean };
@@ -80,6 +82,7 @@ struct StaLine {
   std::size_t state = 0;
   bool has_state = false;
   std::vector<double> values;
+  std::vector<std::int64_t> integers;  // aligned with values: the exact integer, else 0
   std::vector<StaKind> kinds;
   std::optional<std::string> error;
   std::size_t error_order = 0;

@@ -65,6 +65,17 @@ bool parse_number(std::string_view token, T& value) {
   return ec == std::errc() && ptr == token.data() + token.size();
 }
 
+/// What can start each model file (the first byte of a pipe is checked against it, so that
+/// `cat /dev/urandom |` stops at its first block): blanks, line ends, `#` comments, and
+/// digits (.tra, .lab, .srew, .trew), '(' (.sta), '@' or '/' (DRN).
+bool can_start_numbers(char c);
+bool can_start_sta(char c);
+bool can_start_drn(char c);
+
+/// The limits of a model file: a pipe may give at most `memory_limit` bytes (0: the
+/// machine's physical memory), since a buffer beyond it could not hold the model either.
+base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char));
+
 /// Collects the issues of one file.
 struct Reporter {
   std::string file;
@@ -72,6 +83,17 @@ struct Reporter {
   bool failed = false;
   void error(std::size_t line, std::string message) {
     issues.push_back({.message = std::move(message), .file = file, .line = line});
+    failed = true;
+  }
+  /// An error at a column of `source_line` (1-based, in code points), `length` underlined.
+  void error_at(std::size_t line, std::size_t column, std::size_t length,
+                std::string_view source_line, std::string message) {
+    issues.push_back({.message = std::move(message),
+                      .file = file,
+                      .line = line,
+                      .column = column,
+                      .length = length,
+                      .source_line = std::string(source_line)});
     failed = true;
   }
 };

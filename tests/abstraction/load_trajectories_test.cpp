@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "abstraction/resample.hpp"
@@ -133,6 +135,35 @@ TEST(LoadTrajectories, CsvStepMustMatchAStatedDt) {
   EXPECT_EQ(format_error(r.errors.front()),
             "s.csv: error: --dt 0.4 s does not match the data's time step 1 s (use --resample to "
             "change the step)");
+}
+
+TEST(LoadTrajectories, StepsInMessagesHaveTwelveSignificantDigits) {
+  // The step 0.1 + 0.2 was printed as 0.30000000000000004.
+  LoadOptions o;
+  o.dt = 1.0;
+  const LoadResult r =
+      load_trajectories_text("s.csv", "t,id,x,y\n0,a,0,0\n0.30000000000000004,a,1,0\n", o);
+  ASSERT_FALSE(r.errors.empty());
+  EXPECT_EQ(format_error(r.errors.front()),
+            "s.csv: error: --dt 1 s does not match the data's time step 0.3 s (use --resample to "
+            "change the step)");
+}
+
+TEST(LoadTrajectories, RefusesADeviceAndAFileAboveOneGibibyte) {
+  const LoadResult zero = load_trajectories({"/dev/zero"}, {});
+  ASSERT_EQ(zero.errors.size(), 1u);
+  EXPECT_EQ(format_error(zero.errors[0]),
+            "/dev/zero: error: not a regular file or a pipe (a character device)");
+  const auto big = std::filesystem::temp_directory_path() / "hrisk-h5-big-trajectories.csv";
+  std::ofstream(big) << "t,id,x,y\n";
+  std::filesystem::resize_file(big, (std::size_t{1} << 30) + 1);  // sparse: no disk
+  const LoadResult r = load_trajectories({big.string()}, {});
+  std::filesystem::remove(big);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(format_error(r.errors[0]),
+            big.string() +
+                ": error: the file holds more than 1 GiB, the limit for this input; is it the "
+                "right file?");
 }
 
 TEST(LoadTrajectories, MissingFile) {

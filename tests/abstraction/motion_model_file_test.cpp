@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -125,6 +127,19 @@ TEST(MotionModelFile, InvalidJsonAndMissingFile) {
   EXPECT_EQ(r.error.rfind("m.json: error: not valid JSON: ", 0), 0u) << r.error;
   EXPECT_EQ(load_motion_model("/nonexistent/m.json").error,
             "/nonexistent/m.json: error: cannot open the file");
+}
+
+TEST(MotionModelFile, RefusesADeviceAndAFileAbove256Mebibytes) {
+  EXPECT_EQ(load_motion_model("/dev/zero").error,
+            "/dev/zero: error: not a regular file or a pipe (a character device)");
+  const auto big = std::filesystem::temp_directory_path() / "hrisk-h5-big-model.json";
+  std::ofstream(big) << "{}";
+  std::filesystem::resize_file(big, (std::size_t{256} << 20) + 1);  // sparse: no disk
+  const auto error = load_motion_model(big.string()).error;
+  std::filesystem::remove(big);
+  EXPECT_EQ(error, big.string() +
+                       ": error: the file holds more than 256 MiB, the limit for this input; is it "
+                       "the right file?");
 }
 
 }  // namespace

@@ -58,6 +58,50 @@ TEST(Diagnostic, ColumnsAndCaretsCountCodePointsNotBytes) {
       << all;
 }
 
+TEST(Diagnostic, EchoesAtMost120CodePointsOfALongLineWithTheCaretStillRight) {
+  // A 100,000-operand chain echoed its 400 KB line, padded as long again for the caret.
+  std::string line;
+  for (int i = 0; i < 100'000; ++i) line += i == 0 ? "x" : " & x";
+  line += " & 2";
+  const std::size_t column = line.size();  // the '2'
+  const Diagnostic d{.message = "'&' needs booleans, found int",
+                     .file = "p.pctl",
+                     .line = 1,
+                     .column = column,
+                     .source_line = line};
+  // The window: 40 code points before the caret, the rest after; "…" where it is cut.
+  const std::string shown = line.substr(column - 1 - 40);
+  EXPECT_EQ(format(d), "p.pctl:1:" + std::to_string(column) +
+                           ": error: '&' needs booleans, found int\n"
+                           "  \u2026" +
+                           shown + "\n  " + std::string(41, ' ') + "^\n");
+  // At the start, cut at the end only; the underline stops before the "…".
+  const Diagnostic start{
+      .message = "m", .file = "p", .line = 1, .column = 3, .length = 500, .source_line = line};
+  EXPECT_EQ(format(start), "p:1:3: error: m\n  " + line.substr(0, 120) + "\u2026\n    ^" +
+                               std::string(117, '~') + "\n");
+  // In the middle: 40 before, 80 after, both ends cut.
+  const Diagnostic middle{
+      .message = "m", .file = "p", .line = 1, .column = 1001, .source_line = line};
+  EXPECT_EQ(format(middle), "p:1:1001: error: m\n  \u2026" + line.substr(960, 120) + "\u2026\n  " +
+                                std::string(41, ' ') + "^\n");
+}
+
+TEST(Diagnostic, PrintsAtMostTenNotes) {
+  Diagnostic d{.message = "m", .file = "p"};
+  for (int i = 0; i < 1000; ++i)
+    d.notes.push_back({.severity = Severity::note, .message = "n", .file = "p"});
+  std::string expected = "p: error: m\n";
+  for (int i = 0; i < 10; ++i) expected += "p: note: n\n";
+  EXPECT_EQ(format(d), expected + "note: 990 more notes not shown\n");
+}
+
+TEST(Diagnostic, ALeadingByteOrderMarkIsNeitherAColumnNorEchoed) {
+  const Source src{"p.pctl", "\xEF\xBB\xBFP=? [ y ]\n"};
+  const auto y = locate(Diagnostic{.span = {9, 10}, .message = "unknown y"}, src);
+  EXPECT_EQ(format(y), "p.pctl:1:7: error: unknown y\n  P=? [ y ]\n        ^\n");
+}
+
 TEST(Diagnostic, OneDidYouMeanRuleForEveryName) {
   const std::vector<std::string> names{"plan", "go_commitment", "relative_speed"};
   EXPECT_EQ(nearest_name("plna", names), "plan");

@@ -373,6 +373,34 @@ TEST(SyntaxErrors, SayWhatWasExpected) {
             "  ^\n");
 }
 
+TEST(SyntaxErrors, NumbersOutOfRangeSayWhichWay) {
+  // 1e-400 rounds to 0 (was "is out of range", and elsewhere "not a number in [0,1]").
+  EXPECT_EQ(errors("P>=1e-400 [ F \"a\" ]"),
+            "t:1:4: error: number '1e-400' underflows a double (the smallest positive is about "
+            "4.9e-324); write 0 if 0 is meant\n"
+            "  P>=1e-400 [ F \"a\" ]\n"
+            "     ^\n");
+  EXPECT_EQ(errors("P=? [ F<=1e400 \"a\" ]"),
+            "t:1:10: error: number '1e400' overflows a double (the largest is about 1.8e308)\n"
+            "  P=? [ F<=1e400 \"a\" ]\n"
+            "           ^\n");
+}
+
+TEST(Parse, SkipsALeadingByteOrderMark) {
+  // Windows editors write one; it was "expected a property" at 1:1, naming nothing visible.
+  const std::string bom = "\xEF\xBB\xBF";
+  auto p = parse(bom + "P=? [ F \"a\" ]\n");
+  EXPECT_TRUE(p.file);
+  EXPECT_TRUE(p.diagnostics.empty());
+  // Its columns are not counted, and it is not echoed.
+  EXPECT_EQ(errors(bom + "P=? [ F \"a\" ] ]"),
+            "t:1:15: error: expected ';' or a new line after the property\n"
+            "  P=? [ F \"a\" ] ]\n"
+            "                ^\n");
+  // Only at the start: elsewhere it is a stray character.
+  EXPECT_FALSE(parse("P=? [ F \"a\" ]\n" + bom + "P=? [ F \"a\" ]\n").file);
+}
+
 TEST(SyntaxErrors, RewardAndSteadyOperators) {
   EXPECT_EQ(errors("R=? [ X \"a\" ]"),
             "t:1:7: error: expected 'C<=', 'I=', 'F' or 'S' in an R operator\n"

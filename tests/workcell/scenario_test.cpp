@@ -1,5 +1,6 @@
 // Scenario files: the bundled example, the horizon rule, and every error path with its text.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -360,6 +361,21 @@ TEST(ScenarioErrors, SyntaxAndFiles) {
   const ScenarioResult missing = load_scenario("/nonexistent/cell.yaml");
   ASSERT_EQ(missing.issues.size(), 1u);
   EXPECT_EQ(format(missing.issues[0]), "/nonexistent/cell.yaml: error: cannot open the file\n");
+  // A device is refused at once (it was read until memory ran out), a file above 16 MiB too.
+  const ScenarioResult zero = load_scenario("/dev/zero");
+  ASSERT_EQ(zero.issues.size(), 1u);
+  EXPECT_EQ(format(zero.issues[0]),
+            "/dev/zero: error: not a regular file or a pipe (a character device)\n");
+  const auto big = std::filesystem::temp_directory_path() / "hrisk-h5-big-cell.yaml";
+  std::ofstream(big) << "grid: {dx: 0.05}\n";
+  std::filesystem::resize_file(big, (std::size_t{16} << 20) + 1);  // sparse: no disk
+  const ScenarioResult huge = load_scenario(big);
+  std::filesystem::remove(big);
+  ASSERT_EQ(huge.issues.size(), 1u);
+  EXPECT_EQ(format(huge.issues[0]),
+            big.string() +
+                ": error: the file holds more than 16 MiB, the limit for this input; is it the "
+                "right file?\n");
   // Several independent errors are all reported.
   const ScenarioResult many =
       parse_scenario(edited("dx: 0.05", "dx: 0") + "extra: 1\n", "cell.yaml");
