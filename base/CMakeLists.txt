@@ -1,6 +1,6 @@
-# Small infrastructure under every library: the one parallel loop, mapped files, the memory
-# probe, and the generated version header.
-add_library(hrisk_base parallel_for.cpp mapped_file.cpp system_memory.cpp)
+# Small infrastructure under every library: the one parallel loop, mapped files, atomic output
+# files, the memory probe, and the generated version header.
+add_library(hrisk_base parallel_for.cpp mapped_file.cpp output_file.cpp system_memory.cpp)
 target_include_directories(hrisk_base PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/hrisk>)
 # The version, from project(): hrisk/version.hpp, generated for every library (the API, the
 # CLI's --version, the fit's generator field); cmake/install.cmake installs it.

@@ -16,6 +16,7 @@
 #include "abstraction/kernel.hpp"
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
+#include "base/output_file.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress_bar.hpp"
@@ -127,6 +128,10 @@ std::string memory_error_text(const AbstractArgs& a, const abstraction::Abstract
 }
 
 int run_abstract(const AbstractArgs& a) {
+  if (auto e = base::output_is_input(a.out, {a.model})) {
+    std::cerr << *e << "\n";
+    return 1;
+  }
   const abstraction::MotionModelLoad loaded = abstraction::load_motion_model(a.model);
   if (!loaded.model) {
     std::cerr << loaded.error << "\n";

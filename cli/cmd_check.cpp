@@ -1,11 +1,14 @@
 // hrisk check MODEL --props FILE: the property's path from text to verdict,
 // lang::parse -> lang::check -> checker::check.
 #include <chrono>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "base/output_file.hpp"
 #include "checker/check.hpp"
 #include "checker/signature.hpp"
 #include "cli/check_report.hpp"
@@ -16,6 +19,8 @@
 namespace hrisk::cli {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct CheckCommand {
   ModelOptions model;
@@ -32,7 +37,28 @@ struct CheckCommand {
 
 std::string verdict_text(const checker::Result& r) { return r.value != 0 ? "true" : "false"; }
 
+/// Refuses an --export-results file that is the property file or one of the model's files;
+/// false on an error (printed).
+bool check_output(const CheckCommand& o) {
+  if (o.export_results.empty()) return true;
+  const ModelOptions& m = o.model;
+  const fs::path model(m.path);
+  std::vector<fs::path> inputs{o.props, model, m.lab, m.sta};
+  inputs.insert(inputs.end(), m.state_rewards.begin(), m.state_rewards.end());
+  inputs.insert(inputs.end(), m.trans_rewards.begin(), m.trans_rewards.end());
+  for (const fs::path& f : base::sibling_files(
+           model.extension() == ".tra" ? fs::path(model).replace_extension() : model,
+           {".tra", ".lab", ".sta", ".srew", ".trew"}))
+    inputs.push_back(f);
+  if (auto e = base::output_is_input(o.export_results, inputs)) {
+    std::cerr << *e << "\n";
+    return false;
+  }
+  return true;
+}
+
 int run_check(const CheckCommand& o) {
+  if (!check_output(o)) return 1;
   std::string error;
   auto text = read_property_file(o.props, error);
   if (!text) {
@@ -78,7 +104,7 @@ int run_check(const CheckCommand& o) {
   else
     print_report(std::cout, summary, results);
   if (!o.export_results.empty()) {
-    std::ofstream out(o.export_results);
+    std::ostringstream out;
     if (o.export_results.size() > 4 &&
         o.export_results.compare(o.export_results.size() - 4, 4, ".csv") == 0) {
       out << "index,name,property,value,method,iterations,time_ms\n";
@@ -97,8 +123,9 @@ int run_check(const CheckCommand& o) {
     } else {
       out << doc.dump(2) << "\n";
     }
-    if (!out) {
-      std::cerr << o.export_results << ": error: cannot write the results\n";
+    // Atomic: a failed write leaves an old results file as it was.
+    if (auto e = base::write_file(o.export_results, out.str())) {
+      std::cerr << *e << "\n";
       return 1;
     }
   }

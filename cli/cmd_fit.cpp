@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -22,6 +21,7 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/resample.hpp"
+#include "base/output_file.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/scripts.hpp"
@@ -247,16 +247,10 @@ void print_fit(const FitArgs& a, const TrajectorySet& set, const MotionModelFit&
       out.pdfs);
 }
 
-/// Writes the model file; false on an error (printed).
+/// Writes the model file, atomically; false on an error (printed).
 bool write_model(const std::string& path, const MotionModelFile& model) {
-  std::ofstream os(path, std::ios::binary);
-  if (!os) {
-    std::cerr << path << ": error: cannot write the file\n";
-    return false;
-  }
-  os << motion_model_json(model);
-  if (!os) {
-    std::cerr << path << ": error: write failed\n";
+  if (auto e = base::write_file(path, motion_model_json(model))) {
+    std::cerr << *e << "\n";
     return false;
   }
   return true;
@@ -269,20 +263,44 @@ bool plot(const FitArgs& a) {
     std::cerr << "error: scripts/plot_fit.py not found (set HRISK_SCRIPTS_DIR)\n";
     return false;
   }
-  const int rc = run_program(
-      {python_interpreter(), script, a.out, a.plot, "--pdfs", std::to_string(a.plot_pdfs)});
+  // The script draws into a temporary beside the plot (keeping its extension, which sets the
+  // format), renamed over it once drawn: a failed plot leaves the old one as it was.
+  const fs::path target(a.plot);
+  const fs::path temporary = base::temporary_path(target, target.extension().string());
+  const int rc = run_program({python_interpreter(), script, a.out, temporary.string(), "--pdfs",
+                              std::to_string(a.plot_pdfs)});
   if (rc != 0) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
     std::cerr << fmt::format(
         "error: the plot script failed (exit {}); it needs Python 3 with "
         "matplotlib (Debian: python3-matplotlib)\n",
         rc);
     return false;
   }
+  if (auto e = base::commit_temporary(temporary, target)) {
+    std::cerr << *e << "\n";
+    return false;
+  }
   if (!a.json) std::cout << "wrote " << a.plot << "\n";
   return true;
 }
 
+/// Refuses a --out or --plot that is one of the inputs (or --out and --plot the same file);
+/// false on an error (printed).
+bool check_outputs(const FitArgs& a) {
+  std::vector<fs::path> inputs(a.inputs.begin(), a.inputs.end());
+  std::optional<std::string> e = base::output_is_input(a.out, inputs);
+  if (!e && !a.plot.empty()) {
+    inputs.emplace_back(a.out);
+    e = base::output_is_input(a.plot, inputs);
+  }
+  if (e) std::cerr << *e << "\n";
+  return !e;
+}
+
 int run_fit(const FitArgs& a) {
+  if (!check_outputs(a)) return 1;
   const std::optional<TrajectorySet> set = load_set(a);
   if (!set) return 1;
   const std::vector<Transition> transitions =

@@ -25,6 +25,7 @@
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
+#include "base/output_file.hpp"
 #include "cli/cell_setup.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
@@ -299,9 +300,23 @@ sim::StudyRecord study_record(const SimulateCommand& o, const Operators& ops,
   return r;
 }
 
+/// Refuses an output file of --out that is one of the inputs; false on an error (printed).
+bool check_outputs(const SimulateCommand& o) {
+  std::vector<fs::path> inputs{o.scenario, o.abstraction, o.model, o.predictor_model};
+  inputs.insert(inputs.end(), o.trajectories.begin(), o.trajectories.end());
+  for (const char* name :
+       {"outcomes.csv", "outcomes.json", "summary.csv", "paired.csv", "matched.csv", "matched.json",
+        "ratios.csv", "calibration.csv", "prediction_times.csv", "impacts.csv", "trace.csv"})
+    if (auto e = base::output_is_input(fs::path(o.out) / name, inputs)) {
+      std::cerr << *e << "\n";
+      return false;
+    }
+  return true;
+}
+
 int run_simulate(const SimulateCommand& o) {
   const auto wall_start = std::chrono::steady_clock::now();
-  if (!check_options(o)) return 1;
+  if (!check_options(o) || !check_outputs(o)) return 1;
   auto cell = load_cell(o.scenario, o.abstraction, o.seed, 0);
   if (!cell) return 1;
   const workcell::Scenario& sc = cell->scenario;
@@ -332,15 +347,15 @@ int run_simulate(const SimulateCommand& o) {
     for (const auto& setting : so.settings) {
       if (setting.kind != sim::PolicyKind::predictor) continue;
       const fs::path replay = fs::path(o.record) / setting.label() / "replay.txt";
-      std::ofstream f(replay);
-      f << fmt::format(
-          "hrisk monitor --scenario {} --abstraction {} --threshold {} --seed {} --fast-share {} "
-          "--plan-duration {} --tick-timeout -1 < {}\n",
-          o.scenario, o.abstraction, setting.knob, sim::plan_seed(o.seed, 0), so.fast_shares[0],
-          so.hours * 3600 + 120, (fs::path(o.record) / setting.label() / "stream.jsonl").string());
-      f.close();
-      if (!f) {
-        std::cerr << fmt::format("{}: error: cannot write the file\n", replay.string());
+      if (auto e = base::write_file(
+              replay,
+              fmt::format("hrisk monitor --scenario {} --abstraction {} --threshold {} "
+                          "--seed {} --fast-share {} --plan-duration {} --tick-timeout "
+                          "-1 < {}\n",
+                          o.scenario, o.abstraction, setting.knob, sim::plan_seed(o.seed, 0),
+                          so.fast_shares[0], so.hours * 3600 + 120,
+                          (fs::path(o.record) / setting.label() / "stream.jsonl").string()))) {
+        std::cerr << *e << "\n";
         return 1;
       }
     }
@@ -359,6 +374,10 @@ int run_simulate(const SimulateCommand& o) {
   const sim::StudyFiles files =
       sim::write_study_outputs(dir, study_record(o, *ops, sweep, sweeps, so, bo), study_cell,
                                cell->robot, result, summary, wall_start);
+  if (files.error) {
+    std::cerr << *files.error << "\n";
+    return 1;
+  }
   std::cout << fmt::format(
       "{} days × {} shares × {} settings, {} h each ({} steps of {} s); "
       "{} paths; {} predictions; {:.1f} s\n",

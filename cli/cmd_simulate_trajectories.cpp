@@ -1,6 +1,5 @@
 // hrisk simulate-trajectories: synthetic trajectories from a fitted motion model (eqs. 3-4).
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <random>
@@ -12,6 +11,7 @@
 #include "abstraction/motion_model_file.hpp"
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/write_trajectories.hpp"
+#include "base/output_file.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "models/human_motion.hpp"
@@ -36,6 +36,11 @@ struct SimulateArgs {
 };
 
 int run_simulate(const SimulateArgs& a) {
+  if (!a.out.empty() && a.out != "-")
+    if (auto e = base::output_is_input(a.out, {a.model})) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
   const abstraction::MotionModelLoad loaded = abstraction::load_motion_model(a.model);
   if (!loaded.model) {
     std::cerr << loaded.error << "\n";
@@ -69,9 +74,8 @@ int run_simulate(const SimulateArgs& a) {
     std::cout << csv;
     return 0;
   }
-  std::ofstream os(a.out, std::ios::binary);
-  if (!os || !(os << csv)) {
-    std::cerr << a.out << ": error: cannot write the file\n";
+  if (auto e = base::write_file(a.out, csv)) {
+    std::cerr << *e << "\n";
     return 1;
   }
   std::cerr << fmt::format("wrote {} tracks of {} steps (dt = {} s) to {}\n", a.tracks, a.steps,

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -23,6 +23,7 @@
 #include "abstraction/motion_model_fit.hpp"
 #include "abstraction/validate.hpp"
 #include "abstraction/validate_report.hpp"
+#include "base/output_file.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress_bar.hpp"
@@ -206,9 +207,8 @@ bool write_grid_study(const ValidateArgs& a, const abstraction::GridStudyReport&
     csv_path =
         (fs::temp_directory_path() / fmt::format("hrisk_grid_study_{}.csv", getpid())).string();
   if (!csv_path.empty()) {
-    std::ofstream os(csv_path);
-    if (!os || !(os << abstraction::grid_study_csv(study))) {
-      std::cerr << csv_path << ": error: cannot write the file\n";
+    if (auto e = base::write_file(csv_path, abstraction::grid_study_csv(study))) {
+      std::cerr << *e << "\n";
       return false;
     }
   }
@@ -218,11 +218,20 @@ bool write_grid_study(const ValidateArgs& a, const abstraction::GridStudyReport&
     std::cerr << "error: scripts/plot_grid_study.py not found (set HRISK_SCRIPTS_DIR)\n";
     return false;
   }
-  const int rc = run_program({python_interpreter(), script, csv_path, a.plot});
-  if (a.csv.empty()) fs::remove(csv_path);
+  // Drawn into a temporary beside the plot (its extension sets the format), then renamed.
+  const fs::path target(a.plot);
+  const fs::path temporary = base::temporary_path(target, target.extension().string());
+  const int rc = run_program({python_interpreter(), script, csv_path, temporary.string()});
+  std::error_code ec;
+  if (a.csv.empty()) fs::remove(csv_path, ec);
   if (rc != 0) {
+    fs::remove(temporary, ec);
     std::cerr << fmt::format(
         "error: the plot script failed (exit {}); it needs Python 3 with matplotlib\n", rc);
+    return false;
+  }
+  if (auto e = base::commit_temporary(temporary, target)) {
+    std::cerr << *e << "\n";
     return false;
   }
   if (!a.json) std::cout << "wrote " << a.plot << "\n";
@@ -332,7 +341,21 @@ bool parse_sweep(const ValidateArgs& a, const abstraction::Abstraction& abs,
   return true;
 }
 
+/// Refuses a --csv or --plot that is an input (or the two the same file); false on an error
+/// (printed).
+bool check_outputs(const ValidateArgs& a) {
+  std::vector<fs::path> inputs{a.abstraction, a.model};
+  std::optional<std::string> e;
+  for (const std::string& out : {a.csv, a.plot}) {
+    if (!e && !out.empty()) e = base::output_is_input(out, inputs);
+    inputs.emplace_back(out);
+  }
+  if (e) std::cerr << *e << "\n";
+  return !e;
+}
+
 int run_validate(const ValidateArgs& a) {
+  if (!check_outputs(a)) return 1;
   const auto t_load = std::chrono::steady_clock::now();
   const abstraction::AbstractionLoad abs_load = abstraction::load_abstraction(a.abstraction);
   if (!abs_load.abstraction) {

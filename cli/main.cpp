@@ -1,6 +1,7 @@
 // hrisk: probabilistic model checking of DTMCs, and human-robot collision prediction.
 #include <cstdio>
 #include <exception>
+#include <iostream>
 #include <new>
 #include <string>
 
@@ -39,6 +40,15 @@ int main(int argc, char** argv) {
   } catch (...) {
     std::fprintf(stderr, "hrisk: internal error: an unknown exception\n");
     return 1;
+  }
+  // What was printed must have been written: a full device or a closed pipe on stdout is an
+  // error, not a silent success (the numbers a caller reads would be missing).
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr,
+                 "hrisk: error: cannot write the output to stdout (a full device or a "
+                 "closed pipe?)\n");
+    return exit_code != 0 ? exit_code : 1;
   }
   return exit_code;
 }

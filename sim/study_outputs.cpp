@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "base/output_file.hpp"
 #include "workcell/task_program.hpp"
 
 namespace hrisk::sim {
@@ -32,6 +34,17 @@ double quantile(std::vector<float> v, double q) {
 Json jnum(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 Json jinterval(const Interval& i) { return Json::array({jnum(i.low), jnum(i.high)}); }
 
+/// The first failed write of the folder's files; each file is written atomically
+/// (base/output_file.hpp), so a failure leaves the old one as it was.
+using WriteError = std::optional<std::string>;
+
+void commit(base::OutputFile& file, WriteError& error) {
+  if (auto e = file.commit(); e && !error) error = std::move(e);
+}
+void write_text(const fs::path& path, const std::string& text, WriteError& error) {
+  if (auto e = base::write_file(path, text); e && !error) error = std::move(e);
+}
+
 std::size_t find_setting(const StudyResult& r, PolicyKind kind, double knob) {
   for (std::size_t p = 0; p < r.settings.size(); ++p)
     if (r.settings[p].kind == kind && std::abs(r.settings[p].knob - knob) < 1e-12) return p;
@@ -48,9 +61,9 @@ Json knob_json(const PolicySetting& s) {
 }
 
 /// outcomes.csv and the per-run rows of outcomes.json.
-Json write_outcomes(const fs::path& dir, const StudyResult& r) {
+Json write_outcomes(const fs::path& dir, const StudyResult& r, WriteError& error) {
   Json rows = Json::array();
-  std::ofstream csv(dir / "outcomes.csv");
+  base::OutputFile csv(dir / "outcomes.csv");
   csv << "fast_share,day,policy,setting,knob,threshold,steps,total_s,halted_s,running_s,"
          "halted_fraction,halts,cycles,tracked_steps,contacts,impacts,impacts_robot_moving,"
          "contact_s,impact_s,max_relative_speed,predictions,latency_p50_us,latency_p99_us,"
@@ -100,13 +113,15 @@ Json write_outcomes(const fs::path& dir, const StudyResult& r) {
         j["run_s"] = run.seconds;
         rows.push_back(std::move(j));
       }
+  commit(csv, error);
   return rows;
 }
 
 /// summary.csv (each setting over the days) and paired.csv (each setting − the predictor).
-Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary& sum) {
+Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary& sum,
+                   WriteError& error) {
   Json settings = Json::array(), paired = Json::array();
-  std::ofstream csv(dir / "summary.csv");
+  base::OutputFile csv(dir / "summary.csv");
   csv << "fast_share,policy,setting,knob,days,impacts_per_day,impacts_per_day_ci95_low,"
          "impacts_per_day_ci95_high,halted_fraction,halted_fraction_ci95_low,"
          "halted_fraction_ci95_high\n";
@@ -126,7 +141,7 @@ Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary
                         {"halted_fraction", jnum(x.halted_fraction)},
                         {"halted_fraction_ci95", jinterval(x.halted_ci)}});
   }
-  std::ofstream pcsv(dir / "paired.csv");
+  base::OutputFile pcsv(dir / "paired.csv");
   pcsv << "fast_share,threshold,policy,setting,knob,impacts_difference,"
           "impacts_difference_ci95_low,impacts_difference_ci95_high,halted_difference,"
           "halted_difference_ci95_low,halted_difference_ci95_high\n";
@@ -148,13 +163,16 @@ Json write_summary(const fs::path& dir, const StudyResult& r, const StudySummary
                       {"halted_difference", jnum(h.mean_difference)},
                       {"halted_difference_ci95", jinterval(h.difference)}});
   }
+  commit(csv, error);
+  commit(pcsv, error);
   return Json{{"settings", settings}, {"paired", paired}};
 }
 
 /// matched.json and matched.csv: the predictor at each θ against each baseline's sweep.
-void write_matched(const fs::path& dir, const StudyResult& r, const StudySummary& sum) {
+void write_matched(const fs::path& dir, const StudyResult& r, const StudySummary& sum,
+                   WriteError& error) {
   Json rows = Json::array();
-  std::ofstream csv(dir / "matched.csv");
+  base::OutputFile csv(dir / "matched.csv");
   csv << "fast_share,baseline,threshold,impacts_per_day,halted_fraction,baseline_halted_fraction,"
          "ratio,ratio_ci95_low,ratio_ci95_high,impacts_per_day_ci95_low,"
          "impacts_per_day_ci95_high,halted_fraction_ci95_low,halted_fraction_ci95_high,"
@@ -185,14 +203,15 @@ void write_matched(const fs::path& dir, const StudyResult& r, const StudySummary
          {"out_of_range_side", m.out_of_range ? Json(out_of_range_side(m.out_of_range)) : Json()},
          {"replicates_out_of_range", m.replicates_out_of_range}});
   }
-  std::ofstream(dir / "matched.json") << rows.dump(2) << "\n";
+  commit(csv, error);
+  write_text(dir / "matched.json", rows.dump(2) + "\n", error);
 }
 
 /// ratios.csv (Fig. 5): the predictor's halted time against the reference sensor's, both ways.
 Json write_ratios(const fs::path& dir, const StudyResult& r, double reference_range,
-                  const std::vector<Resample>& resamples) {
+                  const std::vector<Resample>& resamples, WriteError& error) {
   Json rows = Json::array();
-  std::ofstream csv(dir / "ratios.csv");
+  base::OutputFile csv(dir / "ratios.csv");
   csv << "fast_share,threshold,proximity_range_m,proximity_halted_s,hrisk_halted_s,"
          "hrisk_over_proximity,hrisk_over_proximity_ci95_low,hrisk_over_proximity_ci95_high,"
          "proximity_over_hrisk,proximity_over_hrisk_ci95_low,proximity_over_hrisk_ci95_high\n";
@@ -219,15 +238,16 @@ Json write_ratios(const fs::path& dir, const StudyResult& r, double reference_ra
                       {"proximity_over_hrisk", jnum(b.ratio)},
                       {"proximity_over_hrisk_ci95", jinterval(b.ci)}});
     }
+  commit(csv, error);
   return rows;
 }
 
 /// impacts.csv (every impact, with the robot's speed: severity) and prediction_times.csv.
-void write_events(const fs::path& dir, const StudyResult& r, double dt) {
-  std::ofstream csv(dir / "impacts.csv");
+void write_events(const fs::path& dir, const StudyResult& r, double dt, WriteError& error) {
+  base::OutputFile csv(dir / "impacts.csv");
   csv << "fast_share,day,policy,setting,knob,operator,source,step,t,relative_speed,robot_speed,"
          "halt_commanded,relative,moving\n";
-  std::ofstream lat(dir / "prediction_times.csv");
+  base::OutputFile lat(dir / "prediction_times.csv");
   lat << "fast_share,threshold,latency_us\n";
   for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
     for (std::size_t p = 0; p < r.settings.size(); ++p)
@@ -244,11 +264,14 @@ void write_events(const fs::path& dir, const StudyResult& r, double dt) {
           for (float us : run.latencies_us)
             lat << r.fast_shares[s] << ',' << set.knob << ',' << us << '\n';
       }
+  commit(csv, error);
+  commit(lat, error);
 }
 
 /// calibration.csv: the predictor's GO decisions binned by their upper bound, over the days.
-void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t horizon) {
-  std::ofstream csv(dir / "calibration.csv");
+void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t horizon,
+                       WriteError& error) {
+  base::OutputFile csv(dir / "calibration.csv");
   csv << "fast_share,threshold,bin_low,bin_high,decisions,impacts,mean_bad,mean_upper,"
          "observed_frequency,observed_ci95_low,observed_ci95_high,realized_impacts\n";
   for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
@@ -269,6 +292,7 @@ void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t ho
                            csv_number(b.observed_ci.high), b.realized_impacts);
       }
     }
+  commit(csv, error);
 }
 
 /// trace.csv (Fig. 6): the operator of day 0 who spends the most steps within the robot's
@@ -276,7 +300,7 @@ void write_calibration(const fs::path& dir, const StudyResult& r, std::size_t ho
 std::optional<std::size_t> write_trace(const fs::path& dir, const StudyResult& r,
                                        const workcell::Scenario& sc,
                                        const workcell::PlanarRobot& robot,
-                                       const workcell::Plan& plan) {
+                                       const workcell::Plan& plan, WriteError& error) {
   const auto& operators = r.operators.front();
   std::optional<std::size_t> featured;
   std::size_t best = 0;
@@ -286,11 +310,14 @@ std::optional<std::size_t> write_trace(const fs::path& dir, const StudyResult& r
     for (const auto& p : operators[i].p) n += (p - sc.robot.base).norm() < reach;
     if (!featured || n > best) best = n, featured = i;
   }
-  std::ofstream csv(dir / "trace.csv");
+  base::OutputFile csv(dir / "trace.csv");
   csv << "step,t,x,y,phase,robot_theta,robot_rho";
   for (const auto& set : r.settings) csv << ",halted:" << set.label();
   csv << "\n";
-  if (!featured) return featured;
+  if (!featured) {
+    commit(csv, error);
+    return featured;
+  }
   const auto& op = operators[*featured];
   for (std::size_t j = 0; j < op.p.size() && op.enter_step + j < r.steps; ++j) {
     const std::size_t k = op.enter_step + j;
@@ -302,6 +329,7 @@ std::optional<std::size_t> write_trace(const fs::path& dir, const StudyResult& r
       csv << ',' << static_cast<int>(r.run(0, p, 0).halted[k]);
     csv << "\n";
   }
+  commit(csv, error);
   return featured;
 }
 
@@ -463,25 +491,27 @@ StudyFiles write_study_outputs(const fs::path& dir, const StudyRecord& record,
   const workcell::Plan plan0 =
       workcell::realize(*workcell::with_fast_share(sc.program, so.fast_shares.front()),
                         plan_seed(so.seed, 0), so.hours * 3600 + 120);
-  const auto featured = write_trace(dir, result, sc, robot, plan0);
+  WriteError error;
+  const auto featured = write_trace(dir, result, sc, robot, plan0, error);
   j["featured_operator"] = featured
                                ? Json{{"id", *featured},
                                       {"source", result.operators[0][*featured].source},
                                       {"enter_step", result.operators[0][*featured].enter_step}}
                                : Json(nullptr);
-  j["outcomes"] = write_outcomes(dir, result);
-  j["summary"] = write_summary(dir, result, summary);
+  j["outcomes"] = write_outcomes(dir, result, error);
+  j["summary"] = write_summary(dir, result, summary, error);
   j["ratios"] = write_ratios(dir, result, record.sweeps.reference_range,
-                             bootstrap_resamples(result.days, record.bootstrap));
-  write_matched(dir, result, summary);
-  write_events(dir, result, sc.dt);
-  write_calibration(dir, result, cell.predictor.steps);
+                             bootstrap_resamples(result.days, record.bootstrap), error);
+  write_matched(dir, result, summary, error);
+  write_events(dir, result, sc.dt, error);
+  write_calibration(dir, result, cell.predictor.steps, error);
   StudyFiles files;
   for (const auto& run : result.runs) files.predictions += run.latencies_us.size();
   files.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   j["runtime"] = {
       {"seconds", files.seconds}, {"threads", so.threads}, {"predictions", files.predictions}};
-  std::ofstream(dir / "outcomes.json") << j.dump(2) << "\n";
+  write_text(dir / "outcomes.json", j.dump(2) + "\n", error);
+  files.error = std::move(error);
   return files;
 }
 

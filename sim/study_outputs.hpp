@@ -83,11 +83,14 @@ struct StudyRecord {
 struct StudyFiles {
   std::size_t predictions = 0;  ///< every predictor decision of every run
   double seconds = 0;           ///< wall time since `started`, as in outcomes.json
+  /// The first failed write, "PATH: error: cannot write: ..."; null when all were written.
+  std::optional<std::string> error;
 };
 
 /// Writes outcomes.csv/.json, summary.csv, paired.csv, matched.csv/.json, ratios.csv,
 /// calibration.csv, prediction_times.csv, impacts.csv and trace.csv into `dir` (which must
-/// exist). `started`: when the run began (outcomes.json's runtime.seconds).
+/// exist), each atomically (a failed one leaves its old file as it was; StudyFiles::error).
+/// `started`: when the run began (outcomes.json's runtime.seconds).
 StudyFiles write_study_outputs(const std::filesystem::path& dir, const StudyRecord& record,
                                const StudyCell& cell, const workcell::PlanarRobot& robot,
                                const StudyResult& result, const StudySummary& summary,

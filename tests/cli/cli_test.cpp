@@ -26,6 +26,24 @@ TEST(Cli, InfoPrintsCountsAndLabels) {
   EXPECT_NE(r.out.find("\"six\"                1 states"), std::string::npos) << r.out;
 }
 
+// Output that could not be written is an error: stdout on a full device (/dev/full) exits
+// non-zero with a message, for every command that prints its result there.
+TEST(Cli, AFullStdoutIsAnError) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full on this machine";
+  const std::string die = HRISK_SOURCE_DIR "/examples/die.tra";
+  for (const std::string& args :
+       {"info " + die, "info " + die + " --json",
+        "check " + die + " --props " HRISK_SOURCE_DIR "/examples/die.pctl"}) {
+    // In a subshell: sh() sends stderr to the pipe after the subshell's stdout is redirected.
+    const auto r =
+        hrisk::testing::sh("(" + hrisk::testing::hrisk_binary() + " " + args + " > /dev/full)");
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("hrisk: error: cannot write the output to stdout"), std::string::npos)
+        << args << "\n"
+        << r.out;
+  }
+}
+
 TEST(Cli, InfoJson) {
   auto r = hrisk("info " + kExamples + "die.tra --json");
   ASSERT_EQ(r.exit_code, 0) << r.out;
