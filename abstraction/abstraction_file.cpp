@@ -1,5 +1,6 @@
 #include "abstraction/abstraction_file.hpp"
 
+#include <cmath>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "abstraction/detail/hra_v3_checksum.hpp"
 #include "abstraction/detail/kernel_tables.hpp"
 #include "base/mapped_file.hpp"
+#include "base/output_file.hpp"
 
 namespace hrisk::abstraction {
 
@@ -146,14 +148,86 @@ std::string abstraction_bytes(const Abstraction& a) {
 
 std::optional<std::string> save_abstraction(const Abstraction& a, const std::string& path) {
   const auto [header, payload] = header_and_payload(a);
-  std::ofstream os(path, std::ios::binary);
-  if (!os || !os.write(header.data(), static_cast<std::streamsize>(header.size())) ||
-      !os.write(payload.data(), static_cast<std::streamsize>(payload.size())) || !os.flush())
-    return fmt::format("{}: error: cannot write the abstraction file", path);
-  return std::nullopt;
+  // Atomic: a failed write leaves the old file as it was (base/output_file.hpp).
+  base::OutputFile os(path);
+  os.write(header.data(), static_cast<std::streamsize>(header.size()));
+  os.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+  return os.commit();
 }
 
 namespace {
+
+/// The tolerance of a kernel's mass: its successors' probabilities plus its truncation ε must
+/// be 1 within the quadrature's error bound for it plus this (the rounding of ~10^3 summed
+/// terms, and the mixture's own normalisation, both far below it).
+constexpr double kMassSlack = 1e-6;
+
+/// Meaning, not only bytes: checksums prove the file is the one that was written, not that it
+/// is an abstraction. Every number the predictor sums must be a probability, every kernel's
+/// mass must add up to 1, and every successor must land inside the grid (a velocity beyond it
+/// would index outside the predictor's tables). A poisoned file is refused with the kernel,
+/// the successor and the field named — never turned into a GO.
+std::optional<std::string> meaning_error(const Header& h, const ClassRule& rule,
+                                         const Abstraction::Views& t) {
+  auto bad = [](double v) { return !std::isfinite(v); };
+  if (bad(h.cut) || h.cut < 0 || h.cut > 1)
+    return fmt::format("header field cut = {} is not a probability in [0, 1]", h.cut);
+  if (bad(h.standing_speed) || h.standing_speed < 0 || h.standing_speed > h.max_speed)
+    return fmt::format("header field standing_speed = {} m/s is not in [0, max_speed = {}]",
+                       h.standing_speed, h.max_speed);
+  for (const auto* edges : {&rule.speed_edges, &rule.a_par_edges, &rule.a_perp_edges})
+    for (std::size_t i = 0; i < edges->size(); ++i)
+      if (bad((*edges)[i]) || (i > 0 && !((*edges)[i] > (*edges)[i - 1])))
+        return fmt::format("conditioning-bin edge {} = {} is not finite and increasing", i,
+                           (*edges)[i]);
+  const int nv = h.nv, na = h.na, kv = h.dv_factor, ka = h.da_factor;
+  // The base velocity of each kernel (kernel_of is indexed by (vx, vy, pdf), vx, vy in [0, nv]),
+  // so that its successors' velocities V + m can be checked against the grid.
+  std::vector<std::pair<int, int>> base(t.epsilon.size(), {-1, -1});
+  for (std::size_t i = 0; i < t.kernel_of.size(); ++i) {
+    const std::int32_t k = t.kernel_of[i];
+    if (k < 0) continue;
+    const std::size_t v0 = i / h.num_pdfs;
+    const std::pair<int, int> v{static_cast<int>(v0 / (static_cast<std::size_t>(nv) + 1)),
+                                static_cast<int>(v0 % (static_cast<std::size_t>(nv) + 1))};
+    auto& b = base[static_cast<std::size_t>(k)];
+    b = b.first == -1 || b == v ? v : std::pair{-2, -2};  // shared by two velocities: not checked
+  }
+  for (std::size_t k = 0; k < t.epsilon.size(); ++k) {
+    const double eps = t.epsilon[k], err = t.error[k];
+    if (bad(eps) || eps < 0 || eps > 1)
+      return fmt::format("kernel {}: truncation mass ε = {} is not a probability in [0, 1]", k,
+                         eps);
+    if (bad(err) || err < 0 || err > 1e-2)
+      return fmt::format("kernel {}: integration error bound {} is not in [0, 0.01]", k, err);
+    double mass = 0;
+    for (std::uint64_t i = t.offsets[k]; i < t.offsets[k + 1]; ++i) {
+      const StoredSuccessor& st = t.successors[i];
+      const double p = st.probability;
+      if (bad(p) || p < 0 || p > 1)
+        return fmt::format("kernel {}: successor {}: probability {} is not in [0, 1]", k,
+                           i - t.offsets[k], p);
+      const Successor su = st.decode(kv, ka);
+      if (std::abs(su.ax) > na || std::abs(su.ay) > na)
+        return fmt::format(
+            "kernel {}: successor {}: acceleration cell ({}, {}) beyond the grid's "
+            "±{}",
+            k, i - t.offsets[k], su.ax, su.ay, na);
+      if (const auto [vx, vy] = base[k];
+          vx >= 0 && (std::abs(vx + su.mx) > nv || std::abs(vy + su.my) > nv))
+        return fmt::format("kernel {}: successor {}: velocity cell ({}, {}) beyond the grid's ±{}",
+                           k, i - t.offsets[k], vx + su.mx, vy + su.my, nv);
+      mass += p;
+    }
+    const double total = mass + eps;
+    if (!(std::abs(total - 1) <= err + kMassSlack))
+      return fmt::format(
+          "kernel {}: its successors' probabilities ({}) plus its truncation ε ({}) sum to {}, "
+          "not 1 (tolerance {:.3g}: the kernel's integration error bound + {:.0e})",
+          k, mass, eps, total, err + kMassSlack, kMassSlack);
+  }
+  return std::nullopt;
+}
 
 // Parses `b`; with an owner (a mapping of the file) the tables are used in place.
 // Long because it is the file's checks in the order of its bytes (magic, version, header and
@@ -258,6 +332,7 @@ AbstractionLoad parse(const std::string& name, std::string_view b,
     return fail("inconsistent tables: successor offsets");
   for (std::size_t i = 1; i < t.offsets.size(); ++i)
     if (t.offsets[i] < t.offsets[i - 1]) return fail("inconsistent tables: successor offsets");
+  if (auto why = meaning_error(h, rule, t)) return fail("meaningless tables: " + *why);
   std::string checksum(h.model_sha256, 64);
   if (owner) {
     out.abstraction = Abstraction::from_views(*grid, std::move(rule), std::move(checksum), h.cut, t,

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -223,6 +224,60 @@ TEST_F(AbstractionFile, OutOfRangeTableEntriesAreRefused) {
   EXPECT_TRUE(
       parse_abstraction("a.hra", with_field(bytes, kNvAt, read_at<std::int32_t>(bytes, kNvAt)))
           .abstraction);
+}
+
+// Checksums prove the bytes, not the meaning: a file whose checksums are right but whose
+// probabilities or truncation masses are NaN, negative, above 1 or do not add up is refused with
+// the kernel, the successor and the field named (issue "Nothing fails unsafe").
+TEST_F(AbstractionFile, MeaninglessTablesAreRefused) {
+  const std::string bytes = abstraction_bytes(*abs_);
+  const auto count = [&](std::size_t at) { return read_at<std::uint64_t>(bytes, at); };
+  const auto padded = [](std::uint64_t n) { return (n + 7) / 8 * 8; };
+  const std::size_t cell_pdf = kPayloadAt + 8 * (count(kSpeedEdgesAt) + count(kSpeedEdgesAt + 8) +
+                                                 count(kSpeedEdgesAt + 16));
+  const std::size_t kernel_of = cell_pdf + padded(4 * count(kCellPdfAt));
+  const std::size_t offsets = kernel_of + padded(4 * count(kKernelOfAt));
+  const std::uint64_t kernels = count(kKernelsAt);
+  const std::size_t epsilon = offsets + 8 * (kernels + 1), error = epsilon + 8 * kernels;
+  const std::size_t successors = error + 8 * kernels;
+  // The first kernel with successors, and its first successor's probability (byte 8 of 16).
+  std::uint64_t k = 0;
+  while (read_at<std::uint64_t>(bytes, offsets + 8 * (k + 1)) == 0) ++k;
+  const std::size_t first = successors + 16 * read_at<std::uint64_t>(bytes, offsets + 8 * k) + 8;
+  const std::string kernel = "a.hra: error: meaningless tables: kernel " + std::to_string(k) + ": ";
+  EXPECT_EQ(parse_error(with_field(bytes, first, std::nan(""))),
+            kernel + "successor 0: probability nan is not in [0, 1]");
+  EXPECT_EQ(parse_error(with_field(bytes, first, -4.5)),
+            kernel + "successor 0: probability -4.5 is not in [0, 1]");
+  EXPECT_EQ(parse_error(with_field(bytes, first, 1.5)),
+            kernel + "successor 0: probability 1.5 is not in [0, 1]");
+  // A valid probability that leaves the kernel's mass short of 1 (its heaviest successor set
+  // to 0): the risk it would hide.
+  std::size_t heaviest = first;
+  for (std::uint64_t i = read_at<std::uint64_t>(bytes, offsets + 8 * k);
+       i < read_at<std::uint64_t>(bytes, offsets + 8 * (k + 1)); ++i)
+    if (read_at<double>(bytes, successors + 16 * i + 8) > read_at<double>(bytes, heaviest))
+      heaviest = successors + 16 * i + 8;
+  const std::string zero = parse_error(with_field(bytes, heaviest, 0.0));
+  EXPECT_EQ(zero.rfind(kernel + "its successors' probabilities (", 0), 0u) << zero;
+  EXPECT_NE(zero.find("not 1 (tolerance"), std::string::npos) << zero;
+  EXPECT_EQ(parse_error(with_field(bytes, epsilon + 8 * k, std::nan(""))),
+            kernel + "truncation mass ε = nan is not a probability in [0, 1]");
+  const std::string over = parse_error(with_field(bytes, epsilon + 8 * k, 0.5));
+  EXPECT_NE(over.find("sum to"), std::string::npos) << over;
+  EXPECT_EQ(parse_error(with_field(bytes, error + 8 * k, -1.0)),
+            kernel + "integration error bound -1 is not in [0, 0.01]");
+  // Header fields (docs/file-formats.md): cut at byte 48, standing_speed at 56.
+  EXPECT_EQ(parse_error(with_field(bytes, 48, std::nan(""))),
+            "a.hra: error: meaningless tables: header field cut = nan is not a probability in "
+            "[0, 1]");
+  EXPECT_EQ(parse_error(with_field(bytes, 56, -1.0))
+                .rfind("a.hra: error: meaningless tables: header field standing_speed = -1 m/s", 0),
+            0u);
+  // A successor beyond the grid (acceleration cell, bytes 0-1 of the record).
+  const std::string beyond = parse_error(with_field(
+      bytes, first - 8, static_cast<std::int16_t>(read_at<std::int32_t>(bytes, kNvAt + 4) + 1)));
+  EXPECT_NE(beyond.find("acceleration cell"), std::string::npos) << beyond;
 }
 
 // xxHash's own sanity check (cli/xsum_sanity_check.c, XSUM_XXH3_testdata, seed 0) over its
