@@ -110,8 +110,7 @@ DecisionRule::DecisionRule(const models::CellTransitions& transitions,
                                 ? options.first_sighting_speed
                                 : transitions.velocity_radius() * transitions.dv()),
       joint_tolerance_(options.joint_speed_tolerance),
-      early_(predictor, at_threshold(predictor, threshold_, true)),
-      exact_(predictor, at_threshold(predictor, threshold_, false)) {}
+      early_(predictor, at_threshold(predictor, threshold_, true)) {}
 
 Decision DecisionRule::halt_for(Reason reason, std::string message) {
   Decision d;
@@ -243,22 +242,26 @@ Decision DecisionRule::decide(std::span<const PersonSeen> people,
     };
     auto [lower, upper] = sums();
     // The union bound: each GO person's early exit stopped as soon as *their* bound fell below
-    // θ. When the sum reaches θ, run them to the horizon for their tight bounds, then judge the
-    // sum again.
+    // θ. When the sum reaches θ, each in turn is run again against what the others leave of θ,
+    // θ_i = θ − Σ_{j≠i} upper_j: its early exit then stops as soon as the sum is known to stay
+    // below θ ("cannot reach threshold"), or once it is known to reach it.
     const bool any_halt = std::any_of(d.people.begin(), d.people.end(),
                                       [](const PersonDecision& p) { return p.halt; });
-    if (!any_halt && upper >= threshold_) {
-      for (std::size_t i = 0; i < d.people.size(); ++i) {
-        auto& p = d.people[i];
-        if (!p.prediction || !p.prediction->stopped_early) continue;
-        const auto t = std::chrono::steady_clock::now();
-        const Prediction q = exact_.predict(people[i].state, state);
-        p.latency_ms += ms_since(t);
-        if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
-        p.prediction = q;
-        p.lower = std::max(0.0, q.bad);
-        p.upper = std::min(1.0, q.upper());
-      }
+    for (std::size_t i = 0; !any_halt && upper >= threshold_ && i < d.people.size(); ++i) {
+      auto& p = d.people[i];
+      if (!p.prediction || !p.prediction->stopped_early) continue;
+      const double others = upper - *p.upper;
+      const double room = threshold_ - others;
+      if (!(room > 0)) break;  // the others alone reach θ
+      const auto t = std::chrono::steady_clock::now();
+      const CollisionPredictor against(early_, at_threshold(early_, room, true));
+      const Prediction q = against.predict(people[i].state, state);
+      p.latency_ms += ms_since(t);
+      if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
+      if (std::min(1.0, q.upper()) > *p.upper) continue;             // never loosen
+      p.prediction = q;
+      p.lower = std::max(*p.lower, q.bad);
+      p.upper = std::min(1.0, q.upper());
       std::tie(lower, upper) = sums();
     }
     d.lower = lower;

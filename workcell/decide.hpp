@@ -115,9 +115,9 @@ struct DecisionOptions {
 class DecisionRule {
  public:
   /// Keeps references to `transitions`, `predictor`'s tables, `scenario` and `plan` (the plan
-  /// `predictor` was built on): they must outlive the rule. Builds its own predictors at θ
-  /// (sharing `predictor`'s tables): one with early exit, one without (to tighten the union
-  /// bound when several people are seen).
+  /// `predictor` was built on): they must outlive the rule. Builds its own predictor at θ with
+  /// early exit (sharing `predictor`'s tables); when several people's bounds add up to θ, each
+  /// is run again against what the others leave of θ.
   DecisionRule(const models::CellTransitions& transitions, const CollisionPredictor& predictor,
                const Scenario& scenario, const Plan& plan, DecisionOptions options = {});
 
@@ -139,6 +139,7 @@ class DecisionRule {
   double max_age() const { return max_age_; }
   double deadline_ms() const { return deadline_ms_; }
   const Scenario& scenario() const { return scenario_; }
+  const Plan& plan() const { return plan_; }
 
  private:
   PersonDecision judge(const PersonSeen& person, const RobotState& state,
@@ -149,7 +150,7 @@ class DecisionRule {
   const Scenario& scenario_;
   const Plan& plan_;
   double threshold_, max_age_, deadline_ms_, first_sighting_speed_, joint_tolerance_;
-  CollisionPredictor early_, exact_;
+  CollisionPredictor early_;
 };
 
 }  // namespace hrisk::workcell

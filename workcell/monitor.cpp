@@ -1,6 +1,7 @@
 // The online monitor (workcell/monitor.hpp): a line stream into ticks, each decided by the rule.
 #include "workcell/monitor.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -255,6 +256,26 @@ Monitor::Monitor(const DecisionRule& rule, MonitorOptions options)
   }
   const double dt = rule_->scenario().dt;
   tick_timeout_ = options.tick_timeout == 0 ? 0.5 * dt : options.tick_timeout;
+  // The plan's cycles start and end at the same pose: after the last whole one the plan may
+  // start over without a jump.
+  const auto& segments = rule_->plan().segments();
+  std::size_t last_phase = 0;
+  for (const auto& seg : segments) last_phase = std::max(last_phase, seg.phase);
+  for (const auto& seg : segments)
+    if (seg.phase == last_phase) plan_wrap_ = std::max(plan_wrap_, seg.end());
+}
+
+void Monitor::restart(double t) {
+  tracks_.clear();
+  tick_.reset();
+  decided_.reset();
+  opened_at_.reset();
+  tainted_.reset();
+  robot_.reset();
+  resync_last_.reset();
+  resync_ticks_ = 0;
+  // The plan goes on from where it was, on the new time base.
+  if (clock_) clock_.emplace(t - last_plan_time_);
 }
 
 double Monitor::clock() {
@@ -310,6 +331,22 @@ std::vector<TickDecision> Monitor::feed(const InputLine& in, double now, std::si
     if (!std::isfinite(in.t)) {
       out.push_back(failure(Reason::bad_input, fmt::format("t must be finite{}", at), now));
       return out;
+    }
+    const bool backwards = (tick_ && in.t < *tick_) || (!tick_ && decided_ && in.t < *decided_);
+    if (backwards) {
+      // A new time base? It is taken once resync_ticks ticks have followed each other on it.
+      if (!resync_last_ || in.t < *resync_last_) {
+        resync_last_ = in.t;
+        resync_ticks_ = 0;
+      } else if (in.t > *resync_last_) {
+        resync_last_ = in.t;
+        ++resync_ticks_;
+      }
+      // The open tick (on the old time base) is not decided: its data is suspect.
+      if (options_.resync_ticks > 0 && resync_ticks_ >= options_.resync_ticks) restart(in.t);
+    } else if (!(resync_last_ && in.t == *resync_last_)) {
+      resync_last_.reset();
+      resync_ticks_ = 0;
     }
     if ((tick_ && in.t < *tick_) || (!tick_ && decided_ && in.t < *decided_)) {
       out.push_back(failure(
@@ -489,6 +526,8 @@ TickDecision Monitor::decide(double now) {
     if (!clock_) clock_.emplace(t);  // the plan starts at the first tick: any time base works
     robot.mode = RobotMode::running;
     robot.plan_time = clock_->plan_time(t);
+    if (plan_wrap_ > 0 && robot.plan_time >= plan_wrap_)
+      robot.plan_time = std::fmod(robot.plan_time, plan_wrap_);
     robot.rate = 1;
   }
   const Decision d = robot_missing ? DecisionRule::halt_for(Reason::robot_state, *robot_missing)
@@ -518,6 +557,7 @@ TickDecision Monitor::decide(double now) {
     tainted_.reset();
   }
   out.plan_time = robot.plan_time;
+  last_plan_time_ = robot.plan_time;
   if (robot_lines_ && robot_) out.robot_mode = robot_->mode;
   // Without robot lines the robot obeys: while halted its plan is delayed, not skipped.
   if (clock_) {

@@ -67,6 +67,10 @@ struct MonitorOptions {
   /// s of wall-clock time after a tick's first line when the tick is decided without an
   /// end-of-tick line (0: dt / 2; < 0: never, only by an end line or a later tick's line).
   double tick_timeout = 0;
+  /// After time went backwards (a clock glitch, a tracker restart), every line halts until this
+  /// many ticks have followed each other on the new time base; then the monitor starts over on
+  /// it (tracks anew; without robot lines the plan time continues where it was).
+  std::size_t resync_ticks = 3;
 };
 
 /// The decision for one track at a tick.
@@ -103,7 +107,9 @@ std::string to_json_line(const TickDecision& decision);
 /// line. Velocities and accelerations are finite differences of a track's last three samples
 /// over their real spacings (eq. 1); a track unseen for longer than the max age starts anew.
 /// Without robot lines the robot is taken to run the scenario's plan from the first tick's time,
-/// delayed while the monitor halts it (the plan clock); with them, every tick needs one. The
+/// delayed while the monitor halts it (the plan clock), starting the plan over after its last
+/// whole cycle (a shift longer than the plan does not end in a HALT); with them, every tick
+/// needs one. The
 /// watchdog: no complete tick for the max age of wall-clock time is a HALT, reported by poll()
 /// without further input. Not thread-safe (one stream); the rule may be shared.
 class Monitor {
@@ -145,6 +151,7 @@ class Monitor {
   TickDecision decide(double now);
   void add(const TrackerSample& sample);
   std::vector<TickDecision> open(double t, double now);
+  void restart(double t);
   std::vector<TickDecision> feed(const InputLine& line, double now, std::size_t ln) noexcept;
 
   std::optional<DecisionRule> own_rule_;
@@ -161,6 +168,10 @@ class Monitor {
   bool robot_lines_ = false;         // the stream gives the robot's state
   std::optional<RobotInput> robot_;  // the open tick's
   std::map<std::string, Track> tracks_;
+  std::optional<double> resync_last_;  // the newest tick time seen on a time base gone back
+  std::size_t resync_ticks_ = 0;       // ticks that followed each other on it
+  double last_plan_time_ = 0;          // of the last decided tick
+  double plan_wrap_ = 0;  // without robot lines: the end of the plan's last whole cycle (0: none)
 };
 
 }  // namespace hrisk::workcell

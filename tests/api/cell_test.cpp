@@ -137,31 +137,36 @@ TEST(CellApi, TheRobotsStateDecides) {
 TEST(CellApi, SeveralPeopleShareOneBound) {
   const Cell& cell = shoe_cell();
   const double theta = cell.scenario.halt_threshold;
-  // A person whose own bound lies in [θ/2, θ) (0.6θ, say): alone a GO; two of them together
-  // may reach θ, so HALT — the union bound over the people, not the largest of them.
+  // Run to the horizon (no early exit), a person's impact probability lies in [bad, upper].
+  workcell::PredictorOptions o = cell.predictor->options();
+  o.early_exit = false;
+  const workcell::CollisionPredictor exact(*cell.predictor, o);
+  // A person whose probability is at least θ/2 (bad ≥ 0.5θ; 0.6θ, say) and below θ: alone a
+  // GO; two of them may together reach θ (the union bound is at least 2·bad ≥ θ), so HALT — the
+  // bound over the people, not the largest of them.
   std::optional<PersonSeen> found;
-  double alone = 0;
   for (double x = 0.2; x < 3.0 && !found; x += 0.05)
     for (double y = 0.2; y < 3.0 && !found; y += 0.05) {
       const PersonSeen p{"a", {x, y, 0.5, 0.5}, 3, 0, {}};
-      const PersonSeen two[] = {p, {"b", p.state, 3, 0, {}}};
-      const auto d = cell.decide(two, {RobotMode::running, 3.0, 1, std::nullopt});
-      const double u = d.people[0].upper.value_or(1);
-      if (!d.people[0].halt && u >= 0.5 * theta && u < theta) {
+      const auto q = exact.predict(p.state, workcell::RobotState{3.0, 1, false});
+      if (q.status == workcell::PredictionStatus::ok && q.bad >= 0.5 * theta &&
+          q.upper() < 0.95 * theta)
         found = p;
-        alone = u;
-        EXPECT_TRUE(d.halt) << x << ", " << y;
-        EXPECT_EQ(d.reason, Reason::impact_bound);
-        EXPECT_DOUBLE_EQ(d.upper, std::min(1.0, 2 * u));
-        ASSERT_EQ(d.people.size(), 2u);
-        EXPECT_FALSE(d.people[1].halt);
-      }
     }
-  ASSERT_TRUE(found) << "no person with a bound in [θ/2, θ) on the scan";
-  const auto one = cell.decide({&*found, 1}, {RobotMode::running, 3.0, 1, std::nullopt});
+  ASSERT_TRUE(found) << "no person with a probability in [θ/2, θ) on the scan";
+  const RobotInput robot{RobotMode::running, 3.0, 1, std::nullopt};
+  const auto one = cell.decide({&*found, 1}, robot);
   EXPECT_FALSE(one.halt) << one.message;
-  EXPECT_LE(one.upper, theta);
-  EXPECT_GE(one.upper, alone);  // early exit: its bound is at least the run to the horizon's
+  EXPECT_LT(one.upper, theta);
+  const PersonSeen two[] = {*found, {"b", found->state, 3, 0, {}}};
+  const auto both = cell.decide(two, robot);
+  EXPECT_TRUE(both.halt) << both.message;
+  EXPECT_EQ(both.reason, Reason::impact_bound);
+  EXPECT_GE(both.upper, theta);
+  ASSERT_EQ(both.people.size(), 2u);
+  EXPECT_FALSE(both.people[0].halt);  // neither alone halts: together they do
+  EXPECT_FALSE(both.people[1].halt);
+  EXPECT_NE(both.message.find("the 2 people together"), std::string::npos) << both.message;
 }
 
 TEST(CellApi, ErrorsComeBackAsData) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
@@ -230,6 +231,75 @@ TEST(LibraryMonitor, WithoutRobotLinesThePlanStartsAtTheFirstTick) {
   EXPECT_EQ(*d[0].plan_time, 0);
   EXPECT_EQ(*d[1].plan_time, 0);
   EXPECT_NE(d[1].code, workcell::Reason::cannot_predict) << d[1].reason;
+}
+
+// A poisoned abstraction (probabilities NaN, above 1, or summing past 1) reaches the predictor
+// only if a loader lets it through (the .hra meaning checks refuse such files); the rule checks
+// every prediction before it is used: nothing but a probability interval is ever a GO.
+TEST(DecisionRuleInvariant, APredictionThatIsNotAProbabilityIntervalNeverGoes) {
+  for (const double q : {std::nan(""), -0.5, 0.3}) {
+    Cell cell;
+    const testing::JitterKernel poisoned{q, 10};
+    const workcell::CollisionPredictor predictor{poisoned, cell.robot, cell.plan, {}};
+    const workcell::DecisionRule rule{poisoned, predictor, cell.scenario, cell.plan};
+    std::size_t invalid = 0, decisions = 0;
+    for (double t = 0; t < 12; t += 0.25)
+      for (double x = -2.0; x <= 2.0; x += 0.5)
+        for (double y = -2.0; y <= 2.0; y += 0.5) {
+          const workcell::PersonSeen person{"p", {x, y, 0.3, -0.3}, 3, 0, {}};
+          const auto d = rule.decide({&person, 1}, {workcell::RobotMode::running, t, 1, {}});
+          ++decisions;
+          invalid += d.reason == workcell::Reason::invalid_prediction;
+          if (d.halt) continue;
+          // A GO: every number a probability, the interval the right way round, below θ.
+          ASSERT_TRUE(std::isfinite(d.lower) && std::isfinite(d.upper)) << q;
+          EXPECT_LE(0, d.lower);
+          EXPECT_LE(d.lower, d.upper);
+          EXPECT_LT(d.upper, rule.threshold());
+          ASSERT_EQ(d.people.size(), 1u);
+          if (const auto& p = d.people[0].prediction) {
+            for (const double m : {p->bad, p->safe, p->truncation, p->undecided, p->dropped})
+              EXPECT_TRUE(std::isfinite(m) && m >= -1e-9 && m <= 1 + 1e-9) << q << " " << m;
+          }
+        }
+    EXPECT_GT(decisions, 1000u);
+    EXPECT_GT(invalid, 0u) << "q = " << q << ": the poisoned kernel was never used";
+  }
+}
+
+TEST(LibraryMonitor, AClockGlitchHaltsThenTheMonitorResyncs) {
+  Cell cell;
+  Monitor m(cell.rule);
+  // One sample 10^6 s ahead (a clock glitch), then the stream goes on as before: every line
+  // on the old time base halts until three ticks have followed each other on it, then the
+  // monitor starts over (a first sighting again).
+  const auto d = run(
+      m, {"0,1,2.5,2.5", "0.33,1,2.5,2.5", "1000000,1,2.5,2.5", "0.66,1,2.5,2.5", "0.99,1,2.5,2.5",
+          "1.32,1,2.5,2.5", "1.65,1,2.5,2.5", "1.98,1,2.5,2.5", "2.31,1,2.5,2.5"});
+  ASSERT_EQ(d.size(), 8u);
+  EXPECT_EQ(d[1].t, 0.33);
+  for (std::size_t k = 2; k < 5; ++k) {
+    EXPECT_TRUE(d[k].halt);
+    EXPECT_EQ(d[k].code, workcell::Reason::bad_input);
+    EXPECT_NE(d[k].reason.find("time went backwards"), std::string::npos) << d[k].reason;
+  }
+  EXPECT_EQ(d[5].t, 1.65);  // the new time base: a new track, judged by the first-sighting rule
+  EXPECT_FALSE(d[5].tracks.at(0).latency_ms);
+  EXPECT_EQ(d[6].t, 1.98);
+  EXPECT_FALSE(d[6].halt) << d[6].reason;
+  EXPECT_TRUE(d[6].tracks.at(0).latency_ms);
+}
+
+TEST(LibraryMonitor, AShiftLongerThanThePlanDoesNotEndInAHalt) {
+  Cell cell;  // a plan of 600 s
+  Monitor m(cell.rule);
+  const auto d = run(m, {"0,1,2.5,2.5", "0.33,1,2.5,2.5", "0.66,1,2.5,2.5", "5000,1,2.5,2.5",
+                         "5000.33,1,2.5,2.5", "5000.66,1,2.5,2.5"});
+  ASSERT_EQ(d.size(), 6u);
+  ASSERT_TRUE(d[5].plan_time);
+  EXPECT_LT(*d[5].plan_time, cell.plan.duration());  // the plan started over
+  EXPECT_NE(d[5].code, workcell::Reason::robot_state) << d[5].reason;
+  EXPECT_FALSE(d[5].halt) << d[5].reason;
 }
 
 TEST(LibraryMonitor, RandomBytesNeverThrowAndNeverGo) {
