@@ -37,6 +37,16 @@ far=$(cd "$source_dir" && "$work/build-predictor/predict_person" examples/shoe-c
   examples/motion-model-0.33.json 0.3 2.8 0 0 0)
 echo "$far"
 case "$far" in "GO P(impact) in ["*) ;; *) echo "expected GO far from the arm"; exit 1 ;; esac
+# The controller-style loop (api/work_cell.hpp): robot state and samples in, decisions acted on.
+cmake -S "$source_dir/examples/controller" -B "$work/build-controller" -G Ninja \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure-controller.log" \
+  || { cat "$work/configure-controller.log"; exit 1; }
+cmake --build "$work/build-controller" > "$work/build-controller.log" \
+  || { cat "$work/build-controller.log"; exit 1; }
+(cd "$source_dir" && "$work/build-controller/controller") > "$work/controller.out" \
+  || { cat "$work/controller.out"; echo "the controller example failed"; exit 1; }
+tail -n 1 "$work/controller.out"
+grep -q "HALT: " "$work/controller.out" || { echo "the controller never halted"; exit 1; }
 # pkg-config sees the package too, and its flags link the predictor example without CMake.
 PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags hrisk | grep -q "include/hrisk"
 # shellcheck disable=SC2046  # the flags are words
