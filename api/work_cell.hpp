@@ -57,8 +57,8 @@ class WorkCell {
 };
 
 struct WorkCell::Loaded {
-  std::unique_ptr<WorkCell> cell;    ///< null when it could not be loaded
-  std::vector<std::string> errors;   ///< formatted, with carets where located
+  std::unique_ptr<WorkCell> cell;   ///< null when it could not be loaded
+  std::vector<std::string> errors;  ///< formatted, with carets where located
   std::vector<std::string> warnings;
   explicit operator bool() const { return cell != nullptr; }
 };

@@ -228,11 +228,28 @@ class Reader {
 
 constexpr double kDegree = std::numbers::pi / 180;
 
+/// The largest station angle, degrees either way.
+constexpr double kMaxStationDegrees = 360;
+/// The longest a single move may take, s: a cycle whose move outlasts it never gets on.
+constexpr double kMaxMoveSeconds = 3600;
+
+/// Joint limits: positive, and at most `max_speed`, `max_accel` (in the file's units: degrees or
+/// metres), beyond which no arm moves (1e300 parses).
 void read_limits(Reader& r, const YAML::Node& node, const std::string& path, double unit,
-                 JointLimits& out) {
+                 JointLimits& out, double max_speed, double max_accel) {
   if (!r.mapping(node, path, {"speed", "accel"})) return;
-  if (auto v = r.number(node, "speed", path, true, '+')) out.max_speed = *v * unit;
-  if (auto v = r.number(node, "accel", path, true, '+')) out.max_accel = *v * unit;
+  auto capped = [&](const char* key, double cap, double& field) {
+    const auto v = r.number(node, key, path, true, '+');
+    if (!v) return;
+    if (*v > cap) {
+      r.error(node[key].Mark(), "'" + path + "." + key + "' = " + number_text(*v) +
+                                    " is beyond any arm's (at most " + number_text(cap) + ")");
+      return;
+    }
+    field = *v * unit;
+  };
+  capped("speed", max_speed, out.max_speed);
+  capped("accel", max_accel, out.max_accel);
 }
 
 void read_robot(Reader& r, const YAML::Node& node, Scenario& s) {
@@ -259,9 +276,9 @@ void read_robot(Reader& r, const YAML::Node& node, Scenario& s) {
   if (auto limits = r.child(node, "limits", "robot")) {
     if (r.mapping(*limits, "robot.limits", {"theta", "rho"})) {
       if (auto t = r.child(*limits, "theta", "robot.limits"))
-        read_limits(r, *t, "robot.limits.theta", kDegree, s.program.limits.theta);
+        read_limits(r, *t, "robot.limits.theta", kDegree, s.program.limits.theta, 3600, 1e5);
       if (auto p = r.child(*limits, "rho", "robot.limits"))
-        read_limits(r, *p, "robot.limits.rho", 1.0, s.program.limits.rho);
+        read_limits(r, *p, "robot.limits.rho", 1.0, s.program.limits.rho, 20, 1000);
     }
   }
 }
@@ -360,6 +377,14 @@ void read_task(Reader& r, const YAML::Node& node, Scenario& s, bool reach_known)
         std::optional<double> theta_deg;
         if (theta) theta_deg = r.number(*theta, path + ".theta");
         if (!theta_deg || !rho) continue;
+        // A base joint turns within a turn either way: an angle beyond it is a typo (1e300°
+        // parses, and the move to it would never end).
+        if (std::abs(*theta_deg) > kMaxStationDegrees) {
+          r.error(theta->Mark(), "'" + path + ".theta' = " + number_text(*theta_deg) +
+                                     " degrees is outside [-" + number_text(kMaxStationDegrees) +
+                                     ", " + number_text(kMaxStationDegrees) + "]");
+          continue;
+        }
         if (reach_known && (*rho < s.robot.rho_min || *rho > s.robot.rho_max))
           r.error(st["rho"].Mark(),
                   "'" + path + ".rho' = " + number_text(*rho) + " is outside the robot's reach [" +
@@ -411,6 +436,26 @@ void read_task(Reader& r, const YAML::Node& node, Scenario& s, bool reach_known)
     read_phase(r, (*cycle)[i], "task.cycle[" + std::to_string(i) + "]", s, target_marks);
   if (r.issue_count() > issues_before) return;
   std::size_t at = s.program.start;
+  for (std::size_t i = 0, move = 0; i < s.program.phases.size(); ++i) {
+    const auto& phase = s.program.phases[i];
+    if (phase.kind != Phase::Kind::move) continue;
+    // Every move must end: its fastest synchronised profile under the speed class's limits.
+    const double seconds =
+        move_profile(s.program.stations[at].q, s.program.stations[phase.target].q,
+                     s.program.limits_of(phase.speed))
+            .duration();
+    if (!(seconds <= kMaxMoveSeconds))
+      r.error(target_marks.at(move), "the move from '" + s.program.stations[at].name + "' to '" +
+                                         s.program.stations[phase.target].name + "' takes " +
+                                         number_text(seconds) + " s at the " +
+                                         (phase.speed == SpeedClass::fast ? "fast" : "slow") +
+                                         " limits; at most " + number_text(kMaxMoveSeconds) +
+                                         " s are supported (check the stations and the limits)");
+    ++move;
+    at = phase.target;
+  }
+  if (r.issue_count() > issues_before) return;
+  at = s.program.start;
   for (const auto& phase : s.program.phases)
     if (phase.kind == Phase::Kind::move) at = phase.target;
   if (at != s.program.start)

@@ -181,6 +181,32 @@ TEST(Scenario, OptionalKeys) {
   EXPECT_EQ(r.scenario->program.slow.accel, 0.25);
 }
 
+// Values that parse but mean nothing (issue "Nothing fails unsafe"): a station at 1e300°, joint
+// limits beyond any arm, a move that would never end — each a located error, never a cell whose
+// modelled arm stands still while its plan says "fast".
+TEST(ScenarioErrors, ValuesThatParseButMeanNothing) {
+  auto first_line = [](const std::string& e) { return e.substr(0, e.find('\n')); };
+  EXPECT_EQ(
+      first_line(errors(edited("work: {theta: 90, rho: 1.0}", "work: {theta: 1e300, rho: 1.0}"))),
+      "cell.yaml:23:19: error: 'task.stations.work.theta' = 1e+300 degrees is outside "
+      "[-360, 360]");
+  EXPECT_EQ(first_line(errors(
+                edited("theta: {speed: 90, accel: 180}", "theta: {speed: 1e9, accel: 180}"))),
+            "cell.yaml:18:20: error: 'robot.limits.theta.speed' = 1e+09 is beyond any arm's (at "
+            "most 3600)");
+  EXPECT_EQ(
+      first_line(errors(edited("rho: {speed: 0.5, accel: 1}", "rho: {speed: 0.5, accel: 1e6}"))),
+      "cell.yaml:19:30: error: 'robot.limits.rho.accel' = 1e+06 is beyond any arm's (at "
+      "most 1000)");
+  // Slow enough limits make the quarter turn to 'work' take longer than an hour.
+  const std::string crawl =
+      errors(edited("theta: {speed: 90, accel: 180}", "theta: {speed: 0.001, accel: 0.001}"));
+  EXPECT_NE(crawl.find("error: the move from 'home' to 'work' takes"), std::string::npos) << crawl;
+  EXPECT_NE(crawl.find("at most 3600 s are supported"), std::string::npos) << crawl;
+  // At the edges of the ranges: accepted.
+  EXPECT_EQ(errors(edited("work: {theta: 90, rho: 1.0}", "work: {theta: -360, rho: 1.0}")), "");
+}
+
 TEST(ScenarioErrors, UnknownKeys) {
   EXPECT_EQ(errors(edited("link_width: 0.1", "link_widht: 0.1")),
             "cell.yaml:15:3: error: unknown key 'link_widht' in 'robot'; did you mean "
