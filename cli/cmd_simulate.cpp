@@ -55,7 +55,9 @@ struct SimulateCommand {
   double proximity_quantile = 0.999;
   std::vector<double> ssm_speeds{0.4, 0.8, 1.2, 1.6, 2.0};
   std::uint64_t seed = 1;
-  std::string record;  // --record DIR
+  std::string record;        // --record DIR
+  double tracker_noise = 0;  // m
+  double dropout = 0;
   std::vector<std::string> trajectories;
   std::string model, predictor_model;
   double arrivals_per_hour = 30;
@@ -267,6 +269,8 @@ sim::StudyOptions study_options(const SimulateCommand& o, const workcell::Scenar
   if (o.braking_time) so.day.braking_time = *o.braking_time;
   so.day.substeps = o.substeps;
   so.day.resume_after = o.resume_after;
+  so.day.tracker_noise = o.tracker_noise;
+  so.day.dropout = o.dropout;
   return so;
 }
 
@@ -405,6 +409,8 @@ std::string command_line(const SimulateCommand& o) {
     cl += " --trajectories " + fmt::format("{}", fmt::join(o.trajectories, " "));
   if (!o.model.empty()) cl += " --model " + o.model;
   if (!o.predictor_model.empty()) cl += " --predictor-model " + o.predictor_model;
+  if (o.tracker_noise > 0) cl += fmt::format(" --tracker-noise {}", o.tracker_noise);
+  if (o.dropout > 0) cl += fmt::format(" --dropout {}", o.dropout);
   cl += " --out " + o.out;
   return cl;
 }
@@ -458,6 +464,14 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "seed of the plans, the operators, their paths and the bootstrap (default 1)")
       ->check(seed());
   cmd->add_option("--out", o->out, "output directory")->required();
+  cmd->add_option("--tracker-noise", o->tracker_noise,
+                  "m: Gaussian position noise per tracker sample and axis, the same for every "
+                  "policy (default 0: exact)")
+      ->check(real_in(0, 1));
+  cmd->add_option(
+         "--dropout", o->dropout,
+         "probability that a tracker sample is missed, the same for every policy (default 0)")
+      ->check(real_in(0, 0.9));
   cmd->add_option("--record", o->record,
                   "for each predictor setting, record the first day's monitor input and decisions "
                   "in DIR/<setting>/stream.jsonl and decisions.jsonl, and the hrisk monitor "

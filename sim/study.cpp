@@ -203,6 +203,8 @@ StudyResult run_study(const StudyCell& cell, std::span<const SourcePath> paths,
   base::parallel_for(total, options.threads, [&](std::size_t i) {
     const std::size_t d = i % r.days, p = (i / r.days) % n_settings, s = i / (r.days * n_settings);
     DayOptions run_day = day;
+    // The same tracker for every policy of a day (paired), another for each day.
+    run_day.tracker_seed = operator_seed(options.seed, d) ^ 0x5DEECE66DULL;
     std::size_t reported = 0;
     if (options.progress)
       run_day.progress = [&](std::size_t done, std::size_t all) {

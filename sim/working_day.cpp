@@ -5,11 +5,29 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 
 #include "workcell/robot_motion.hpp"
 
 namespace hrisk::sim {
+
+namespace {
+
+/// A uniform in [0, 1) that is a function of (seed, operator, step, which) alone: the tracker's
+/// noise and dropouts are the same for every policy of a day (SplitMix64, Steele, Lea & Flood,
+/// "Fast splittable pseudorandom number generators", OOPSLA 2014).
+double tracker_uniform(std::uint64_t seed, std::size_t op, std::size_t step, std::uint64_t which) {
+  std::uint64_t z = seed ^ (static_cast<std::uint64_t>(op) * 0x9E3779B97F4A7C15ull) ^
+                    (static_cast<std::uint64_t>(step) * 0xC2B2AE3D27D4EB4Full) ^
+                    (which * 0x165667B19E3779F9ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+}  // namespace
 
 DayOptions day_options(const workcell::Scenario& scenario, std::size_t steps) {
   DayOptions o;
@@ -102,6 +120,8 @@ DayOutcome simulate_day(const workcell::Scenario& scenario, const workcell::Plan
   std::deque<std::pair<double, bool>> pending;  // (wall time it takes effect, halt)
   std::size_t go_streak = 0;
   std::vector<TrackedHuman> humans;
+  // Per operator, the tracker's last reported samples: (step, position).
+  std::vector<std::deque<std::pair<std::size_t, Eigen::Vector2d>>> reported(operators.size());
 
   for (std::size_t k = 0; k < options.steps; ++k) {
     while (next_entry < order.size() && operators[order[next_entry]].enter_step <= k)
@@ -113,12 +133,33 @@ DayOutcome simulate_day(const workcell::Scenario& scenario, const workcell::Plan
       const Operator& op = operators[i];
       if (k > op.leave_step()) continue;
       const std::size_t j = k - op.enter_step;
-      const Eigen::Vector2d& p = op.p[j];
-      if (!scenario.workspace.contains(p.x(), p.y())) continue;
-      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(),
-                     std::min<std::size_t>(j + 1, 3)};
-      if (j >= 1) t.v = (p - op.p[j - 1]) / dt;
-      if (j >= 2) t.a = (t.v - (op.p[j - 1] - op.p[j - 2]) / dt) / dt;
+      const Eigen::Vector2d& truth = op.p[j];
+      auto& seen = reported[i];
+      if (!scenario.workspace.contains(truth.x(), truth.y()) ||
+          (options.dropout > 0 &&
+           tracker_uniform(options.tracker_seed, i, k, 0) < options.dropout)) {
+        continue;  // out of view, or missed: the track's history goes on without this sample
+      }
+      Eigen::Vector2d p = truth;
+      if (options.tracker_noise > 0) {
+        // Box-Muller from two of the sample's own uniforms.
+        const double u1 = std::max(tracker_uniform(options.tracker_seed, i, k, 1), 1e-300);
+        const double u2 = tracker_uniform(options.tracker_seed, i, k, 2);
+        const double r = options.tracker_noise * std::sqrt(-2 * std::log(u1));
+        p += Eigen::Vector2d(r * std::cos(2 * M_PI * u2), r * std::sin(2 * M_PI * u2));
+        const auto& ws = scenario.workspace;
+        p = Eigen::Vector2d(std::clamp(p.x(), ws.x_min, ws.x_max),
+                            std::clamp(p.y(), ws.y_min, ws.y_max));
+      }
+      // The finite differences of the samples the tracker reported, one Δt apart (eq. 1); a
+      // missed sample restarts them, as the monitor does.
+      if (!seen.empty() && seen.back().first + 1 != k) seen.clear();
+      seen.emplace_back(k, p);
+      if (seen.size() > 3) seen.pop_front();
+      TrackedHuman t{i, p, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), seen.size()};
+      const std::size_t n = seen.size();
+      if (n >= 2) t.v = (p - seen[n - 2].second) / dt;
+      if (n >= 3) t.a = (t.v - (seen[n - 2].second - seen[n - 3].second) / dt) / dt;
       humans.push_back(t);
     }
     bool says_halt = false;

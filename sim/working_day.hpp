@@ -37,6 +37,13 @@ struct DayOptions {
   /// The resume rule: a halted robot moves again after this many consecutive go decisions
   /// (1: at the first step the policy says go). Steps without any tracked human count as go.
   std::size_t resume_after = 1;
+  /// The tracker (issue 24): Gaussian position noise per sample, m per axis (0: exact), and the
+  /// probability that a sample is missed. Every policy sees the same samples: they are a
+  /// function of tracker_seed, the operator and the step. The view is the workspace, tested on
+  /// the true position; a noisy sample is reported clamped to it.
+  double tracker_noise = 0;
+  double dropout = 0;
+  std::uint64_t tracker_seed = 0;
   /// Called after each step with (steps done, steps in the day).
   std::function<void(std::size_t, std::size_t)> progress;
 };

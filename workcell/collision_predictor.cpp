@@ -1215,7 +1215,7 @@ Prediction CollisionPredictor::propagate(
 }
 
 bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,
-                                   const workcell::RobotState& robot) const {
+                                   const workcell::RobotState& robot, double head_start) const {
   const workcell::RobotMotion motion = motion_from(robot);
   const double dt = transitions_.dt();
   const double horizon = static_cast<double>(options_.steps + 1) * dt;  // through the last step
@@ -1226,7 +1226,8 @@ bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,
   for (double tau = 0; tau < horizon; tau += h) {
     if (!(motion.max_point_speed(tau, tau + h) > threshold)) continue;
     // Within [τ, τ + h] the link moves at most the bound × h; the person at most max_speed·(τ + h).
-    const double reach = max_speed * (tau + h) + motion.max_point_speed(tau, tau + h) * h;
+    const double reach =
+        max_speed * (head_start + tau + h) + motion.max_point_speed(tau, tau + h) * h;
     if (robot_.clearance(motion.pose(tau), p) <= reach + transitions_.dx()) return true;
   }
   return false;

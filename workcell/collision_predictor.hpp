@@ -156,9 +156,10 @@ class CollisionPredictor {
   /// straight at up to max_speed from now, they could touch the robot during the horizon
   /// while it moves faster than the robot-speed threshold (the relative-speed rule: at all) —
   /// the worst case over every velocity, checked every Δt/20 against the link's clearance
-  /// (inflated) and the motion's speed bound. Conservative; no probability.
-  bool may_reach(const Eigen::Vector2d& p, double max_speed,
-                 const workcell::RobotState& robot) const;
+  /// (inflated) and the motion's speed bound. Conservative; no probability. `head_start`: s
+  /// the person has been walking already since they were at p (a track not seen this tick).
+  bool may_reach(const Eigen::Vector2d& p, double max_speed, const workcell::RobotState& robot,
+                 double head_start = 0) const;
 
   const PredictorOptions& options() const { return options_; }
   /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).

@@ -185,15 +185,21 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
     return d;
   }
   const auto start = std::chrono::steady_clock::now();
-  if (person.samples < 2) {
-    // No velocity yet: the worst case over every velocity up to the speed bound.
-    const bool reach = early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state);
+  if (person.samples < 2 || person.age > 0) {
+    // No velocity yet, or not seen at this tick (the last state is `age` old): the worst case
+    // over every velocity up to the speed bound, from where they were `age` ago.
+    const bool reach =
+        early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state, person.age);
     d.latency_ms = ms_since(start);
     if (reach)
-      return halt(
-          Reason::unknown_velocity,
-          fmt::format("new track: walking at up to {:.3g} m/s it could reach the moving arm",
-                      first_sighting_speed_));
+      return halt(Reason::unknown_velocity,
+                  person.samples < 2
+                      ? fmt::format("new track: walking at up to {:.3g} m/s it could reach the "
+                                    "moving arm",
+                                    first_sighting_speed_)
+                      : fmt::format("not seen at this tick (last {:.3f} s ago): walking at up to "
+                                    "{:.3g} m/s since, it could reach the moving arm",
+                                    person.age, first_sighting_speed_));
     d.halt = false;
     d.reason = Reason::clear;
     d.lower = 0;

@@ -267,6 +267,26 @@ TEST(DecisionRuleInvariant, APredictionThatIsNotAProbabilityIntervalNeverGoes) {
   }
 }
 
+TEST(LibraryMonitor, ATrackNotSeenAtATickIsJudgedFromWhereItCouldBeByNow) {
+  Cell cell;
+  Monitor m(cell.rule);
+  // Person 1 still at (2.5, 2.5), person 2 far away keeps the ticks going; at t = 0.99 the
+  // tracker misses person 1 (a dropout): their last state is a tick old, so the worst case over
+  // every velocity from there, with that tick's head start — not the old state as if current.
+  const auto d = run(m, {"0,1,2.5,2.5", "0,2,-2.8,-2.8", "0.33,1,2.5,2.5", "0.33,2,-2.8,-2.8",
+                         "0.66,1,2.5,2.5", "0.66,2,-2.8,-2.8", "0.99,2,-2.8,-2.8"});
+  ASSERT_EQ(d.size(), 4u);
+  ASSERT_EQ(d[3].tracks.size(), 2u);
+  const auto& one = d[3].tracks[0];
+  EXPECT_EQ(one.id, "1");
+  EXPECT_FALSE(one.latency_ms);  // no prediction from the stale state
+  if (one.halt) {
+    EXPECT_EQ(one.code, workcell::Reason::unknown_velocity);
+    EXPECT_NE(one.reason.find("not seen at this tick (last 0.330 s ago)"), std::string::npos)
+        << one.reason;
+  }
+}
+
 TEST(LibraryMonitor, AClockGlitchHaltsThenTheMonitorResyncs) {
   Cell cell;
   Monitor m(cell.rule);

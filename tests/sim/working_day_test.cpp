@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <memory>
 #include <numbers>
 
@@ -188,6 +190,66 @@ TEST(WorkingDay, PredictorHaltsLessThanTheProximitySensorAndRecordsLatencies) {
   EXPECT_GE(predictor.latencies_us().size(), a.tracked_steps / 2);
   // Every step is a tick of the monitor, with the union bound beside the people.
   EXPECT_EQ(predictor.ticks().size(), day.steps);
+}
+
+/// Records what the tracker reported at every step, never halts.
+class Recording final : public Policy {
+ public:
+  std::string name() const override { return "recording"; }
+  bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override {
+    for (const auto& h : humans) seen.push_back({robot.step, h});
+    return false;
+  }
+  std::vector<std::pair<std::size_t, TrackedHuman>> seen;
+};
+
+// The noisy tracker: every policy of a day sees the same samples (a function of the seed, the
+// operator and the step), the noise has the stated spread and the dropouts the stated rate,
+// and a missed sample restarts the finite differences.
+TEST(WorkingDay, TheNoisyTrackerIsTheSameForEveryPolicyAndHasItsStatedSpread) {
+  Cell cell;
+  auto day = cell.day(3600);
+  day.tracker_noise = 0.05;
+  day.dropout = 0.1;
+  day.tracker_seed = 99;
+  const auto ops = walkers(cell.scenario, day.steps, 4);
+  Recording a, b, exact;
+  simulate_day(cell.scenario, cell.plan, ops, a, day);
+  simulate_day(cell.scenario, cell.plan, ops, b, day);
+  auto clean = day;
+  clean.tracker_noise = 0;
+  clean.dropout = 0;
+  simulate_day(cell.scenario, cell.plan, ops, exact, clean);
+  ASSERT_EQ(a.seen.size(), b.seen.size());
+  for (std::size_t i = 0; i < a.seen.size(); ++i) {
+    ASSERT_EQ(a.seen[i].first, b.seen[i].first);
+    ASSERT_EQ(a.seen[i].second.p, b.seen[i].second.p);
+  }
+  // Dropout: the share of samples missed, within a 99.9 % binomial interval (±3.3 σ).
+  const double n = static_cast<double>(exact.seen.size());
+  ASSERT_GT(n, 3000);
+  const double missed = 1 - static_cast<double>(a.seen.size()) / n;
+  EXPECT_NEAR(missed, 0.1, 3.3 * std::sqrt(0.1 * 0.9 / n));
+  // Noise: per axis, the differences to the true positions have σ = 0.05 m (the sample
+  // standard deviation of m values within ±4 σ/√(2m) at the 99.99 % level), away from the
+  // workspace's edges where samples are clamped.
+  std::map<std::pair<std::size_t, std::size_t>, Eigen::Vector2d> truth;
+  for (const auto& [k, h] : exact.seen) truth[{k, h.id}] = h.p;
+  double sum2 = 0;
+  std::size_t m = 0, restarted = 0;
+  for (const auto& [k, h] : a.seen) {
+    const auto& ws = cell.scenario.workspace;
+    const Eigen::Vector2d d = h.p - truth.at({k, h.id});
+    if (h.p.x() - ws.x_min < 0.3 || ws.x_max - h.p.x() < 0.3 || h.p.y() - ws.y_min < 0.3 ||
+        ws.y_max - h.p.y() < 0.3)
+      continue;
+    sum2 += d.squaredNorm();
+    m += 2;
+    restarted += h.samples == 1 && truth.count({k - 1, h.id}) == 1;
+  }
+  const double sigma = std::sqrt(sum2 / static_cast<double>(m));
+  EXPECT_NEAR(sigma, 0.05, 4 * 0.05 / std::sqrt(2.0 * static_cast<double>(m)));
+  EXPECT_GT(restarted, 0u);  // a sample after a missed one has no velocity yet
 }
 
 TEST(WorkingDay, APersonVanishingBesideTheArmIsAFailSafeHaltUntilForgotten) {
