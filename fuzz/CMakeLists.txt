@@ -21,8 +21,9 @@ set(HRISK_FUZZ_HARNESSES
   const:hrisk_lang
   scenario:hrisk_workcell
   motion_model:hrisk_abstraction
-  abstraction:hrisk_abstraction
-  monitor:hrisk_workcell)
+  abstraction:hrisk_abstraction,hrisk_workcell
+  monitor:hrisk_workcell
+  monitor_ids:hrisk_workcell)
 
 foreach(entry ${HRISK_FUZZ_HARNESSES})
   string(REPLACE ":" ";" parts ${entry})

@@ -16,7 +16,7 @@ cd "$(dirname "$0")/.."
 src=$PWD
 shared=$src/../shared/reference
 
-ALL="prism_tra prism_lab prism_sta prism_rewards storm_drn property const scenario motion_model abstraction monitor"
+ALL="prism_tra prism_lab prism_sta prism_rewards storm_drn property const scenario motion_model abstraction monitor monitor_ids"
 seconds=60
 if [ $# -gt 0 ] && [[ $1 =~ ^[0-9]+$ ]]; then
   seconds=$1
@@ -41,6 +41,7 @@ seed_globs() {
     motion_model) echo "" ;;
     abstraction) echo "tests/abstraction/data/*.hra" ;;
     monitor) echo "" ;;
+    monitor_ids) echo "" ;;
   esac
 }
 
