@@ -82,6 +82,9 @@ int loop(Monitor& monitor) {
       return fail(fmt::format("cannot read stdin: {}", std::strerror(errno)));
     }
     if (n == 0) break;  // end of input
+    // Every line of this read arrived now, however long deciding the ones before it takes: a
+    // slow decision must not cut the next tick short by its timer.
+    const double received = Monitor::clock();
     std::size_t start = 0;
     const std::string_view data(chunk, static_cast<std::size_t>(n));
     while (start < data.size()) {
@@ -97,7 +100,7 @@ int loop(Monitor& monitor) {
       }
       if (nl == std::string_view::npos) break;
       ++ln;
-      if (!skipping && !emit(monitor.feed(buffer, ln, Monitor::clock()))) return 1;
+      if (!skipping && !emit(monitor.feed(buffer, ln, received))) return 1;
       skipping = false;
       buffer.clear();
       start = nl + 1;

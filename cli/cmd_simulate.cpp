@@ -354,8 +354,8 @@ int run_simulate(const SimulateCommand& o) {
       if (auto e = base::write_file(
               replay,
               fmt::format("hrisk monitor --scenario {} --abstraction {} --threshold {} "
-                          "--seed {} --fast-share {} --plan-duration {} --tick-timeout "
-                          "-1 < {}\n",
+                          "--seed {} --fast-share {} --plan-duration {} --tick-timeout -1 "
+                          "--deadline-ms 1000000 < {}\n",
                           o.scenario, o.abstraction, setting.knob, sim::plan_seed(o.seed, 0),
                           so.fast_shares[0], so.hours * 3600 + 120,
                           (fs::path(o.record) / setting.label() / "stream.jsonl").string()))) {

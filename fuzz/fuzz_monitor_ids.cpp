@@ -10,8 +10,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <numbers>
 #include <map>
+#include <numbers>
 #include <set>
 #include <string>
 

@@ -95,6 +95,11 @@ std::optional<std::string> invalid(const Prediction& p) {
   return std::nullopt;
 }
 
+/// The bound a decision uses: the prediction's upper bound, or everything not proven safe if
+/// that is more — so that mass a kernel lost (within the loader's tolerance) or a rounding
+/// deficit counts as possibly bad, never as gone.
+double upper_of(const Prediction& p) { return std::min(1.0, std::max(p.upper(), 1.0 - p.safe)); }
+
 }  // namespace
 
 DecisionRule::DecisionRule(const models::CellTransitions& transitions,
@@ -215,7 +220,7 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
                             h.vx, h.vy, p.decided_by));
   if (auto why = invalid(p)) return halt(Reason::invalid_prediction, *why);
   d.lower = std::max(0.0, p.bad);
-  d.upper = std::min(1.0, p.upper());
+  d.upper = upper_of(p);
   if (p.halt || *d.upper >= threshold_)
     return halt(Reason::impact_bound,
                 fmt::format("impact probability may reach {} (bounds [{:.3g}, {:.3g}])", threshold_,
@@ -264,10 +269,10 @@ Decision DecisionRule::decide(std::span<const PersonSeen> people,
       const Prediction q = against.predict(people[i].state, state);
       p.latency_ms += ms_since(t);
       if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
-      if (std::min(1.0, q.upper()) > *p.upper) continue;             // never loosen
+      if (upper_of(q) > *p.upper) continue;                          // never loosen
       p.prediction = q;
       p.lower = std::max(*p.lower, q.bad);
-      p.upper = std::min(1.0, q.upper());
+      p.upper = upper_of(q);
       std::tie(lower, upper) = sums();
     }
     d.lower = lower;

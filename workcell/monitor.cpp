@@ -251,18 +251,22 @@ bool same_rule_options(const DecisionOptions& o) {
 Monitor::Monitor(const DecisionRule& rule, MonitorOptions options)
     : rule_(&rule), options_(options) {
   if (!same_rule_options(options.decision)) {
-    own_rule_.emplace(rule.with(options.decision));
-    rule_ = &*own_rule_;
+    own_rule_.emplace(rule.with(options.decision));  // rule() prefers it: copies stay valid
   }
-  const double dt = rule_->scenario().dt;
+  const double dt = this->rule().scenario().dt;
   tick_timeout_ = options.tick_timeout == 0 ? 0.5 * dt : options.tick_timeout;
   // The plan's cycles start and end at the same pose: after the last whole one the plan may
   // start over without a jump.
-  const auto& segments = rule_->plan().segments();
+  // Only cycles that leave a whole horizon of plan after their end count: a prediction just
+  // before the wrap must see the next cycle's first moves, not the plan's end at rest.
+  const auto& segments = this->rule().plan().segments();
+  const auto& sc = this->rule().scenario();
+  const double margin = static_cast<double>(sc.steps() + 2) * dt + sc.stop_time;
   std::size_t last_phase = 0;
   for (const auto& seg : segments) last_phase = std::max(last_phase, seg.phase);
   for (const auto& seg : segments)
-    if (seg.phase == last_phase) plan_wrap_ = std::max(plan_wrap_, seg.end());
+    if (seg.phase == last_phase && seg.end() <= this->rule().plan().duration() - margin)
+      plan_wrap_ = std::max(plan_wrap_, seg.end());
 }
 
 void Monitor::restart(double t) {
@@ -385,10 +389,15 @@ void Monitor::add(const TrackerSample& p) {
     // Two samples under one id in one tick: two people the tracker mixed up, or one seen
     // twice. Neither can be told apart here: the tick halts.
     track.problem = fmt::format("two samples under one id in the tick at t = {}", p.t);
+    track.restart = true;  // which of the two was this person is unknown: no differencing on it
     return;
   }
+  if (track.restart) {
+    track.samples.clear();
+    track.restart = false;
+  }
   // A track unseen for longer than the max age starts anew: no differencing across the gap.
-  if (!track.samples.empty() && p.t - track.samples.back().t > rule_->max_age())
+  if (!track.samples.empty() && p.t - track.samples.back().t > rule().max_age())
     track.samples.clear();
   track.samples.push_back(p);
   if (track.samples.size() > 3) track.samples.erase(track.samples.begin());
@@ -401,11 +410,11 @@ std::vector<TickDecision> Monitor::poll(double now) noexcept {
     if (!last_complete_) last_complete_ = now;
     if (tick_ && tick_timeout_ > 0 && opened_at_ && now - *opened_at_ >= tick_timeout_)
       out.push_back(decide(now));
-    const double max_age = rule_->max_age();
+    const double max_age = rule().max_age();
     const double silence = now - *last_complete_;
     if (silence >= max_age && (!watchdog_at_ || now - *watchdog_at_ >= max_age)) {
       TickDecision d;
-      const auto w = rule_->watchdog(silence);
+      const auto w = rule().watchdog(silence);
       d.t = decided_.value_or(tick_.value_or(0));
       d.halt = true;
       d.code = w.reason;
@@ -426,7 +435,7 @@ std::vector<TickDecision> Monitor::poll(double now) noexcept {
 }
 
 double Monitor::next_deadline() const {
-  const double max_age = rule_->max_age();
+  const double max_age = rule().max_age();
   double next = last_complete_ ? *last_complete_ + max_age : clock() + max_age;
   if (watchdog_at_) next = std::max(next, *watchdog_at_ + max_age);
   if (tick_ && tick_timeout_ > 0 && opened_at_) next = std::min(next, *opened_at_ + tick_timeout_);
@@ -466,8 +475,8 @@ TickDecision Monitor::failure(Reason code, std::string reason, double) {
 
 TickDecision Monitor::decide(double now) {
   const double t = *tick_;
-  const auto& ws = rule_->scenario().workspace;
-  const double dt = rule_->scenario().dt;
+  const auto& ws = rule().scenario().workspace;
+  const double dt = rule().scenario().dt;
   std::vector<PersonSeen> people;
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     auto& [id, track] = *it;
@@ -531,7 +540,7 @@ TickDecision Monitor::decide(double now) {
     robot.rate = 1;
   }
   const Decision d = robot_missing ? DecisionRule::halt_for(Reason::robot_state, *robot_missing)
-                                   : rule_->decide(people, robot);
+                                   : rule().decide(people, robot);
   TickDecision out;
   out.t = t;
   out.halt = d.halt;

@@ -139,13 +139,14 @@ class Monitor {
   /// The steady clock in seconds (the clock feed() without `now` uses).
   static double clock();
 
-  const DecisionRule& rule() const { return *rule_; }
+  const DecisionRule& rule() const { return own_rule_ ? *own_rule_ : *rule_; }
 
  private:
   struct Track {
     std::vector<TrackerSample> samples;  // at most 3, oldest first
     double last_seen = 0;
-    std::string problem;  // of this tick (a duplicate id)
+    std::string problem;   // of this tick (a duplicate id)
+    bool restart = false;  // the next sample starts the track anew (its last one is ambiguous)
   };
   TickDecision failure(Reason code, std::string reason, double now);
   TickDecision decide(double now);

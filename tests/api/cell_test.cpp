@@ -91,7 +91,7 @@ TEST(CellApi, TheMonitorRunsOverTheCell) {
   std::size_t n = 0;
   std::vector<TickDecision> d;
   for (const char* line : {"0,1,0.3,2.8", "0.33,1,0.3,2.8", "0.66,1,0.3,2.8"})
-    for (auto& x : m.feed(line, ++n)) d.push_back(std::move(x));
+    for (auto& x : m.feed(line, ++n, 0.0)) d.push_back(std::move(x));  // one wall time
   if (auto last = m.finish()) d.push_back(std::move(*last));
   ASSERT_EQ(d.size(), 3u);
   // Velocity not known yet: walking at up to the abstraction's top speed from (0.3, 2.8) they

@@ -43,8 +43,10 @@ struct Cell {
 std::vector<TickDecision> run(Monitor& m, const std::vector<std::string>& lines) {
   std::vector<TickDecision> out;
   std::size_t ln = 0;
+  // One wall time for every line: the tick timer and the watchdog never fire, whatever the
+  // machine's load (they have tests of their own, on a stated clock).
   for (const auto& l : lines)
-    for (auto& d : m.feed(l, ++ln)) out.push_back(std::move(d));
+    for (auto& d : m.feed(l, ++ln, 0.0)) out.push_back(std::move(d));
   if (auto d = m.finish()) out.push_back(std::move(*d));
   return out;
 }
@@ -170,7 +172,7 @@ TEST(LibraryMonitor, TheTickTimerAndTheWatchdogNeedNoInput) {
   EXPECT_EQ(m.poll(11.2).size(), 1u);
 }
 
-TEST(LibraryMonitor, TwoSamplesUnderOneIdInATickHalt) {
+TEST(LibraryMonitor, TwoSamplesUnderOneIdInATickHaltAndTheTrackStartsAnew) {
   Cell cell;
   Monitor m(cell.rule);
   // Person 1 far away twice, then one of "them" beside the arm under the same id.
@@ -181,6 +183,9 @@ TEST(LibraryMonitor, TwoSamplesUnderOneIdInATickHalt) {
   EXPECT_TRUE(d[2].halt);
   EXPECT_EQ(d[2].code, workcell::Reason::bad_track);
   EXPECT_EQ(d[2].reason, "person 1: two samples under one id in the tick at t = 0.66");
+  // Which sample was this person's is unknown: the next is a first sighting, not differenced
+  // against either.
+  EXPECT_FALSE(d[3].tracks.at(0).latency_ms);
 }
 
 TEST(LibraryMonitor, AGapLongerThanTheMaxAgeStartsANewTrack) {
@@ -280,11 +285,11 @@ TEST(LibraryMonitor, ATrackNotSeenAtATickIsJudgedFromWhereItCouldBeByNow) {
   const auto& one = d[3].tracks[0];
   EXPECT_EQ(one.id, "1");
   EXPECT_FALSE(one.latency_ms);  // no prediction from the stale state
-  if (one.halt) {
-    EXPECT_EQ(one.code, workcell::Reason::unknown_velocity);
-    EXPECT_NE(one.reason.find("not seen at this tick (last 0.330 s ago)"), std::string::npos)
-        << one.reason;
-  }
+  // Walking at up to 3.03 m/s for 0.33 s + the horizon, (2.5, 2.5) is within the arm's reach.
+  EXPECT_TRUE(one.halt);
+  EXPECT_EQ(one.code, workcell::Reason::unknown_velocity);
+  EXPECT_NE(one.reason.find("not seen at this tick (last 0.330 s ago)"), std::string::npos)
+      << one.reason;
 }
 
 TEST(LibraryMonitor, AClockGlitchHaltsThenTheMonitorResyncs) {
