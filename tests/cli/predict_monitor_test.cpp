@@ -218,11 +218,12 @@ TEST_F(Cell, MonitorHaltsOnEveryKindOfBadInput) {
 
 // Three ticks, then silence with stdin open: the last tick's decision (by the tick timer,
 // dt/2 after its line) and the watchdog's HALT (max age 1.5 dt after it) come without further
-// input, on a real pipe in wall-clock time.
+// input, on a real pipe in wall-clock time (the ticks are written once the monitor has had 3 s
+// to load its cell, so that a slow machine or a sanitizer measures the loop, not the loading).
 TEST_F(Cell, MonitorDecidesTheLastTickAndHaltsOnASilentTrackerWithoutInput) {
   const auto stamp = dir_->path() / "written";
   const std::string cmd =
-      "{ printf '" + standing(0.3, 2.8, 3) + "'; date +%s.%N > " + stamp.string() +
+      "{ sleep 3; printf '" + standing(0.3, 2.8, 3) + "'; date +%s.%N > " + stamp.string() +
       "; sleep 3; } | " + hrisk("monitor") +
       " | while IFS= read -r l; do printf '%s %s\\n' \"$(date +%s.%N)\" \"$l\"; done";
   const auto r = sh(cmd);
@@ -235,8 +236,10 @@ TEST_F(Cell, MonitorDecidesTheLastTickAndHaltsOnASilentTrackerWithoutInput) {
     const auto space = line.find(' ');
     const double at = std::stod(line.substr(0, space));
     const auto j = nlohmann::json::parse(line.substr(space + 1));
+    // The monitor loads its cell during the first 3 s (its watchdog halts meanwhile: no
+    // tracker yet); the clock starts when the three ticks are written.
     if (j["t"] == 0.66 && j.contains("plan_time") && !last_tick) last_tick = at - written;
-    if (j["code"] == "watchdog" && !watchdog) {
+    if (last_tick && j["code"] == "watchdog" && !watchdog) {
       watchdog = at - written;
       EXPECT_EQ(j["decision"], "HALT");
       EXPECT_NE(j["reason"].get<std::string>().find("no complete tick for"), std::string::npos);
