@@ -35,12 +35,16 @@ configure_san() {
 #  embedding_example, pkgconfig_prefix: install the package and build a consumer with the
 #  system compiler and no -fsanitize, which cannot link the instrumented static libraries;
 #  they test packaging and run in the normal build.
-ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix)$'
+#  Writing.CheckResultsOnAFullDiskFailAndKeepTheOldFile fakes a full disk with `ulimit -f 0`:
+#  clang's libomp (the sanitizer builds' OpenMP) registers itself in a /dev/shm file at start-up
+#  and dies of SIGBUS writing it under that limit, before hrisk runs; the normal build (GCC's
+#  libgomp) runs it.
+ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Writing\.CheckResultsOnAFullDiskFailAndKeepTheOldFile)$'
 # QUICK=1 (CI's per-change stage) also leaves out the two slowest tests under ASan, 4 minutes of
 # one core together: Cell.PredictGeneralPathAgreesWithTheFastPath (156 s) and
 # Robustness.TenMegabyteFile (90 s); the full run (no QUICK) has them.
 if [ -n "${QUICK:-}" ]; then
-  ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Cell\.PredictGeneralPathAgreesWithTheFastPath|Robustness\.TenMegabyteFile)$'
+  ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Writing\.CheckResultsOnAFullDiskFailAndKeepTheOldFile|Cell\.PredictGeneralPathAgreesWithTheFastPath|Robustness\.TenMegabyteFile)$'
 fi
 
 run_asan() {
