@@ -15,13 +15,9 @@ namespace hrisk::workcell {
 
 namespace {
 
-std::optional<TrackerSample> parse_json_line(std::string_view line, std::string& error) {
+/// The sample a parsed JSON object holds (one parse per line, whichever kind it is).
+std::optional<TrackerSample> sample_of(const nlohmann::json& j, std::string& error) {
   TrackerSample p;
-  const auto j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    error = "not a JSON object";
-    return std::nullopt;
-  }
   for (const char* key : {"t", "x", "y"})
     if (!j.contains(key) || !j[key].is_number()) {
       error = fmt::format("expected a number for \"{}\"", key);
@@ -37,6 +33,15 @@ std::optional<TrackerSample> parse_json_line(std::string_view line, std::string&
   p.id =
       j["id"].is_string() ? j["id"].get<std::string>() : std::to_string(j["id"].get<long long>());
   return p;
+}
+
+std::optional<TrackerSample> parse_json_line(std::string_view line, std::string& error) {
+  const auto j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    error = "not a JSON object";
+    return std::nullopt;
+  }
+  return sample_of(j, error);
 }
 
 std::optional<TrackerSample> parse_csv_line(std::string_view line, std::string& error) {
@@ -135,7 +140,7 @@ std::optional<InputLine> parse_json_input(std::string_view line, std::string& er
     }
     return in;
   }
-  auto p = parse_json_line(line, error);
+  auto p = sample_of(j, error);
   if (!p) return std::nullopt;
   in.kind = InputLine::Kind::sample;
   in.sample = std::move(*p);
@@ -241,9 +246,12 @@ std::string to_json_line(const TickDecision& d) {
 
 namespace {
 
+/// Whether `o` asks for nothing but the defaults (then the given rule serves as it is).
 bool same_rule_options(const DecisionOptions& o) {
-  return o.threshold == 0 && o.max_age == 0 && o.deadline_ms == 0 && o.first_sighting_speed == 0 &&
-         o.joint_speed_tolerance == 0.05;
+  const DecisionOptions d;
+  return o.threshold == d.threshold && o.max_age == d.max_age && o.deadline_ms == d.deadline_ms &&
+         o.first_sighting_speed == d.first_sighting_speed &&
+         o.joint_speed_tolerance == d.joint_speed_tolerance;
 }
 
 }  // namespace
