@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the libFuzzer harnesses of fuzz/ (docs/reliability.md), one after the other.
+# Runs the libFuzzer harnesses of fuzz/ (docs/reliability.md), FUZZ_JOBS at a time.
 #
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]     default: 60 s each, every harness
 #
@@ -10,7 +10,8 @@
 # timeout > 5 s, memory > 2 GB, leak) is saved under build-san/fuzz-findings/HARNESS/; the
 # script prints per harness the CPU time, executions, coverage and findings, and exits
 # non-zero if there was any. NICE (default 0) lowers the fuzzers' priority, JOBS the build's
-# parallelism, NO_BUILD=1 runs the harnesses as they are; FUZZ_ARGS adds libFuzzer options.
+# parallelism (and, without FUZZ_JOBS, how many harnesses run at once), NO_BUILD=1 runs the
+# harnesses as they are; FUZZ_ARGS adds libFuzzer options.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 src=$PWD
@@ -58,9 +59,13 @@ if [ -z "${NO_BUILD:-}" ]; then
     { cat build-san/fuzz-build.log; exit 1; }
 fi
 
-failed=0
-summary=()
-for h in $harnesses; do
+# One harness: its log in build-san/fuzz-$h.log, its summary line in build-san/fuzz-$h.line,
+# exit status non-zero on a finding.
+fuzz_one() {
+  local h=$1
+  local seeds corpus findings stamp log rc real user sys stat execs cov ft corp unconfirmed
+  local found cpu line
+  rm -f "build-san/fuzz-$h.line"
   seeds=build-san/fuzz-seeds/$h corpus=build-san/fuzz-corpus/$h findings=build-san/fuzz-findings/$h
   rm -rf "$seeds"
   mkdir -p "$seeds" "$corpus" "$findings"
@@ -125,14 +130,32 @@ PY
   line=$(printf '%-14s %6ss wall %6ss cpu  execs %-10s cov %-6s ft %-7s corpus %-10s findings %s' \
     "$h" "${real%.*}" "$cpu" "${execs:-?}" "${cov:-?}" "${ft:-?}" "${corp:-?}" "$found")
   [ "$unconfirmed" -gt 0 ] && line="$line (+$unconfirmed timeout or slow unit not reproduced alone: the machine was busy)"
+  echo "$line" > "build-san/fuzz-$h.line"
   echo "$line"
-  summary+=("$line")
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
-    failed=1
     echo "   rc $rc; log $log; findings in $findings:" >&2
     grep -E 'ERROR|runtime error|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -n 20 >&2 || true
+    return 1
   fi
+  return 0
+}
+
+# FUZZ_JOBS harnesses at a time (default JOBS, else 1): each fuzzer is one process on one core.
+parallel=${FUZZ_JOBS:-${JOBS:-1}}
+failed=0
+running=0
+for h in $harnesses; do
+  if [ "$running" -ge "$parallel" ]; then
+    wait -n || failed=1
+    running=$((running - 1))
+  fi
+  fuzz_one "$h" &
+  running=$((running + 1))
 done
-echo "== summary ($seconds s per harness)"
-printf '%s\n' "${summary[@]}"
+while [ "$running" -gt 0 ]; do
+  wait -n || failed=1
+  running=$((running - 1))
+done
+echo "== summary ($seconds s per harness, $parallel at a time)"
+for h in $harnesses; do cat "build-san/fuzz-$h.line" 2> /dev/null || echo "$h: no summary"; done
 exit $failed

@@ -40,11 +40,15 @@ configure_san() {
 #  and dies of SIGBUS writing it under that limit, before hrisk runs; the normal build (GCC's
 #  libgomp) runs it.
 ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Writing\.CheckResultsOnAFullDiskFailAndKeepTheOldFile)$'
-# QUICK=1 (CI's per-change stage) also leaves out the two slowest tests under ASan, 4 minutes of
-# one core together: Cell.PredictGeneralPathAgreesWithTheFastPath (156 s) and
-# Robustness.TenMegabyteFile (90 s); the full run (no QUICK) has them.
+# QUICK=1 (CI's per-change stage) also leaves out the slowest tests under ASan, each a
+# comparison of the predictor with a slower reference that the normal build runs in full (the
+# two first ~4 minutes of one core together, the other three ~2.5):
+# Cell.PredictGeneralPathAgreesWithTheFastPath (156 s), Robustness.TenMegabyteFile (90 s),
+# PredictorOnAbstraction.EqualsTheGeneralPathForWhatAGoCommitsTo and the two
+# InStepTables.PredictionsEqualTheSegmentBySegmentReference* tests; the full run (no QUICK) has
+# them.
 if [ -n "${QUICK:-}" ]; then
-  ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Writing\.CheckResultsOnAFullDiskFailAndKeepTheOldFile|Cell\.PredictGeneralPathAgreesWithTheFastPath|Robustness\.TenMegabyteFile)$'
+  ASAN_EXCLUDE='^(embedding_example|pkgconfig_prefix|Writing\.CheckResultsOnAFullDiskFailAndKeepTheOldFile|Cell\.PredictGeneralPathAgreesWithTheFastPath|Robustness\.TenMegabyteFile|PredictorOnAbstraction\.EqualsTheGeneralPathForWhatAGoCommitsTo|InStepTables\.PredictionsEqualTheSegmentBySegmentReference.*)$'
 fi
 
 run_asan() {

@@ -143,12 +143,20 @@ TEST(CellApi, SeveralPeopleShareOneBound) {
   const workcell::CollisionPredictor exact(*cell.predictor, o);
   // A person whose probability is at least θ/2 (bad ≥ 0.5θ; 0.6θ, say) and below θ: alone a
   // GO; two of them may together reach θ (the union bound is at least 2·bad ≥ θ), so HALT — the
-  // bound over the people, not the largest of them.
+  // bound over the people, not the largest of them. The scan starts near the arc the link
+  // sweeps at t = 3 s (x ≥ 1.2, y ≥ 1.5), where such places are.
   std::optional<PersonSeen> found;
-  for (double x = 0.2; x < 3.0 && !found; x += 0.05)
-    for (double y = 0.2; y < 3.0 && !found; y += 0.05) {
+  for (double x = 1.2; x < 3.0 && !found; x += 0.05)
+    for (double y = 1.5; y < 3.0 && !found; y += 0.05) {
       const PersonSeen p{"a", {x, y, 0.5, 0.5}, 3, 0, {}};
-      const auto q = exact.predict(p.state, workcell::RobotState{3.0, 1, false});
+      const workcell::RobotState at{3.0, 1, false};
+      // The cell's own predictor (early exit) first, to skip the places that cannot qualify:
+      // bad ≤ the true probability ≤ upper on any stop, so upper < θ/2 or bad ≥ θ rules it out.
+      const auto fast = cell.predictor->predict(p.state, at);
+      if (fast.status != workcell::PredictionStatus::ok || fast.upper() < 0.5 * theta ||
+          fast.bad >= theta)
+        continue;
+      const auto q = exact.predict(p.state, at);
       if (q.status == workcell::PredictionStatus::ok && q.bad >= 0.5 * theta &&
           q.upper() < 0.95 * theta)
         found = p;
