@@ -23,12 +23,22 @@ struct ReadLimits {
   /// no further than its first block, so that the parser reports the bad first line at once
   /// instead of after gigabytes (`cat /dev/zero |`). Null: no check.
   bool (*can_start)(char c) = nullptr;
+  /// Only a regular file is read (a file found rather than given: a model's siblings). It is
+  /// opened without blocking, so that a FIFO named like one (no writer) is refused at once
+  /// instead of waiting forever.
+  bool regular_only = false;
 };
 
 /// The bytes of a file: mmap for regular files (no copy, and no read of bytes nobody looks
 /// at, so a 2 GB garbage file costs nothing beyond its first bad line); read into a buffer
 /// for pipes (and where stat knows no size, /proc files, or mmap fails). Anything else (a
 /// character device such as /dev/zero, a socket, a block device) is refused at once.
+///
+/// A mapped file truncated by another process while it is read would raise SIGBUS where the
+/// reader touches a page that is gone: the first mapping installs a SIGBUS handler that, for an
+/// address inside a live mapping, writes "PATH: error: the file changed (was truncated) while
+/// it was read" to stderr and exits with status 1; any other SIGBUS keeps the action it had
+/// before (the default: a crash). docs/reliability.md, "A file truncated while it is read".
 class MappedFile {
  public:
   MappedFile() = default;
@@ -59,6 +69,7 @@ class MappedFile {
   const char* data_ = nullptr;
   std::size_t size_ = 0;
   bool mapped_ = false;
+  int slot_ = -1;  ///< the mapping's entry in the SIGBUS handler's registry
   int error_number_ = 0;
   std::string buffer_;
 };

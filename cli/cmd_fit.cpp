@@ -258,27 +258,7 @@ bool write_model(const std::string& path, const MotionModelFile& model) {
 
 /// Draws --plot; false on an error (printed).
 bool plot(const FitArgs& a) {
-  const std::string script = find_script("plot_fit.py");
-  if (script.empty()) {
-    std::cerr << "error: scripts/plot_fit.py not found (set HRISK_SCRIPTS_DIR)\n";
-    return false;
-  }
-  // The script draws into a temporary beside the plot (keeping its extension, which sets the
-  // format), renamed over it once drawn: a failed plot leaves the old one as it was.
-  const fs::path target(a.plot);
-  const fs::path temporary = base::temporary_path(target, target.extension().string());
-  const int rc = run_program({python_interpreter(), script, a.out, temporary.string(), "--pdfs",
-                              std::to_string(a.plot_pdfs)});
-  if (rc != 0) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    std::cerr << fmt::format(
-        "error: the plot script failed (exit {}); it needs Python 3 with "
-        "matplotlib (Debian: python3-matplotlib)\n",
-        rc);
-    return false;
-  }
-  if (auto e = base::commit_temporary(temporary, target)) {
+  if (auto e = draw_plot("plot_fit.py", a.plot, {a.out}, {"--pdfs", std::to_string(a.plot_pdfs)})) {
     std::cerr << *e << "\n";
     return false;
   }

@@ -10,6 +10,24 @@
 #include "cli/commands.hpp"
 #include "hrisk/version.hpp"
 
+namespace {
+
+/// What was printed must have been written: a full device or a closed pipe on stdout is an
+/// error, not a silent success (the numbers a caller reads would be missing, or the help
+/// text a script captures). `code`: the exit code so far; the result is non-zero on failure.
+int checked_stdout(int code) {
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr,
+                 "hrisk: error: cannot write the output to stdout (a full device or a "
+                 "closed pipe?)\n");
+    return code != 0 ? code : 1;
+  }
+  return code;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"hrisk: a probabilistic model checker for human-robot collision risk"};
   app.require_subcommand(1);
@@ -28,7 +46,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print to stdout and "succeed": only if the text got there.
+    return checked_stdout(app.exit(e));
   } catch (const std::bad_alloc&) {
     // Work sized from the input is estimated and refused before allocating where hrisk knows
     // how; this is the last line of defence, never a crash.
@@ -41,14 +60,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hrisk: internal error: an unknown exception\n");
     return 1;
   }
-  // What was printed must have been written: a full device or a closed pipe on stdout is an
-  // error, not a silent success (the numbers a caller reads would be missing).
-  std::cout.flush();
-  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr,
-                 "hrisk: error: cannot write the output to stdout (a full device or a "
-                 "closed pipe?)\n");
-    return exit_code != 0 ? exit_code : 1;
-  }
-  return exit_code;
+  return checked_stdout(exit_code);
 }

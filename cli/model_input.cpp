@@ -76,6 +76,11 @@ std::optional<models::Dtmc> load_model(const ModelOptions& options,
     paths.state_rewards.assign(options.state_rewards.begin(), options.state_rewards.end());
     paths.transition_rewards.assign(options.trans_rewards.begin(), options.trans_rewards.end());
   }
+  // A file given by an option is read as given (a pipe too), even where it is a sibling's name.
+  for (const auto& given : {options.lab, options.sta})
+    std::erase(paths.found, std::filesystem::path(given));
+  for (const auto* list : {&options.state_rewards, &options.trans_rewards})
+    for (const auto& given : *list) std::erase(paths.found, std::filesystem::path(given));
   return reported(models::load_prism_explicit(paths, build), warnings);
 }
 

@@ -33,25 +33,35 @@ namespace hrisk::models {
 
 ExplicitPaths sibling_paths(const std::filesystem::path& tra) {
   ExplicitPaths paths{tra, std::nullopt, std::nullopt};
-  std::error_code ec;
+  // The name itself, not what it leads to (lstat): a dangling or looping symbolic link is a
+  // sibling the load then reports, never one it skips.
+  auto there = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::exists(std::filesystem::symlink_status(p, ec));
+  };
   for (auto [ext, slot] : {std::pair{".lab", &paths.lab}, std::pair{".sta", &paths.sta}}) {
     auto p = tra;
     p.replace_extension(ext);
-    if (std::filesystem::exists(p, ec)) *slot = p;
+    if (there(p)) {
+      *slot = p;
+      paths.found.push_back(p);
+    }
   }
   for (auto [ext, list] :
        {std::pair{".srew", &paths.state_rewards}, std::pair{".trew", &paths.transition_rewards}}) {
     auto p = tra;
     p.replace_extension(ext);
-    if (std::filesystem::exists(p, ec)) {
+    if (there(p)) {
       list->push_back(p);
+      paths.found.push_back(p);
       continue;
     }
     const auto stem = tra.stem().string();
     for (int k = 1;; ++k) {
       p = tra.parent_path() / (stem + std::to_string(k) + ext);
-      if (!std::filesystem::exists(p, ec)) break;
+      if (!there(p)) break;
       list->push_back(p);
+      paths.found.push_back(p);
     }
   }
   return paths;
@@ -1196,8 +1206,11 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
     if (!path) continue;
     Reporter r{display(*path), result.issues};
     MappedFile file;
-    if (auto err = file.open(*path, MappedFile::Access::sequential,
-                             detail::model_read_limits(options.memory_limit, can_start))) {
+    if (auto err = file.open(
+            *path, MappedFile::Access::sequential,
+            detail::model_read_limits(
+                options.memory_limit, can_start,
+                std::find(paths.found.begin(), paths.found.end(), *path) != paths.found.end()))) {
       r.error(0, *err);
       return result;
     }
@@ -1217,7 +1230,7 @@ LoadResult detail::load_prism_explicit(const ExplicitPaths& paths, const BuildOp
   detail::warn_fixed_deadlocks(*model, tra_file, result.issues);
   warn_ignored_reward_siblings(paths, result.issues);
   if (!detail::attach_reward_files(paths.state_rewards, paths.transition_rewards, *model,
-                                   result.issues))
+                                   result.issues, paths.found))
     return result;
   result.model = std::move(model);
   return result;

@@ -29,11 +29,17 @@ struct ExplicitPaths {
   /// not name it differently.
   std::vector<std::filesystem::path> state_rewards = {};
   std::vector<std::filesystem::path> transition_rewards = {};
+  /// The paths above that were found beside the `.tra` rather than given (sibling_paths): read
+  /// only if they are regular files, so that a FIFO named `model.lab` is refused instead of
+  /// blocking the load forever.
+  std::vector<std::filesystem::path> found = {};
 };
 
 /// `model.tra` -> with the files beside it that exist: `model.lab`, `model.sta`, and the
 /// reward files as PRISM exports them: `model.srew`, or else `model1.srew`, `model2.srew`, ...
-/// up to the first missing number (the same for `.trew`).
+/// up to the first missing number (the same for `.trew`); all of them listed in `found`. A name
+/// that exists only as a symbolic link that leads nowhere (dangling, a loop) is taken too, so
+/// that the load names it instead of leaving its labels out silently.
 ExplicitPaths sibling_paths(const std::filesystem::path& tra);
 
 struct LoadResult {

@@ -246,7 +246,8 @@ bool read_transition_rewards(std::string_view text, const TransitionMatrix& tran
 
 bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
                          const std::vector<std::filesystem::path>& transition_files, Dtmc& model,
-                         std::vector<FileIssue>& issues) {
+                         std::vector<FileIssue>& issues,
+                         const std::vector<std::filesystem::path>& found) {
   const std::size_t count = std::max(state_files.size(), transition_files.size());
   for (std::size_t i = 0; i < count; ++i) {
     RewardFile state, transition;
@@ -255,8 +256,10 @@ bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
       if (i >= files.size()) continue;
       Reporter r{files[i].string(), issues};
       base::MappedFile file;
-      if (auto err = file.open(files[i], base::MappedFile::Access::sequential,
-                               model_read_limits(0, &can_start_numbers))) {
+      if (auto err = file.open(
+              files[i], base::MappedFile::Access::sequential,
+              model_read_limits(0, &can_start_numbers,
+                                std::find(found.begin(), found.end(), files[i]) != found.end()))) {
         r.error(0, *err);
         return false;
       }

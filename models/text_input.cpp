@@ -57,9 +57,10 @@ bool can_start_drn(char c) {
   return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '@' || c == '/';
 }
 
-base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char)) {
+base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char), bool found) {
   return {.max_stream_bytes = memory_limit > 0 ? memory_limit : base::physical_memory(),
-          .can_start = can_start};
+          .can_start = can_start,
+          .regular_only = found};
 }
 
 bool Lines::next(std::string_view& line) {

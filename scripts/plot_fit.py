@@ -9,10 +9,16 @@ import json
 import math
 import sys
 
-import matplotlib
+# Exit codes hrisk tells apart (cli/scripts.cpp, draw_plot): 3 matplotlib cannot be imported,
+# 4 the plot cannot be written, 5 no plot format for the output's extension.
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+except ImportError as e:
+    print(f"plot_fit.py: matplotlib cannot be imported: {e}", file=sys.stderr)
+    sys.exit(3)
 
 
 def kernel_pdf(kernels, lower, upper, xs):
@@ -92,7 +98,13 @@ def main():
     fig.suptitle(f"Next body-frame acceleration, data pmf and fits (dt = {m['dt']} s; "
                  "KS at histogram edges, * = selected by held-out likelihood)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(a.out, dpi=110)
+    try:
+        fig.savefig(a.out, dpi=110)
+    except OSError as e:
+        print(f"plot_fit.py: cannot write the plot: {e.strerror or e}", file=sys.stderr)
+        return 4
+    except ValueError:  # matplotlib's "Format 'x' is not supported"
+        return 5
     return 0
 
 

@@ -9,10 +9,16 @@ Right: |DTMC - MC| against dx (log-log), the discretisation error. Needs matplot
 import csv
 import sys
 
-import matplotlib
+# Exit codes hrisk tells apart (cli/scripts.cpp, draw_plot): 3 matplotlib cannot be imported,
+# 4 the plot cannot be written, 5 no plot format for the output's extension.
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+except ImportError as e:
+    print(f"plot_grid_study.py: matplotlib cannot be imported: {e}", file=sys.stderr)
+    sys.exit(3)
 
 
 def main():
@@ -53,7 +59,13 @@ def main():
     b.set_title("Discretisation error")
     b.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(sys.argv[2], dpi=120)
+    try:
+        fig.savefig(sys.argv[2], dpi=120)
+    except OSError as e:
+        print(f"plot_grid_study.py: cannot write the plot: {e.strerror or e}", file=sys.stderr)
+        return 4
+    except ValueError:  # matplotlib's "Format 'x' is not supported"
+        return 5
     return 0
 
 

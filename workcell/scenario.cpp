@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include "base/mapped_file.hpp"
@@ -560,6 +561,47 @@ void check_sizes(Reader& r, const YAML::Node& root, const Scenario& s) {
                 " m (the sweep would sample the link's path that finely)");
 }
 
+/// m/s: the fastest a person runs (a sprinter's top speed is about 12.4 m/s), for the
+/// relative-speed threshold, which the scenario cannot hold against the abstraction's speeds.
+constexpr double kFastestPerson = 12.5;
+
+/// Thresholds that parse but mean nothing: one at or above the fastest any contact can be makes
+/// every contact harmless, so no prediction would ever halt (robot_speed: 3 on a 2.25 m/s arm).
+void check_thresholds(Reader& r, const YAML::Node& root, const Scenario& s) {
+  // The fastest point of the link is its tip at full reach, both joints at the fastest speed
+  // class's limits (point_velocity: the tangential and the radial part are orthogonal).
+  const TaskProgram& p = s.program;
+  const double scale = std::max(p.fast.speed, p.slow.speed);
+  const double omega = scale * p.limits.theta.max_speed, rho_dot = scale * p.limits.rho.max_speed;
+  const double top = std::hypot(s.robot.rho_max * omega, rho_dot);
+  const YAML::Node th = root["thresholds"];
+  auto mark = [&](const char* key) {
+    if (th[key].IsDefined()) return th[key].Mark();
+    for (auto it = root.begin(); it != root.end(); ++it)  // a default: at 'thresholds:'
+      if (it->first.Scalar() == "thresholds") return it->first.Mark();
+    return th.Mark();
+  };
+  auto given = [&](const char* key, double v) {
+    return number_text(v) + " m/s" + (th[key].IsDefined() ? "" : " (the default)");
+  };
+  const std::string arm = "the arm's top speed, " + number_text(top) +
+                          " m/s (its tip at full reach, " + number_text(s.robot.rho_max) +
+                          " m, at the fastest speed class's joint limits)";
+  if (s.robot_speed_threshold >= top)
+    r.error(mark("robot_speed"),
+            "'thresholds.robot_speed' = " + given("robot_speed", s.robot_speed_threshold) +
+                " is at or above " + arm +
+                ": no contact would count as an impact; expected a speed below " +
+                number_text(top) + " m/s");
+  if (s.relative_speed_threshold >= top + kFastestPerson)
+    r.error(mark("relative_speed"),
+            "'thresholds.relative_speed' = " + given("relative_speed", s.relative_speed_threshold) +
+                " is at or above " + arm + " plus a sprinting person's (" +
+                number_text(kFastestPerson) +
+                " m/s): no contact would count as an impact; expected a speed below " +
+                number_text(top + kFastestPerson) + " m/s");
+}
+
 void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
   if (!r.mapping(
           root, "",
@@ -649,6 +691,7 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                                               ") lies outside the workspace");
   if (auto task = r.child(root, "task", "")) read_task(r, *task, s, robot_ok);
   if (!r.failed()) check_sizes(r, root, s);
+  if (!r.failed()) check_thresholds(r, root, s);
   // The horizon sizes the predictor's tables and every prediction: bound it where it enters.
   if (!r.failed() && s.steps() > kMaxHorizonSteps)
     r.error(root["stop_time"].Mark(),
@@ -660,14 +703,87 @@ void read_scenario(Reader& r, const YAML::Node& root, Scenario& s) {
                 "); at most " + std::to_string(kMaxHorizonSteps) + " are supported");
 }
 
+/// Lists and mappings nested deeper than this are refused: a scenario nests four levels at most
+/// (braking.profile), and yaml-cpp throws at 499 levels with only "bad file" to say.
+constexpr int kMaxNesting = 64;
+
+/// Where the flow collections ('[', '{') of `text` first nest deeper than kMaxNesting, or
+/// null: found before yaml-cpp, whose error for it says neither what nor (in flow style)
+/// where. Quoted scalars and comments are skipped; a bracket inside a plain scalar (`a[1]`)
+/// opens nothing.
+std::optional<YAML::Mark> too_deep(const std::string& text) {
+  int depth = 0, line = 0;
+  std::size_t line_start = 0;
+  char before = '\n';  // the last character that is not a blank, '\n' at a line's start
+  auto next_line = [&](std::size_t i) {
+    ++line;
+    line_start = i + 1;
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      next_line(i);
+      before = '\n';
+      continue;
+    }
+    if (c == ' ' || c == '\t') continue;
+    const bool value_start = before == '\n' || before == '[' || before == '{' || before == ',' ||
+                             before == ':' || before == '-' || before == '?';
+    if (c == '#' && (before == '\n' || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;  // a comment, to the line's end
+      continue;
+    }
+    if ((c == '"' || c == '\'') && value_start) {  // a quoted scalar, to its closing quote
+      for (++i; i < text.size(); ++i) {
+        if (text[i] == '\n') {
+          next_line(i);
+        } else if (c == '"' && text[i] == '\\') {
+          ++i;
+        } else if (text[i] == c) {
+          if (c == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+            ++i;  // '' inside single quotes
+            continue;
+          }
+          break;
+        }
+      }
+      before = c;
+      continue;
+    }
+    const bool opens = (c == '[' || c == '{') && value_start;
+    if (opens && ++depth > kMaxNesting) {
+      YAML::Mark at;
+      at.pos = static_cast<int>(i);
+      at.line = line;
+      at.column = static_cast<int>(i - line_start);
+      return at;
+    }
+    if ((c == ']' || c == '}') && depth > 0) --depth;
+    before = opens || (c != '[' && c != '{') ? c : 'a';  // `a[[`: all part of one scalar
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 ScenarioResult parse_scenario(const std::string& text, const std::string& file) {
   Reader reader(file, text);
   ScenarioResult result;
   YAML::Node root;
+  const std::string deep = "lists and mappings nested deeper than " + std::to_string(kMaxNesting) +
+                           " levels; a scenario nests a few (is it the right file?)";
+  if (const auto mark = too_deep(text)) {
+    reader.error(*mark, deep);
+    result.issues = reader.take_issues();
+    return result;
+  }
   try {
     root = YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    // Block style (indentation) nested ~500 levels: yaml-cpp's limit; its mark is near.
+    reader.error(e.mark, deep);
+    result.issues = reader.take_issues();
+    return result;
   } catch (const YAML::ParserException& e) {
     reader.error(e.mark, "invalid YAML: " + e.msg);
     result.issues = reader.take_issues();

@@ -40,8 +40,10 @@ bool read_transition_rewards(std::string_view text, const TransitionMatrix& tran
 /// Adds the reward structures of `state_files` and `transition_files` to `model`: the i-th
 /// file of each list together make structure i (PRISM's -importstaterewards and
 /// -importtransrewards), named by their headers. False (errors in `issues`) if any is bad.
+/// Files among `found` (found beside the model, not given) are read only if regular files.
 bool attach_reward_files(const std::vector<std::filesystem::path>& state_files,
                          const std::vector<std::filesystem::path>& transition_files, Dtmc& model,
-                         std::vector<FileIssue>& issues);
+                         std::vector<FileIssue>& issues,
+                         const std::vector<std::filesystem::path>& found = {});
 
 }  // namespace hrisk::models::detail

@@ -74,7 +74,10 @@ bool can_start_drn(char c);
 
 /// The limits of a model file: a pipe may give at most `memory_limit` bytes (0: the
 /// machine's physical memory), since a buffer beyond it could not hold the model either.
-base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char));
+/// `found`: the file was found beside the model, not given (ExplicitPaths::found): a regular
+/// file only.
+base::ReadLimits model_read_limits(std::size_t memory_limit, bool (*can_start)(char),
+                                   bool found = false);
 
 /// Collects the issues of one file.
 struct Reporter {

@@ -5,6 +5,7 @@
 // with /dev/full.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -264,6 +265,81 @@ TEST_F(Writing, SimulateOnAFullDiskFailsAndKeepsTheOldOutputs) {
                                  path("out/outcomes.json")))
       << err_;
   EXPECT_EQ(read(path("out/outcomes.json")), read(kModel));
+}
+
+// `fit --plot /sys/p.png` and `validate --plot DIR` printed a Python traceback and "it needs
+// Python 3 with matplotlib" although matplotlib was there: the cause was the write. A target that
+// cannot be written, a failed write inside the script, a missing matplotlib and a format the
+// extension does not name each say so.
+TEST_F(Writing, APlotThatCannotBeWrittenSaysWhyNotThatMatplotlibIsMissing) {
+  const std::string fit =
+      "fit " + kExamples + "trajectories.csv --out " + path("m.json") + " --plot ";
+  fs::create_directory(path("folder"));
+  write("afile", "");
+  for (const auto& [target, why] : {std::pair{path("folder"), "it is a folder"},
+                                    std::pair{path("afile/p.png"), "Not a directory"},
+                                    std::pair{path("nowhere/p.png"), "No such file or directory"},
+                                    std::pair{std::string("/dev/null"), "not a regular file"}}) {
+    EXPECT_EQ(hrisk(fit + target), 1) << target;
+    EXPECT_EQ(err_, target + ": error: cannot write the plot: " + why + "\n");
+  }
+  EXPECT_EQ(temporaries(dir_), 0);
+  // validate: the same, after its grid study.
+  ASSERT_EQ(hrisk("abstract " + kModel + " --dx 0.2 --dt 0.4 --out " + path("a.hra")), 0) << err_;
+  EXPECT_EQ(hrisk("validate " + path("a.hra") + " --model " + kModel +
+                  " --samples 2000 --steps 2 --sweep-dx 0.2 --plot " + path("folder")),
+            1);
+  EXPECT_TRUE(err_.ends_with(path("folder") + ": error: cannot write the plot: it is a folder\n"))
+      << err_;
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed";
+  // A Python without matplotlib (no site-packages), and one that cannot write a byte to a file
+  // (its stderr is a pipe here, through sh()).
+  write("bare-python", "#!/bin/sh\nexec /usr/bin/python3 -S \"$@\"\n");
+  write("full-python", "#!/bin/sh\nulimit -f 0\ntrap '' XFSZ\nexec /usr/bin/python3 \"$@\"\n");
+  fs::permissions(path("bare-python"), fs::perms::owner_all);
+  fs::permissions(path("full-python"), fs::perms::owner_all);
+  // In a subshell: sh() sends stderr to the pipe after the subshell's stdout is redirected.
+  CommandRun r = sh("(HRISK_PYTHON=" + path("bare-python") + " " + hrisk_binary() + " " + fit +
+                    path("p.png") + " > /dev/null)");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.out, "error: the plot needs Python 3 with matplotlib, which " +
+                                  path("bare-python") + " cannot import"))
+      << r.out;
+  r = sh("(HRISK_PYTHON=" + path("full-python") + " " + hrisk_binary() + " " + fit + path("p.png") +
+         " > /dev/null)");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out,
+            "plot_fit.py: cannot write the plot: File too large\n"
+            "error: the plot could not be written to " +
+                path("p.png") + "\n");
+  EXPECT_FALSE(fs::exists(path("p.png")));
+  // The format comes from the extension.
+  EXPECT_EQ(hrisk(fit + path("plot")), 1);
+  EXPECT_EQ(err_, path("plot") +
+                      ": error: the plot's format is its extension, and it has none (use .png, "
+                      ".svg or .pdf)\n");
+  EXPECT_EQ(hrisk(fit + path("plot.docx")), 1);
+  EXPECT_EQ(err_, path("plot.docx") +
+                      ": error: the plot's format is its extension, and '.docx' is none (use "
+                      ".png, .svg or .pdf)\n");
+  EXPECT_EQ(temporaries(dir_), 0);
+}
+
+// --help and --version print to stdout too: a full device there is an error, as for any command
+// (they exited 0 with nothing written), while to a working stdout they still succeed.
+TEST_F(Writing, HelpAndVersionToAFullDeviceFail) {
+  if (!has_full_device()) GTEST_SKIP() << "no /dev/full on this machine";
+  for (const std::string args : {"--help", "check --help", "--version", "info -h"}) {
+    const CommandRun r = sh("(" + hrisk_binary() + " " + args + " > /dev/full)");
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
+    EXPECT_EQ(r.out,
+              "hrisk: error: cannot write the output to stdout (a full device or a closed "
+              "pipe?)\n")
+        << args;
+    EXPECT_EQ(hrisk(args), 0) << args << "\n" << err_;
+    EXPECT_FALSE(out_.empty()) << args;
+  }
 }
 
 }  // namespace

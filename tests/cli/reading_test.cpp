@@ -1,13 +1,20 @@
 // What the commands read: a device is refused at once, an endless pipe stops at its first bad
-// byte, `.sta` integers stay exact through check and export, a `.pctl` may start with a BOM.
+// byte, `.sta` integers stay exact through check and export, a `.pctl` may start with a BOM, a
+// sibling that is no regular file (a FIFO, a link to nothing) is named.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <filesystem>
 #include <string>
 
 #include "tests/cli/run.hpp"
 
 namespace hrisk::testing {
 namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kExamples = HRISK_SOURCE_DIR "/examples/";
 
 class Reading : public CommandTest {};
 
@@ -61,6 +68,40 @@ TEST_F(Reading, APropertyFileMayStartWithAByteOrderMark) {
             0)
       << err_;
   EXPECT_NE(out_.find("Result: 0.1666666"), std::string::npos) << out_;
+}
+
+// `mkfifo die.lab` beside die.tra made `info` and `check` wait forever; a dangling `die.lab`
+// link was skipped silently (no labels, exit 0). Either sibling is now an error naming it.
+TEST_F(Reading, ASiblingThatIsAFifoOrALinkToNothingIsAnErrorNamingIt) {
+  fs::copy_file(kExamples + "die.tra", path("die.tra"));
+  ASSERT_EQ(mkfifo(path("die.lab").c_str(), 0600), 0);
+  const std::string fifo_error =
+      path("die.lab") +
+      ": error: not a regular file (a pipe); a file found beside the model is read only when it "
+      "is a regular file (name it explicitly to read a pipe)\n";
+  // timeout(1): a hang fails with 124 instead of stalling the suite.
+  auto r = sh("timeout 60 " + hrisk_binary() + " info " + path("die.tra"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, fifo_error);
+  r = sh("timeout 60 " + hrisk_binary() + " check " + path("die.tra") + " --props " + kExamples +
+         "die.pctl");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out, fifo_error);
+  // --lab names another file: the FIFO is no sibling of this load.
+  r = sh("timeout 60 " + hrisk_binary() + " info " + path("die.tra") + " --lab " + kExamples +
+         "die.lab");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  fs::remove(path("die.lab"));
+  fs::create_symlink("nowhere", path("die.lab"));
+  EXPECT_EQ(hrisk("info " + path("die.tra")), 1);
+  EXPECT_EQ(err_, path("die.lab") +
+                      ": error: cannot open: a symbolic link to a missing file (nowhere)\n");
+  fs::remove(path("die.lab"));
+  fs::create_symlink("die.sta", path("die.sta"));
+  EXPECT_EQ(hrisk("check " + path("die.tra") + " --props " + kExamples + "die.pctl"), 1);
+  EXPECT_EQ(err_, path("die.sta") +
+                      ": error: cannot open: a symbolic link that loops (too many levels of "
+                      "symbolic links)\n");
 }
 
 }  // namespace

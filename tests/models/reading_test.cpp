@@ -4,15 +4,22 @@
 // beside the model that is not read is named.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include "base/mapped_file.hpp"
+#include "models/detail/prism_explicit_parts.hpp"
+#include "models/detail/text_input.hpp"
 #include "models/prism_explicit.hpp"
 #include "models/storm_drn.hpp"
 #include "tests/support/temp_dir.hpp"
@@ -203,6 +210,147 @@ TEST(Reading, ANumberedRewardFileBesideTheModelsOwnIsNamedNotIgnoredSilently) {
             "m1.srew: warning: not read: m.srew is the model's state reward file, and a numbered "
             "file is read only where there is none (PRISM exports one or the other); give the "
             "reward files explicitly to read m1.srew\n");
+}
+
+/// Loads `paths` on a thread, failing (and unblocking it through a writer on `fifo`) if it does
+/// not return within 30 s: a load that blocks on a FIFO must fail the test, not hang it.
+LoadResult load_or_unblock(const ExplicitPaths& paths, const std::filesystem::path& fifo) {
+  std::promise<LoadResult> promise;
+  auto future = promise.get_future();
+  std::thread loader([&] { promise.set_value(load_prism_explicit(paths)); });
+  if (future.wait_for(std::chrono::seconds(30)) != std::future_status::ready) {
+    ADD_FAILURE() << "the load blocked on " << fifo;
+    ::close(::open(fifo.c_str(), O_WRONLY));  // the blocked open returns, then reads the end
+  }
+  loader.join();
+  return future.get();
+}
+
+// A FIFO named like a sibling (`mkfifo die.lab`, no writer) blocked the load forever: a file
+// found beside the model must be a regular file, and is opened without blocking.
+TEST(Reading, ASiblingThatIsAFifoIsRefusedAtOnceAndNamed) {
+  for (const std::string name : {"m.lab", "m.sta", "m.srew", "m.trew", "m1.srew"}) {
+    TempDir dir;
+    const auto tra = dir.write("m.tra", kTra);
+    const auto fifo = dir.path() / name;
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const LoadResult r = load_or_unblock(sibling_paths(tra), fifo);
+    EXPECT_FALSE(r.model) << name;
+    EXPECT_EQ(issues_text(dir, r),
+              name +
+                  ": error: not a regular file (a pipe); a file found beside the model is read "
+                  "only when it is a regular file (name it explicitly to read a pipe)\n");
+  }
+  // Given, not found: a pipe is read as before, also under a sibling's name.
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  Fifo lab(dir, "m.lab", "0=\"init\" 1=\"deadlock\" 2=\"done\"\n0: 0 2\n", "", false);
+  ExplicitPaths paths{tra, lab.path(), std::nullopt};
+  const LoadResult r = load_prism_explicit(paths);
+  ASSERT_TRUE(r.model) << issues_text(dir, r);
+  EXPECT_NE(r.model->find_label("done"), nullptr);
+}
+
+// A sibling that is a dangling or looping symbolic link was skipped silently (the model loaded
+// without its labels): the name is there, so the load says why it does not open.
+TEST(Reading, ASiblingSymbolicLinkThatLeadsNowhereIsAnErrorNamingIt) {
+  TempDir dir;
+  const auto tra = dir.write("m.tra", kTra);
+  std::filesystem::create_symlink("nowhere", dir.path() / "m.lab");
+  LoadResult r = load_prism_explicit(sibling_paths(tra));
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(issues_text(dir, r),
+            "m.lab: error: cannot open: a symbolic link to a missing file (nowhere)\n");
+  std::filesystem::remove(dir.path() / "m.lab");
+  std::filesystem::create_symlink("m.sta", dir.path() / "m.sta");
+  r = load_prism_explicit(sibling_paths(tra));
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(issues_text(dir, r),
+            "m.sta: error: cannot open: a symbolic link that loops (too many levels of symbolic "
+            "links)\n");
+  std::filesystem::remove(dir.path() / "m.sta");
+  std::filesystem::create_symlink(dir.path() / "gone.srew", dir.path() / "m1.srew");
+  r = load_prism_explicit(sibling_paths(tra));
+  EXPECT_FALSE(r.model);
+  EXPECT_EQ(issues_text(dir, r),
+            "m1.srew: error: cannot open: a symbolic link to a missing file (gone.srew)\n");
+  // A link to a regular file is read as the file.
+  std::filesystem::remove(dir.path() / "m1.srew");
+  dir.write("real.lab", "0=\"init\" 1=\"deadlock\" 2=\"done\"\n0: 0 2\n");
+  std::filesystem::create_symlink("real.lab", dir.path() / "m.lab");
+  r = load_prism_explicit(sibling_paths(tra));
+  ASSERT_TRUE(r.model) << issues_text(dir, r);
+  EXPECT_NE(r.model->find_label("done"), nullptr);
+}
+
+// A mapped model file truncated by another process while it is read (a 115 MB .tra cut 0.1 s
+// into `hrisk info`) raised SIGBUS, rc 135. Made deterministic: the file is mapped, truncated
+// by the test itself, and then read by the .lab parser, in a child process; the SIGBUS handler
+// names the file and exits 1.
+TEST(ReadingDeathTest, AFileTruncatedWhileItIsReadIsAnErrorNamingIt) {
+  GTEST_FLAG_SET(death_test_style, "fast");  // forked: the child sees this TempDir
+  TempDir dir;
+  std::string text = "0=\"init\" 1=\"deadlock\" 2=\"done\"\n";
+  for (std::size_t s = 0; text.size() < (std::size_t{1} << 16); ++s)
+    text += std::to_string(s) + ": 2\n";
+  const auto lab = dir.write("m.lab", text);
+  // Matched whole: a Matcher from a string is equality (a bare string would be a regex).
+  const ::testing::Matcher<const std::string&> message(
+      lab.string() + ": error: the file changed (was truncated) while it was read\n");
+  auto read_truncated = [&] {
+    base::MappedFile file;
+    if (file.open(lab) || !file.mapped()) _exit(2);
+    if (::truncate(lab.c_str(), 0) != 0) _exit(3);
+    std::vector<FileIssue> issues;
+    detail::Reporter r{lab.string(), issues};
+    (void)detail::parse_lab(file.text(), 1 << 20, r);
+    _exit(4);  // read to the end without a fault: the test proves nothing
+  };
+  EXPECT_EXIT(read_truncated(), ::testing::ExitedWithCode(1), message);
+}
+
+// Only a fault in a live mapping is the file's: any other SIGBUS keeps its default action.
+TEST(ReadingDeathTest, AnyOtherSigbusStillKillsTheProcess) {
+  GTEST_FLAG_SET(death_test_style, "fast");  // forked: the child sees this TempDir
+  TempDir dir;
+  const auto path = dir.write("m.tra", std::string(1 << 16, '1'));
+  EXPECT_EXIT(
+      {
+        base::MappedFile file;  // installs the handler
+        if (file.open(path) || !file.mapped()) _exit(2);
+        raise(SIGBUS);  // sent, not a fault
+        _exit(3);
+      },
+      ::testing::KilledBySignal(SIGBUS), "");
+  EXPECT_EXIT(
+      {
+        base::MappedFile file;
+        if (file.open(path) || !file.mapped()) _exit(2);
+        // A mapping of its own, not MappedFile's: its fault is not the handler's to explain.
+        const int fd = ::open(path.c_str(), O_RDONLY);
+        const void* mapping = mmap(nullptr, 1 << 16, PROT_READ, MAP_PRIVATE, fd, 0);
+        const auto* p = static_cast<const volatile char*>(mapping);
+        if (::truncate(path.c_str(), 0) != 0) _exit(3);
+        (void)p[1 << 15];
+        _exit(4);
+      },
+      ::testing::KilledBySignal(SIGBUS), "");
+  // After a MappedFile is closed, its range is no longer the handler's: a raw mapping the
+  // kernel places at the same address (it reuses the hole) faults as any other.
+  dir.write("m.tra", std::string(1 << 16, '1'));  // the child above truncated it
+  auto fault_where_a_closed_mapping_was = [&] {
+    base::MappedFile file;
+    if (file.open(path) || !file.mapped()) _exit(2);
+    void* was = const_cast<char*>(file.text().data());
+    file.close();
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    const void* mapping = mmap(was, 1 << 16, PROT_READ, MAP_PRIVATE, fd, 0);
+    if (mapping != was) _exit(3);  // the hint not taken: nothing to show
+    if (::truncate(path.c_str(), 0) != 0) _exit(4);
+    (void)static_cast<const volatile char*>(mapping)[1 << 15];
+    _exit(5);
+  };
+  EXPECT_EXIT(fault_where_a_closed_mapping_was(), ::testing::KilledBySignal(SIGBUS), "");
 }
 
 }  // namespace

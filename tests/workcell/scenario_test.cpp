@@ -207,6 +207,69 @@ TEST(ScenarioErrors, ValuesThatParseButMeanNothing) {
   EXPECT_EQ(errors(edited("work: {theta: 90, rho: 1.0}", "work: {theta: -360, rho: 1.0}")), "");
 }
 
+// A threshold at or above the fastest a contact can be makes every contact harmless: the
+// robot-speed rule never sees an impact, every prediction is P = 0 and GO beside the arm
+// (robot_speed: 3 on a 2.25 m/s arm). The arm's top speed is its tip at full reach with both
+// joints at their limits: hypot(1.2 m * 90 deg/s, 0.5 m/s) = 1.95014 m/s here.
+TEST(ScenarioErrors, ThresholdsThatNoContactReaches) {
+  EXPECT_EQ(errors(edited("relative_speed: 0.2", "relative_speed: 0.2\n  robot_speed: 3")),
+            "cell.yaml:12:16: error: 'thresholds.robot_speed' = 3 m/s is at or above the arm's "
+            "top speed, 1.95014 m/s (its tip at full reach, 1.2 m, at the fastest speed class's "
+            "joint limits): no contact would count as an impact; expected a speed below 1.95014 "
+            "m/s\n"
+            "    robot_speed: 3\n"
+            "                 ^\n");
+  auto first_line = [](const std::string& e) { return e.substr(0, e.find('\n')); };
+  EXPECT_EQ(first_line(errors(edited("relative_speed: 0.2", "relative_speed: 1e9"))),
+            "cell.yaml:11:19: error: 'thresholds.relative_speed' = 1e+09 m/s is at or above the "
+            "arm's top speed, 1.95014 m/s (its tip at full reach, 1.2 m, at the fastest speed "
+            "class's joint limits) plus a sprinting person's (12.5 m/s): no contact would count "
+            "as an impact; expected a speed below 14.4501 m/s");
+  // The default robot_speed (0.25 m/s) on an arm that never moves that fast: at 'thresholds'.
+  EXPECT_EQ(first_line(errors(edited("theta: {speed: 90, accel: 180}\n    rho: {speed: 0.5,",
+                                     "theta: {speed: 5, accel: 180}\n    rho: {speed: 0.05,"))),
+            "cell.yaml:10:1: error: 'thresholds.robot_speed' = 0.25 m/s (the default) is at or "
+            "above the arm's top speed, 0.116044 m/s (its tip at full reach, 1.2 m, at the "
+            "fastest speed class's joint limits): no contact would count as an impact; expected "
+            "a speed below 0.116044 m/s");
+  // The fastest speed class sets the top speed: twice the limits, twice the speed.
+  EXPECT_EQ(errors(edited("relative_speed: 0.2", "relative_speed: 0.2\n  robot_speed: 3") +
+                   "  speed_classes:\n    fast: {speed: 2, accel: 1}\n"),
+            "");
+  // Just below the top speeds: accepted.
+  EXPECT_EQ(errors(edited("relative_speed: 0.2", "relative_speed: 14.45\n  robot_speed: 1.95")),
+            "");
+  EXPECT_NE(errors(edited("relative_speed: 0.2", "relative_speed: 0.2\n  robot_speed: 1.9502")),
+            "");
+}
+
+// 100k nested '[' gave only "invalid YAML: bad file" (yaml-cpp's depth guard, at the end of the
+// file): nesting beyond any scenario's is refused at the bracket that goes too deep.
+TEST(ScenarioErrors, NestingDeeperThanAnyScenarioIsLocated) {
+  auto first_line = [](const std::string& e) { return e.substr(0, e.find('\n')); };
+  const std::string deep =
+      "error: lists and mappings nested deeper than 64 levels; a scenario nests a few (is it the "
+      "right file?)";
+  EXPECT_EQ(first_line(errors(minimal + "deep: " + std::string(100000, '['))),
+            "cell.yaml:33:71: " + deep);
+  std::string maps = "deep: ";
+  for (int i = 0; i < 20000; ++i) maps += "{a: ";
+  EXPECT_EQ(first_line(errors(minimal + maps)), "cell.yaml:33:263: " + deep);
+  // Over lines, behind a comment and a quoted scalar: the 65th opening bracket, where it is.
+  std::string spread = "deep:\n  # [[[[ not nesting\n  - ['[[[[', \"[[ \\\" [[\",\n";
+  for (int i = 0; i < 70; ++i) spread += "    [\n";
+  EXPECT_EQ(first_line(errors(minimal + spread)), "cell.yaml:99:5: " + deep);
+  // Brackets inside plain scalars, quotes and comments open nothing.
+  EXPECT_EQ(errors(edited("  radius: 0.3\n", "  radius: 0.3 # " + std::string(100, '[') + "\n") +
+                   "name: a" + std::string(100, '[') + "\n"),
+            "");
+  EXPECT_EQ(errors(minimal + "name: '" + std::string(100, '[') + "'\n"), "");
+  // Block style nested as deep: yaml-cpp's own limit (499 levels), at the key that reaches it.
+  std::string block = "deep:\n";
+  for (int i = 1; i < 600; ++i) block += std::string(i, ' ') + "k:\n";
+  EXPECT_EQ(first_line(errors(minimal + block)), "cell.yaml:531:501: " + deep);  // level 499
+}
+
 TEST(ScenarioErrors, UnknownKeys) {
   EXPECT_EQ(errors(edited("link_width: 0.1", "link_widht: 0.1")),
             "cell.yaml:15:3: error: unknown key 'link_widht' in 'robot'; did you mean "
