@@ -108,6 +108,10 @@ class Checker {
     result.method = top_method_;
     result.iterations = top_iterations_;
     result.error_bound = top_error_bound_;
+    if (top_error_bound_) {
+      result.row_sum_error = std::min(top_row_sum_error_, *top_error_bound_);
+      result.row_defect = top_row_defect_;
+    }
     if (op.comparison == p::Comparison::query) {
       result.values = std::move(probs);
       summarise_initial(result);
@@ -207,6 +211,10 @@ class Checker {
     result.method = top_method_;
     result.iterations = top_iterations_;
     result.error_bound = top_error_bound_;
+    if (top_error_bound_) {
+      result.row_sum_error = std::min(top_row_sum_error_, *top_error_bound_);
+      result.row_defect = top_row_defect_;
+    }
     if (comparison == p::Comparison::query) {
       result.values = std::move(values);
       summarise_initial(result);
@@ -356,6 +364,8 @@ class Checker {
       top_error_bound_.reset();
     else
       top_error_bound_ = solved.error_bound;
+    top_row_sum_error_ = solved.row_sum_error;
+    top_row_defect_ = solved.row_defect;
     return solved;
   }
 
@@ -406,10 +416,24 @@ class Checker {
       method = solved.method;
       iterations = solved.iterations;
       if (solved.method != "graph") {
-        double bound = 0;
-        for (auto s : model_.initial_states())
+        double bound = 0, share = 0;
+        for (auto s : model_.initial_states()) {
           bound = std::max({bound, solved.upper[s] - x[s], x[s] - solved.lower[s]});
-        top_error_bound_ = path.lower > 0 ? solved.error_bound : bound;
+          share = std::max(share, solved.defect[s]);
+        }
+        top_row_defect_ = solved.row_defect;
+        top_row_sum_error_ = share;
+        if (path.lower > 0) {
+          // The further `lower` products: with e the error before one, P' y' - P y =
+          // P (y' - y) + (P' - P) y' is at most (1 + delta) e + delta, so e + 1 grows by
+          // 1 + delta a step (to at most 1: these are probabilities).
+          const double delta = solved.row_defect;
+          const double grown =
+              delta > 0 ? std::expm1(static_cast<double>(path.lower) * std::log1p(delta)) : 0;
+          bound = std::min(1.0, solved.error_bound + (1 + solved.error_bound) * grown);
+          top_row_sum_error_ = std::min(1.0, share + (1 + share) * grown);
+        }
+        top_error_bound_ = bound;
       }
       // U[a, inf): a further `lower` steps in which phi must hold. The products stop early at
       // a fixed point (identical iterates stay identical); a bound that reaches none within
@@ -448,6 +472,7 @@ class Checker {
   std::string top_method_;
   std::size_t top_iterations_ = 0;
   std::optional<double> top_error_bound_;
+  double top_row_sum_error_ = 0, top_row_defect_ = 0;  // see Result::row_sum_error
 };
 
 }  // namespace

@@ -56,6 +56,11 @@ struct Result {
   /// initial states; nested operators' bounds are not propagated). Absent for the bounded
   /// and graph methods, exact up to floating-point rounding.
   std::optional<double> error_bound;
+  /// With an error bound: the part of it owed to rows of the model that sum to 1 only within
+  /// the loader's tolerance (their error grows with the expected time spent in the solved
+  /// states; see checker/linear_solve.hpp), and the largest such |1 - row sum|. 0 when every
+  /// solved row sums to 1 within its rounding (see checker/linear_solve.hpp).
+  double row_sum_error = 0, row_defect = 0;
   /// For `P~p`, `R~r`, `S~p` with an error bound: the bound lies within it of the value at
   /// an initial state, so the verdict follows the computed value but is not proved (the
   /// exact value may sit on the bound itself, as in `R<=25` for an expected 25 steps).

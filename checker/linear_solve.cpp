@@ -34,6 +34,10 @@ struct Block {
   std::vector<int> unknowns;  // sorted by model state, so columns stay ascending
   std::vector<int> row_start{0}, columns;
   std::vector<double> values, diagonal, scale, b_lower, b_upper;  // scale = 1 / (1 - diagonal)
+  /// Per row: delta (|1 - row sum|) plus the rows' gains of the blocks before, A_down g_down
+  /// (the v of LinearSystem's perturbation bound).
+  std::vector<double> defect;
+  double excess = 0;  // the largest row sum - 1 beyond rounding (> 0: a row sums above 1)
   std::size_t size() const { return unknowns.size(); }
 };
 
@@ -48,13 +52,16 @@ struct Iterates {
 struct Certificate {
   bool valid = false;
   double up = 0, down = 0;
+  double gain = 0;  // max (defect / d): defect_gain = gain w
   double lower(const Iterates& it, std::size_t i) const { return it.lo[i] - down * it.w[i]; }
   double upper(const Iterates& it, std::size_t i) const { return it.hi[i] + up * it.w[i]; }
 };
 
 /// If d = w - A w > 0 everywhere, hi + up w with up = max (b_upper + A hi - hi) / d is a
 /// super-solution (so above the exact one: (I - A)^-1 >= 0), and lo - down w likewise a
-/// sub-solution. Invalid when some d <= 0 (w not yet a proof that the block is left).
+/// sub-solution. Invalid when some d <= 0 or w <= 0 (w not yet a proof that the block is left:
+/// w > 0 with (I - A) w > 0 is what makes I - A an M-matrix, (I - A)^-1 >= 0; a direct
+/// solution has d = 1 even where rows that sum above 1 make w negative).
 Certificate certify(const Block& block, const Iterates& it) {
   Certificate c;
   const bool same = it.lo == it.hi;  // exact inflow: one system, one gather fewer
@@ -71,11 +78,12 @@ Certificate certify(const Block& block, const Iterates& it) {
     }
     if (same) alo = ahi;
     const double d = it.w[i] - aw;
-    if (!(d > 0)) return c;
+    if (!(d > 0) || !(it.w[i] > 0)) return c;
+    c.gain = std::max(c.gain, block.defect[i] / d);
     c.up = std::max(c.up, (block.b_upper[i] + ahi - it.hi[i]) / d);
     c.down = std::max(c.down, (it.lo[i] - block.b_lower[i] - alo) / d);
   }
-  c.valid = std::isfinite(c.up) && std::isfinite(c.down);
+  c.valid = std::isfinite(c.up) && std::isfinite(c.down) && std::isfinite(c.gain);
   return c;
 }
 
@@ -202,6 +210,20 @@ bool direct(const Block& block, double flops_limit, Iterates& it, std::string& w
   return true;
 }
 
+/// Why a component whose rows sum above 1 has no certificate: `states` states, the first of
+/// them (by model state) `state`.
+std::string unbounded_time_message(int state, std::size_t states, double excess) {
+  char over[32];
+  std::snprintf(over, sizeof over, "%.3g", excess);
+  const std::string which = states == 1 ? "state " + std::to_string(state)
+                                        : "a component of " + std::to_string(states) +
+                                              " states (from state " + std::to_string(state) + ")";
+  return "no error bound exists for " + which + ": its rows sum to up to 1 + " + over +
+         " (within the row-sum tolerance) and, as loaded, it is left with less probability than "
+         "that, so the time spent in it is unbounded; make the rows sum to 1 (or refuse such "
+         "rows with a smaller --row-tolerance)";
+}
+
 /// The longest chain of components with more than one state (whose errors can add up).
 std::size_t chain_depth(const models::TransitionMatrix& P, const LinearSystem& system,
                         const detail::Components& c) {
@@ -240,6 +262,7 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
   out.x.assign(m, 0.0);
   out.lower.assign(m, 0.0);
   out.upper.assign(m, 0.0);
+  out.defect_gain.assign(m, 0.0);
   const bool nonnegative =
       std::all_of(system.b.begin(), system.b.end(), [](double v) { return v >= 0; });
   const auto components = detail::strongly_connected(P, system.states, system.local);
@@ -267,11 +290,13 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
     block.diagonal.assign(n, 0.0);
     block.b_lower.resize(n);
     block.b_upper.resize(n);
+    block.defect.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const auto u = static_cast<std::size_t>(block.unknowns[i]);
-      double lo = system.b[u], hi = system.b[u];
+      double lo = system.b[u], hi = system.b[u], sum = 0, gain_in = 0;
       const int s = system.states[u];
       for (int k = outer[s]; k < outer[s + 1]; ++k) {
+        sum += value[k];
         const int t = system.local[static_cast<std::size_t>(inner[k])];
         if (t < 0) continue;
         const auto ti = static_cast<std::size_t>(t);
@@ -285,10 +310,20 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
         } else {
           lo += value[k] * out.lower[ti];
           hi += value[k] * out.upper[ti];
+          gain_in += value[k] * out.defect_gain[ti];
         }
       }
       block.b_lower[i] = lo;
       block.b_upper[i] = hi;
+      // The row's defect. One within the summation's own rounding (an ulp per entry: the
+      // decimals of a file that sum to 1, parsed and added) is rounding, which the
+      // certificate leaves out (linear_solve.hpp); a larger one is the model's.
+      const double entries = static_cast<double>(outer[s + 1] - outer[s]);
+      const double off = std::abs(1.0 - sum);
+      const double delta = off > entries * std::numeric_limits<double>::epsilon() ? off : 0.0;
+      out.row_defect = std::max(out.row_defect, delta);
+      if (delta > 0) block.excess = std::max(block.excess, sum - 1.0);
+      block.defect[i] = delta + gain_in;
       block.scale.push_back(1.0 / (1.0 - block.diagonal[i]));
       block.row_start.push_back(static_cast<int>(block.columns.size()));
     }
@@ -297,6 +332,13 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
     Certificate cert;
     std::string why;
     bool solved = false, mixing = false;
+    if (n == 1 && block.columns.empty() && !(block.diagonal[0] < 1.0)) {
+      // A self-loop of 1 in a row that also leaves (it sums above 1, within the tolerance):
+      // as loaded the state is never left, so no bound on its value exists.
+      out.error = unbounded_time_message(system.states[static_cast<std::size_t>(block.unknowns[0])],
+                                         1, block.excess);
+      break;
+    }
     if (n == 1 && block.columns.empty()) {
       const double scale = 1.0 / (1.0 - block.diagonal[0]);
       it.lo[0] = block.b_lower[0] * scale;
@@ -362,6 +404,9 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
           char reached[32];
           std::snprintf(reached, sizeof reached, "%.3g", own_error(cert, it));
           out.error += std::string(" (it reached ") + reached + ")";
+        } else if (block.excess > 0) {
+          out.error = unbounded_time_message(
+              system.states[static_cast<std::size_t>(block.unknowns[0])], n, block.excess);
         }
         out.iterations += budget;
         break;
@@ -376,6 +421,7 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
       if (nonnegative) lo = std::max(lo, 0.0);
       out.lower[u] = lo;
       out.upper[u] = hi;
+      out.defect_gain[u] = cert.gain * it.w[i];
       out.x[u] = 0.5 * (lo + hi);
       out.error_bound = std::max(out.error_bound, 0.5 * (hi - lo));
     }
@@ -384,6 +430,7 @@ LinearSolution solve(const LinearSystem& system, const SolverOptions& options) {
     out.x.clear();
     out.lower.clear();
     out.upper.clear();
+    out.defect_gain.clear();
     return out;
   }
   static constexpr const char* names[] = {"closed-form", "umfpack", "gauss-seidel", "jacobi"};

@@ -41,6 +41,18 @@ struct SolverOptions {
 /// proof that the bound holds). A block's inflow from the blocks solved before it is taken at
 /// their lower and upper bounds, so its interval contains theirs' effect. Floating-point
 /// rounding in computing the residual is not included (~1e-16 relative per entry).
+///
+/// The matrix's rows need only sum to 1 within the loader's tolerance, and that error is
+/// amplified by the expected time to leave (a row of 1 + 5e-10 turns 0.909 into 1 when the
+/// state is left with probability 1.1e-9 a step). `defect_gain` bounds it: let P' be any
+/// stochastic matrix with P's nonzero pattern whose row s is within L1 distance
+/// delta_s = |1 - sum_t P(s,t)| of P's row s (the renormalised P is one), and x' the solution
+/// of its system. Then e = x' - x solves e = A e + rho, with rho the rows of (P' - P) applied
+/// to x' (and to whatever b stands for), so |rho_s| <= delta_s V where V bounds |x'| on the
+/// row's successors (1 for probabilities). With v = delta + A_down g_down (the blocks before),
+/// (I - A)^-1 v <= max(v / d) w for the block's w and d = w - A w > 0, so
+/// |x'_u - x_u| <= V defect_gain[u], propagated in the same topological order. A defect within
+/// the row sum's own rounding (an ulp per entry) is rounding and not counted.
 struct LinearSystem {
   const models::TransitionMatrix* matrix = nullptr;
   std::vector<int> states;
@@ -59,6 +71,11 @@ struct LinearSolution {
   std::size_t largest_component = 0;  // states in the largest one
   std::size_t iterations = 0;         // sweeps of the iterative solvers, summed
   std::string error;                  // a failure, as text; x empty then
+  /// Per unknown: how far the solution of a chain whose rows sum exactly to 1 can lie from x,
+  /// per unit of the bound V on its values (see LinearSystem). 0 where every row on the way
+  /// sums to 1 within its rounding; not included in lower, upper or error_bound.
+  std::vector<double> defect_gain;
+  double row_defect = 0;  // the largest |1 - row sum| over the unknowns' rows
 };
 
 LinearSolution solve(const LinearSystem& system, const SolverOptions& options = {});

@@ -184,6 +184,40 @@ BoundedRewards instantaneous_reward(const TransitionMatrix& P, const StepRewards
   return out;
 }
 
+namespace {
+
+/// Adds the effect of rows that sum to 1 only within the tolerance to a reward's error bound
+/// (linear_solve.hpp: |x'_u - x_u| <= V g_u, V bounding |x'| on the rows' successors). The
+/// expected rewards x' of a chain whose rows sum to 1 are not known to be below anything in
+/// advance, but with X the largest certified upper bound of x and kappa = max g,
+/// |x'| <= X + E with E = max |x' - x| <= kappa (X + E), so E <= kappa X / (1 - kappa) when
+/// kappa < 1; the solved states lie in [x - (half-width + g (X + E))]. State rewards only: a
+/// transition reward r(s,t) moves with P'(s,t) too, by up to delta_s max_t r(s,t), which the
+/// expected per-state vector does not keep, so those (and kappa >= 1) leave no certificate
+/// (NaN, "not certified") where some row's sum is not exactly 1.
+void widen_for_row_defects(const LinearSolution& solved, SolvedValues& out,
+                           bool state_rewards_only) {
+  out.row_defect = solved.row_defect;
+  double kappa = 0, big_x = 0;
+  for (std::size_t u = 0; u < solved.x.size(); ++u) {
+    kappa = std::max(kappa, solved.defect_gain[u]);
+    big_x = std::max(big_x, std::abs(solved.upper[u]));
+  }
+  if (kappa == 0) return;
+  if (!state_rewards_only || !(kappa < 1)) {
+    out.error_bound = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  const double scale = big_x + kappa * big_x / (1 - kappa);  // V = X + E
+  for (std::size_t u = 0; u < solved.x.size(); ++u) {
+    const double share = solved.defect_gain[u] * scale;
+    out.row_sum_error = std::max(out.row_sum_error, share);
+    out.error_bound = std::max(out.error_bound, 0.5 * (solved.upper[u] - solved.lower[u]) + share);
+  }
+}
+
+}  // namespace
+
 SolvedValues reachability_reward(const TransitionMatrix& P, const RewardVectors& rewards,
                                  const models::StateSet& target, const SolverOptions& options) {
   const auto n = static_cast<std::size_t>(P.rows());
@@ -216,6 +250,7 @@ SolvedValues reachability_reward(const TransitionMatrix& P, const RewardVectors&
   out.error_bound = solved.error_bound;
   out.method = solved.method;
   out.iterations = solved.iterations;
+  widen_for_row_defects(solved, out, rewards.transition.empty());
   return out;
 }
 
@@ -326,6 +361,16 @@ SolvedValues long_run_average(const TransitionMatrix& P, const std::vector<doubl
     out.error_bound = solved.error_bound;
     out.method += "+" + solved.method;
     out.iterations += solved.iterations;
+    // The transient values are averages of the per-state values: V = max |per_state|.
+    double scale = 0;
+    for (double v : per_state) scale = std::max(scale, std::abs(v));
+    out.row_defect = solved.row_defect;
+    for (std::size_t u = 0; u < system.states.size(); ++u) {
+      const double share = solved.defect_gain[u] * scale;
+      out.row_sum_error = std::max(out.row_sum_error, share);
+      out.error_bound =
+          std::max(out.error_bound, 0.5 * (solved.upper[u] - solved.lower[u]) + share);
+    }
   }
   if (!certified) out.error_bound = std::numeric_limits<double>::quiet_NaN();
   return out;

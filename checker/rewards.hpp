@@ -40,6 +40,9 @@ struct RewardVectors {
 struct SolvedValues {
   std::vector<double> values;
   double error_bound = 0;  // certified, from solve(), at the worst state
+  /// The part of error_bound owed to rows that sum to 1 only within the loader's tolerance,
+  /// and the largest such |1 - row sum| among the solved states (see linear_solve.hpp).
+  double row_sum_error = 0, row_defect = 0;
   std::string method;
   std::size_t iterations = 0;
 };

@@ -68,14 +68,23 @@ UntilResult until(const TransitionMatrix& matrix, const models::StateSet& phi,
   }
   result.lower = result.values;
   result.upper = result.values;
+  result.defect.assign(n, 0.0);
+  result.row_defect = solved.row_defect;
+  result.error_bound = solved.error_bound;
   for (std::size_t u = 0; u < system.states.size(); ++u) {
     const auto s = static_cast<std::size_t>(system.states[u]);
-    // The exact values lie in [0, 1]; so do the bounds.
-    result.values[s] = std::clamp(solved.x[u], 0.0, 1.0);
-    result.lower[s] = std::clamp(solved.lower[u], 0.0, 1.0);
-    result.upper[s] = std::clamp(solved.upper[u], 0.0, 1.0);
+    // The exact values lie in [0, 1]; so do the bounds. Rows that sum to 1 only within the
+    // tolerance widen them by the gain (V = 1: probabilities; see linear_solve.hpp), and the
+    // value is then the middle of what is left of the interval in [0, 1].
+    const double gain = solved.defect_gain[u];
+    result.defect[s] = gain;
+    result.lower[s] = std::clamp(solved.lower[u] - gain, 0.0, 1.0);
+    result.upper[s] = std::clamp(solved.upper[u] + gain, 0.0, 1.0);
+    result.values[s] =
+        gain > 0 ? 0.5 * (result.lower[s] + result.upper[s]) : std::clamp(solved.x[u], 0.0, 1.0);
+    result.error_bound = std::max({result.error_bound, result.upper[s] - result.values[s],
+                                   result.values[s] - result.lower[s]});
   }
-  result.error_bound = solved.error_bound;
   return result;
 }
 

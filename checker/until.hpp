@@ -29,6 +29,11 @@ struct UntilResult {
   std::size_t components = 0;              // strongly connected components of the maybe states
   std::size_t iterations = 0;              // sweeps of the iterative solvers
   std::string error;                       // a solver failure, as text; values empty then
+  /// Per state: the part of [lower, upper] owed to rows that sum to 1 only within the loader's
+  /// tolerance (LinearSolution::defect_gain; 0 on the yes and no states), and the largest such
+  /// row defect |1 - row sum| among the solved states.
+  std::vector<double> defect;
+  double row_defect = 0;
 };
 
 /// P(phi U psi) for every state: prob0/prob1, then x = P_maybe x + P_maybe,yes 1 on the rest,

@@ -113,6 +113,13 @@ std::string result_text(const CheckedResult& c) {
   if (r.error_bound)
     detail += *r.error_bound > 0 ? fmt::format(", certified error <= {:.2g}", *r.error_bound)
                                  : std::string(", certified exact up to rounding");
+  // Where rows that sum to 1 only within the tolerance make up most of the bound, say so: the
+  // remedy is the model's, not --epsilon.
+  if (r.error_bound && r.row_sum_error > 0 && 2 * r.row_sum_error >= *r.error_bound)
+    detail += fmt::format(
+        ", of which {:.2g} from rows summing to 1 only within {:.2g} times the expected steps to "
+        "leave",
+        r.row_sum_error, r.row_defect);
   if (r.verdict_unproved)
     detail +=
         "; the bound lies within the certified error of the value: the verdict is not "
@@ -142,6 +149,7 @@ nlohmann::ordered_json result_json(const CheckedResult& c) {
   j["method"] = r.method;
   j["iterations"] = r.iterations;
   if (r.error_bound) j["error_bound"] = *r.error_bound;
+  if (r.error_bound && r.row_sum_error > 0) j["row_sum_error"] = r.row_sum_error;
   if (r.verdict_unproved) j["verdict_unproved"] = true;
   if (r.method == "bounded-forward") {
     j["steps"] = r.steps;

@@ -107,10 +107,12 @@ std::string grid_text(const AbstractArgs& a, const abstraction::AbstractionBuild
 /// The build's report line.
 std::string built_text(const abstraction::BuildStats& st) {
   return fmt::format(
-      "built {} kernels, {} successors ({:.1f} per kernel), {} in {:.2f} s; max truncation "
-      "epsilon {:.3g} (speed {:.3g}, acceleration bound {:.3g}, cut {:.3g}); max integration "
-      "error estimate {:.2g}; standing heading-average error {:.2g}; pdfs mirror-symmetric in "
-      "a_perp: {}\n",
+      "built {} kernels, {} successors ({:.1f} per kernel), {} in {:.2f} s; truncation: up to "
+      "{:.3g} of a kernel's probability is cut off (the worst kernel's; the worst per cause: "
+      "beyond the speed bound {:.3g}, beyond the acceleration bound {:.3g}, successors at most "
+      "the cut {:.3g}), mass a prediction counts as possibly bad (its upper bound); max "
+      "integration error estimate {:.2g}; standing heading-average error {:.2g}; pdfs "
+      "mirror-symmetric in a_perp: {}\n",
       st.kernels, st.successors, st.kernels ? double(st.successors) / st.kernels : 0.0,
       bytes_text(static_cast<double>(st.bytes)), st.seconds, st.max_truncation, st.mass_speed,
       st.mass_accel, st.mass_cut, st.max_integration_error, st.heading_error,

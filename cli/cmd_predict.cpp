@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -204,7 +205,20 @@ int run_predict(const PredictCommand& o) {
   j["states_touched"] = p.states_touched;
   j["latency_us"] = us;
 
-  if (!o.props.empty() && !general_path(o, *cell, start, options, p, j)) return 1;
+  if (!o.props.empty()) {
+    try {
+      if (!general_path(o, *cell, start, options, p, j)) return 1;
+    } catch (const std::bad_alloc&) {
+      // The local DTMC of all m steps is held in memory (23 M states at 5 cm): the verdict of
+      // the fast path still stands and is printed, the error says what did not fit.
+      j.erase("properties");
+      if (!o.json) print_prediction(o, *cell, s, start, options, p, us, j);
+      std::cerr << "hrisk predict: error: out of memory building or checking the local DTMC of "
+                   "--props (all m steps are held in memory; a coarser abstraction needs less): "
+                   "the general path's properties are not checked\n";
+      return 1;
+    }
+  }
   if (o.json)
     std::cout << j.dump(2) << "\n";
   else
@@ -229,8 +243,10 @@ void register_predict(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
       ->check(seed());
   cmd->add_option("--props", o->props,
-                  "also check these properties on the local DTMC (general path; atoms occupied, "
-                  "relspeed, dist)");
+                  "also check these properties on the local DTMC (general path; time-varying "
+                  "atoms: occupied = the inflated robot covers the cell, moving = ... a part of "
+                  "it faster than thresholds.robot_speed, relspeed m/s, dist m; "
+                  "docs/property-language.md section 6)");
   cmd->add_flag("--no-early-exit", o->no_early_exit, "propagate all m steps");
   cmd->add_flag("--json", o->json, "print one JSON document");
   cmd->callback([o, &exit_code] { exit_code = run_predict(*o); });

@@ -61,6 +61,31 @@ Json mc_json(const abstraction::MonteCarloProbability& mc) {
           {"time_s", mc.seconds}};
 }
 
+/// How many of n DTMC values may lie outside their 99 % MC intervals and still pass: the
+/// smallest k with P(Binomial(n, 0.01) > k) <= 1 % (the rows' intervals taken as independent).
+std::size_t allowed_outside(std::size_t n) {
+  double term = std::pow(0.99, static_cast<double>(n)), cumulative = term;  // P(count = 0)
+  std::size_t k = 0;
+  while (cumulative < 0.99 && k < n) {
+    term *= static_cast<double>(n - k) / static_cast<double>(k + 1) * (0.01 / 0.99);
+    cumulative += term;
+    ++k;
+  }
+  return k;
+}
+
+bool one_step_passes(const abstraction::OneStepComparison& one) {
+  return one.outside_interval <= allowed_outside(one.rows.size());
+}
+
+/// The region's verdict: the DTMC's interval [probability, probability + truncation] meets the
+/// MC's 99 % interval.
+bool region_passes(const abstraction::RegionProbability& dtmc,
+                   const abstraction::MonteCarloProbability& mc) {
+  return dtmc.probability <= mc.interval.high &&
+         dtmc.probability + dtmc.truncation >= mc.interval.low;
+}
+
 /// The one-step comparison for --json (every row, not only the first 15 the text shows).
 Json one_step_json(const abstraction::Grid& g, const abstraction::OneStepComparison& one) {
   const auto& c = one.state;
@@ -85,6 +110,8 @@ Json one_step_json(const abstraction::Grid& g, const abstraction::OneStepCompari
   j["max_abs_error"] = one.max_abs_error;
   j["outside_interval"] = one.outside_interval;
   j["expected_outside_interval"] = 0.01 * static_cast<double>(one.rows.size());
+  j["allowed_outside_interval"] = allowed_outside(one.rows.size());
+  j["verdict"] = one_step_passes(one) ? "pass" : "fail";
   j["dtmc_truncation"] = one.dtmc_truncation;
   j["mc_truncation"] = one.mc_truncation;
   j["inconsistent"] = one.inconsistent;
@@ -129,6 +156,12 @@ void print_one_step(const abstraction::Grid& g, const abstraction::CellState& ce
       one.rows.size(), one.max_abs_error, one.outside_interval, one.rows.size(),
       0.01 * one.rows.size(), one.dtmc_truncation, one.mc_truncation, one.inconsistent,
       one.dtmc_seconds, one.mc_seconds);
+  const std::size_t allowed = allowed_outside(one.rows.size());
+  std::cout << fmt::format(
+      "one step: {}: {} of {} DTMC values outside their 99% MC interval ({} {}: more than {} "
+      "happen by chance with probability below 1%)\n",
+      one_step_passes(one) ? "PASS" : "FAIL", one.outside_interval, one.rows.size(),
+      one_step_passes(one) ? "at most" : "more than", allowed, allowed);
 }
 
 /// P(F<=m region) for --json.
@@ -145,7 +178,8 @@ Json region_json(std::size_t steps, const abstraction::Box& region,
             {"time_s", dtmc.seconds}}},
           {"mc", mc_json(mc)},
           {"abs_error", std::abs(dtmc.probability - mc.probability)},
-          {"time_ratio", mc.seconds / std::max(dtmc.seconds, 1e-9)}};
+          {"time_ratio", mc.seconds / std::max(dtmc.seconds, 1e-9)},
+          {"verdict", region_passes(dtmc, mc) ? "pass" : "fail"}};
 }
 
 /// P(F<=m region) as text.
@@ -161,6 +195,20 @@ void print_region(std::size_t steps, const abstraction::Box& region,
       dtmc.unexpanded > 0 ? fmt::format(", {:.3g} unexpanded", dtmc.unexpanded) : "",
       mc.probability, mc.interval.low, mc.interval.high, samples, mc.seconds,
       std::abs(dtmc.probability - mc.probability), mc.seconds / std::max(dtmc.seconds, 1e-9));
+  const double upper = dtmc.probability + dtmc.truncation;
+  if (region_passes(dtmc, mc))
+    std::cout << fmt::format(
+        "region: PASS: the DTMC interval [{:.6g}, {:.6g}] meets the MC 99% interval [{:.6g}, "
+        "{:.6g}]\n",
+        dtmc.probability, upper, mc.interval.low, mc.interval.high);
+  else
+    std::cout << fmt::format(
+        "region: FAIL: the DTMC interval [{:.6g}, {:.6g}] misses the MC 99% interval [{:.6g}, "
+        "{:.6g}] by {:.3g}: the abstraction's error at this grid is larger than the sampling "
+        "error (a finer grid, or --sweep-dx to see how it shrinks)\n",
+        dtmc.probability, upper, mc.interval.low, mc.interval.high,
+        dtmc.probability > mc.interval.high ? dtmc.probability - mc.interval.high
+                                            : mc.interval.low - upper);
 }
 
 /// The grid study for --json.
@@ -213,24 +261,10 @@ bool write_grid_study(const ValidateArgs& a, const abstraction::GridStudyReport&
     }
   }
   if (a.plot.empty()) return true;
-  const std::string script = find_script("plot_grid_study.py");
-  if (script.empty()) {
-    std::cerr << "error: scripts/plot_grid_study.py not found (set HRISK_SCRIPTS_DIR)\n";
-    return false;
-  }
-  // Drawn into a temporary beside the plot (its extension sets the format), then renamed.
-  const fs::path target(a.plot);
-  const fs::path temporary = base::temporary_path(target, target.extension().string());
-  const int rc = run_program({python_interpreter(), script, csv_path, temporary.string()});
+  const auto e = draw_plot("plot_grid_study.py", a.plot, {csv_path});
   std::error_code ec;
   if (a.csv.empty()) fs::remove(csv_path, ec);
-  if (rc != 0) {
-    fs::remove(temporary, ec);
-    std::cerr << fmt::format(
-        "error: the plot script failed (exit {}); it needs Python 3 with matplotlib\n", rc);
-    return false;
-  }
-  if (auto e = base::commit_temporary(temporary, target)) {
+  if (e) {
     std::cerr << *e << "\n";
     return false;
   }

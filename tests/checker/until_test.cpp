@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "tests/support/chains.hpp"
 
 namespace hrisk::checker {
@@ -95,6 +97,104 @@ TEST(Until, TheAutomaticMethodIteratesWhereTheFactorisationWouldCostTooMuch) {
   options.direct_flops = 1e9;
   EXPECT_EQ(until(chain.transitions(), all(61), *chain.find_label("rich"), options).method,
             "umfpack");
+}
+
+// Issue 26: a row that sums to 1 only within the loader's tolerance (1e-9), multiplied by the
+// expected time spent in the state, moved the answer far from the renormalised chain's while
+// the certificate said "exact". 0 stays with a, reaches the goal (1) with g, the trap (2) with
+// f: as loaded P = g / (1 - a); renormalised g / (g + f).
+models::Dtmc leaky_state(double a, double g, double f) {
+  models::DtmcBuilder b(3);
+  b.add_transition(0, 0, a);
+  b.add_transition(0, 1, g);
+  b.add_transition(0, 2, f);
+  b.add_transition(1, 1, 1.0);
+  b.add_transition(2, 2, 1.0);
+  b.set_label("goal", {false, true, false});
+  return testing::build(std::move(b));
+}
+
+TEST(Until, RowsThatSumToOneOnlyWithinTheToleranceWidenTheCertificate) {
+  struct Case {
+    double a, g, f, renormalised;
+  };
+  // 1 + 5e-10: as loaded 1.67 (clamped to 1, "exact"); renormalised 10/11. 1 - 3e-10: as
+  // loaded 0.2, renormalised 0.5.
+  for (const Case c :
+       {Case{1 - 6e-10, 1e-9, 1e-10, 10.0 / 11}, Case{1 - 5e-10, 1e-10, 1e-10, 0.5}}) {
+    auto chain = leaky_state(c.a, c.g, c.f);
+    auto r = until(chain.transitions(), all(3), *chain.find_label("goal"));
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    const double defect = std::abs(1 - (c.a + c.g + c.f));
+    EXPECT_NEAR(r.row_defect, defect, 1e-16);
+    EXPECT_LE(r.lower[0], c.renormalised) << c.g;
+    EXPECT_GE(r.upper[0], c.renormalised) << c.g;
+    EXPECT_GE(r.error_bound, std::abs(r.values[0] - c.renormalised)) << c.g;
+    // The bound is what the derivation gives, delta / (1 - a), cut to [0, 1].
+    const double loaded = c.g / (1 - c.a), gain = defect / (1 - c.a);
+    EXPECT_NEAR(r.defect[0], gain, 1e-6 * gain);
+    EXPECT_NEAR(r.lower[0], std::max(0.0, loaded - gain), 1e-6);
+    EXPECT_NEAR(r.upper[0], std::min(1.0, loaded + gain), 1e-6);
+    EXPECT_GT(r.error_bound, 0.08);  // no longer "exact"
+  }
+  // Rows that sum to 1 exactly (0.5 + 0.25 + 0.25) add nothing.
+  auto exact = leaky_state(0.5, 0.25, 0.25);
+  auto r = until(exact.transitions(), all(3), *exact.find_label("goal"));
+  EXPECT_EQ(r.row_defect, 0);
+  EXPECT_EQ(r.defect[0], 0);
+  EXPECT_EQ(r.error_bound, 0);
+  EXPECT_EQ(r.values[0], 0.5);
+}
+
+TEST(Until, AStateThatIsNeverLeftAsLoadedHasNoBoundAndSaysWhy) {
+  // 1 + 5e-10: a self-loop of 1 and a way out; as loaded the state is never left.
+  auto chain = leaky_state(1.0, 4e-10, 1e-10);
+  auto r = until(chain.transitions(), all(3), *chain.find_label("goal"));
+  EXPECT_TRUE(r.values.empty());
+  EXPECT_EQ(r.error,
+            "no error bound exists for state 0: its rows sum to up to 1 + 5e-10 (within the "
+            "row-sum tolerance) and, as loaded, it is left with less probability than that, so "
+            "the time spent in it is unbounded; make the rows sum to 1 (or refuse such rows with "
+            "a smaller --row-tolerance)");
+}
+
+// Gambler's ruin (p = 1/2) with every row scaled by its own 1 + eps, |eps| < 1e-9 (inside the
+// tolerance): the renormalised chain's value, start / n, lies within the certified interval,
+// by every method (the defect's gain is propagated through UMFPACK's, Gauss-Seidel's and
+// Jacobi's certificates alike).
+TEST(Until, TheRenormalisedChainLiesWithinTheCertifiedIntervalOfAPerturbedOne) {
+  const int n = 40;
+  std::mt19937_64 random(26);
+  std::uniform_real_distribution<double> eps(-9e-10, 9e-10);
+  models::DtmcBuilder b(static_cast<std::size_t>(n + 1));
+  b.add_transition(0, 0, 1.0);
+  b.add_transition(n, n, 1.0);
+  for (int i = 1; i < n; ++i) {
+    const double scale = 1 + eps(random);
+    b.add_transition(i, i + 1, 0.5 * scale);
+    b.add_transition(i, i - 1, 0.5 * scale);
+  }
+  models::StateSet rich(n + 1, false);
+  rich[n] = true;
+  auto chain = testing::build(std::move(b));
+  for (auto method : {SolverOptions::Method::automatic, SolverOptions::Method::gauss_seidel,
+                      SolverOptions::Method::jacobi}) {
+    SolverOptions options;
+    options.method = method;
+    auto r = until(chain.transitions(), all(n + 1), rich, options);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    double widest = 0;
+    for (int i = 1; i < n; ++i) {
+      const double renormalised = static_cast<double>(i) / n;
+      EXPECT_LE(r.lower[i], renormalised) << i;
+      EXPECT_GE(r.upper[i], renormalised) << i;
+      // Expected time i (n - i) steps: the gain is of the order of 400 * 9e-10, not more.
+      EXPECT_LE(r.defect[i], 2 * 9e-10 * i * (n - i)) << i;
+      widest = std::max(widest, r.defect[i]);
+    }
+    EXPECT_GT(widest, 1e-8);
+    EXPECT_GE(r.error_bound, widest);
+  }
 }
 
 }  // namespace

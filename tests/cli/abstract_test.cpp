@@ -65,6 +65,37 @@ TEST_F(AbstractCommand, BuildThenValidate) {
   EXPECT_EQ(read(path("g.csv")).rfind("dx,dtmc,dtmc_upper,mc,", 0), 0u);
 }
 
+// Issue 26: validate printed a DTMC value outside the MC interval without a verdict. Each
+// comparison ends in a PASS or FAIL line that says why, the one the JSON's verdict gives.
+TEST_F(AbstractCommand, ValidateSaysPassOrFailForEachComparison) {
+  ASSERT_EQ(hrisk("abstract " + kModel + " --dx 0.2 --dt 0.4 --out " + path("a.hra")), 0) << err_;
+  ASSERT_EQ(hrisk("validate " + path("a.hra") + " --model " + kModel +
+                  " --samples 5000 --steps 2 --json"),
+            0)
+      << err_;
+  const auto j = nlohmann::ordered_json::parse(out_);
+  ASSERT_EQ(hrisk("validate " + path("a.hra") + " --model " + kModel + " --samples 5000 --steps 2"),
+            0)
+      << err_;
+  const std::string one = j["one_step"]["verdict"] == "pass" ? "PASS" : "FAIL";
+  EXPECT_NE(out_.find("one step: " + one + ": " +
+                      std::to_string(j["one_step"]["outside_interval"].get<int>()) + " of " +
+                      std::to_string(j["one_step"]["successors"].get<int>()) +
+                      " DTMC values outside their 99% MC interval ("),
+            std::string::npos)
+      << out_;
+  const auto& region = j["region"];
+  const bool pass = region["verdict"] == "pass";
+  EXPECT_NE(
+      out_.find(pass ? "region: PASS: the DTMC interval [" : "region: FAIL: the DTMC interval ["),
+      std::string::npos)
+      << out_;
+  EXPECT_NE(out_.find(pass ? "] meets the MC 99% interval [" : "] misses the MC 99% interval ["),
+            std::string::npos)
+      << out_;
+  EXPECT_EQ(out_.find(pass ? "region: FAIL" : "region: PASS"), std::string::npos) << out_;
+}
+
 TEST_F(AbstractCommand, RefusesBadGridFactors) {
   const std::string base = "abstract " + kModel + " --dx 0.2 --dt 0.4 --out " + path("a.hra");
   for (const std::string v : {"0", "-1", "1.5", "65", "two", "2x"}) {
@@ -159,6 +190,13 @@ TEST_F(AbstractCommand, JsonReportsTheBuild) {
   EXPECT_DOUBLE_EQ(j["truncation"]["cut_threshold"].get<double>(), 1e-12);
   EXPECT_GE(j["truncation"]["max"].get<double>(), j["truncation"]["speed"].get<double>());
   EXPECT_GE(j["time_s"].get<double>(), 0.0);
+  // The truncation said for what it is (issue 26: "max truncation epsilon 0.319" did not).
+  EXPECT_NE(err_.find("; truncation: up to "), std::string::npos) << err_;
+  EXPECT_NE(err_.find(" of a kernel's probability is cut off (the worst kernel's; the worst per "
+                      "cause: beyond the speed bound "),
+            std::string::npos)
+      << err_;
+  EXPECT_EQ(err_.find("epsilon"), std::string::npos) << err_;
   // The same numbers as the text on stderr.
   EXPECT_NE(err_.find("built " + std::to_string(j["kernels"].get<int>()) + " kernels, " +
                       std::to_string(j["successors"].get<int>()) + " successors"),
@@ -181,7 +219,8 @@ TEST_F(AbstractCommand, ValidateJsonHoldsBothComparisonsTheirErrorsAndTimings) {
   const auto& one = j["one_step"];
   EXPECT_EQ(keys(one), (std::vector<std::string>{
                            "cell", "centre", "samples", "z", "rows", "successors", "max_abs_error",
-                           "outside_interval", "expected_outside_interval", "dtmc_truncation",
+                           "outside_interval", "expected_outside_interval",
+                           "allowed_outside_interval", "verdict", "dtmc_truncation",
                            "mc_truncation", "inconsistent", "dtmc_time_s", "mc_time_s"}));
   // V=(2, 0) at 0.2/0.4; ordered_json: clang 14 finds json == ordered_json ambiguous.
   EXPECT_EQ(one["cell"], nlohmann::ordered_json::parse("[0, 0, 2, 0, 0, 0]"));
@@ -197,11 +236,26 @@ TEST_F(AbstractCommand, ValidateJsonHoldsBothComparisonsTheirErrorsAndTimings) {
   }
   EXPECT_DOUBLE_EQ(one["max_abs_error"].get<double>(), max_error);
   EXPECT_EQ(one["outside_interval"].get<std::size_t>(), outside);
+  // Issue 26: a verdict. Pass while at most k rows lie outside, k the smallest count that a
+  // Binomial(n, 0.01) exceeds with probability at most 1 %.
+  const auto n = one["successors"].get<std::size_t>();
+  std::size_t k = 0;
+  for (double cumulative = 0; k <= n; ++k) {
+    cumulative += std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) +
+                           k * std::log(0.01) + (n - k) * std::log(0.99));
+    if (cumulative >= 0.99) break;
+  }
+  EXPECT_EQ(one["allowed_outside_interval"].get<std::size_t>(), k);
+  EXPECT_EQ(one["verdict"], outside <= k ? "pass" : "fail");
   EXPECT_GE(one["dtmc_time_s"].get<double>(), 0.0);
   EXPECT_GE(one["mc_time_s"].get<double>(), 0.0);
   const auto& region = j["region"];
-  EXPECT_EQ(keys(region),
-            (std::vector<std::string>{"steps", "box_m", "dtmc", "mc", "abs_error", "time_ratio"}));
+  EXPECT_EQ(keys(region), (std::vector<std::string>{"steps", "box_m", "dtmc", "mc", "abs_error",
+                                                    "time_ratio", "verdict"}));
+  const bool meets =
+      region["dtmc"]["probability"].get<double>() <= region["mc"]["ci99"][1].get<double>() &&
+      region["dtmc"]["upper"].get<double>() >= region["mc"]["ci99"][0].get<double>();
+  EXPECT_EQ(region["verdict"], meets ? "pass" : "fail");
   EXPECT_EQ(region["steps"], 2);
   EXPECT_EQ(region["box_m"], nlohmann::ordered_json::parse("[0.8, 1.2, -0.2, 0.2]"));
   EXPECT_LE(region["dtmc"]["probability"].get<double>(), region["dtmc"]["upper"].get<double>());

@@ -150,6 +150,44 @@ TEST(Cli, CheckPrintsEveryPropertyAndItsResult) {
       << r.out;
 }
 
+// Issue 26: a row summing to 1 + 5e-10 (within the 1e-9 tolerance), left with 1.1e-9 a step,
+// gave "P = 1, certified exact"; the renormalised chain gives 10/11. The certificate now holds
+// the row error times the expected steps, and says so; a state the rows never let leave has no
+// bound and is an error.
+TEST(Cli, TheCertificateCountsRowsThatSumToOneOnlyWithinTheTolerance) {
+  hrisk::testing::TempDir dir;
+  const auto tra = dir.write("leak.tra",
+                             "3 5\n0 0 0.9999999994\n0 1 0.000000001\n"
+                             "0 2 0.0000000001\n1 1 1\n2 2 1\n");
+  dir.write("leak.lab", "0=\"init\" 1=\"deadlock\" 2=\"goal\"\n0: 0\n1: 2\n");
+  const auto props = dir.write("leak.pctl", "P=? [ F \"goal\" ]\n");
+  auto r = hrisk("check " + tra.string() + " --props " + props.string());
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("Result: 0.9166665977163633 (closed-form, certified error <= 0.083, of "
+                       "which 0.083 from rows summing to 1 only within 5e-10 times the expected "
+                       "steps to leave, "),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("exact"), std::string::npos) << r.out;
+  auto json = hrisk("check " + tra.string() + " --props " + props.string() + " --json");
+  const auto j = nlohmann::json::parse(json.out);
+  const auto& result = j["results"][0];
+  const double value = result["value"], bound = result["error_bound"];
+  EXPECT_LE(value - bound, 10.0 / 11);
+  EXPECT_GE(value + bound, 10.0 / 11);
+  EXPECT_DOUBLE_EQ(result["row_sum_error"].get<double>(), bound);
+
+  const auto stuck =
+      dir.write("stuck.tra", "3 5\n0 0 1\n0 1 0.0000000004\n0 2 0.0000000001\n1 1 1\n2 2 1\n");
+  dir.write("stuck.lab", "0=\"init\" 1=\"deadlock\" 2=\"goal\"\n0: 0\n1: 2\n");
+  auto s = hrisk("check " + stuck.string() + " --props " + props.string());
+  EXPECT_EQ(s.exit_code, 1) << s.out;
+  EXPECT_NE(s.out.find("error: no error bound exists for state 0: its rows sum to up to 1 + "
+                       "5e-10 (within the row-sum tolerance)"),
+            std::string::npos)
+      << s.out;
+}
+
 TEST(Cli, CheckJsonAndSelection) {
   auto r = hrisk("check " + kExamples + "die.tra --props " + kExamples +
                  "die.pctl --prop at_least_one_eighth --json");

@@ -3,6 +3,7 @@
 // work that follows from several options is estimated first and refused with the limit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -33,6 +34,72 @@ void expect_refused(const std::string& args, const std::string& message) {
   const Outcome r = hrisk(args);
   EXPECT_EQ(r.exit_code, 105) << r.out;
   EXPECT_EQ(r.out, message + "\n" + kHelp);
+}
+
+// Issue 26: exit codes 106, 109 and 114 where the docs said 105. docs/json-output.md's table
+// of exit codes is the contract: every row's example exits with its code, and the table
+// lists exactly the codes hrisk uses (CLI11's for a wrong command line, 0 and 1 otherwise).
+TEST(Options, ExitCodesAreTheDocumentedOnes) {
+  std::ifstream doc(std::string(HRISK_SOURCE_DIR) + "/docs/json-output.md");
+  ASSERT_TRUE(doc) << "docs/json-output.md";
+  std::string line;
+  bool inside = false;
+  std::vector<int> codes;
+  while (std::getline(doc, line)) {
+    if (line.rfind("## ", 0) == 0) inside = line == "## Exit codes";
+    if (!inside || line.rfind("| ", 0) != 0 || line.rfind("| code", 0) == 0) continue;
+    const int code = std::stoi(line.substr(2));
+    const auto example = line.rfind("| `hrisk ");
+    ASSERT_NE(example, std::string::npos) << line;
+    std::string args = line.substr(example + 9);
+    args = args.substr(0, args.find('`'));
+    for (std::size_t at = 0; (at = args.find("examples/", at)) != std::string::npos;
+         at += kExamples.size())
+      args.replace(at, 9, kExamples);
+    SCOPED_TRACE(args);
+    const Outcome r = hrisk(args);
+    EXPECT_EQ(r.exit_code, code) << r.out;
+    // A refused command line: one line of why, then where to look.
+    if (code >= 100) {
+      ASSERT_GE(r.out.size(), kHelp.size());
+      EXPECT_EQ(r.out.substr(r.out.size() - kHelp.size()), kHelp) << r.out;
+      EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 2) << r.out;
+    }
+    codes.push_back(code);
+  }
+  EXPECT_EQ(codes, (std::vector<int>{0, 1, 104, 105, 106, 109, 114}));
+  // The CLI11 codes are the library's own, not numbers copied by hand.
+  EXPECT_EQ(static_cast<int>(CLI::ExitCodes::ConversionError), 104);
+  EXPECT_EQ(static_cast<int>(CLI::ExitCodes::ValidationError), 105);
+  EXPECT_EQ(static_cast<int>(CLI::ExitCodes::RequiredError), 106);
+  EXPECT_EQ(static_cast<int>(CLI::ExitCodes::ExtrasError), 109);
+  EXPECT_EQ(static_cast<int>(CLI::ExitCodes::ArgumentMismatch), 114);
+  // No subcommand, an unknown one: a missing subcommand (106).
+  EXPECT_EQ(hrisk("").exit_code, 106);
+  EXPECT_EQ(hrisk("nosuch").exit_code, 106);
+}
+
+// Issue 26: examples/collision.pctl uses the atom `moving`, which neither `predict --help` nor
+// docs/property-language.md named. The robot's atoms (workcell::RobotEnvironment::atoms():
+// occupied, relspeed, dist, moving) are each in the doc's table and in the help of --props.
+TEST(Options, PredictHelpAndTheDocsNameEveryAtomOfTheRobot) {
+  const Outcome help = hrisk("predict --help");
+  EXPECT_EQ(help.exit_code, 0) << help.out;
+  std::ifstream doc(std::string(HRISK_SOURCE_DIR) + "/docs/property-language.md");
+  ASSERT_TRUE(doc);
+  std::stringstream text;
+  text << doc.rdbuf();
+  const std::string docs = text.str();
+  const auto section = docs.find("## 6. Time-varying atoms");
+  ASSERT_NE(section, std::string::npos);
+  const std::string table = docs.substr(section, docs.find("\n## ", section + 1) - section);
+  for (const char* atom : {"occupied", "moving", "relspeed", "dist"}) {
+    EXPECT_NE(table.find(std::string("| `") + atom + "` |"), std::string::npos) << atom;
+    EXPECT_NE(help.out.find(std::string(atom) + " "), std::string::npos) << atom << help.out;
+  }
+  EXPECT_NE(help.out.find("moving = ... a part of it faster than thresholds.robot_speed"),
+            std::string::npos)
+      << help.out;
 }
 
 // --- The reproducers of issue 14 -------------------------------------------------------------
