@@ -12,6 +12,7 @@
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/from_motion_model.hpp"
 #include "abstraction/motion_model_file.hpp"
+#include "workcell/calibration.hpp"
 
 namespace hrisk {
 
@@ -136,6 +137,21 @@ LoadedCell load_cell(const std::filesystem::path& scenario_path,
     }
     out.cell =
         std::make_unique<Cell>(std::move(*loaded.scenario), std::move(*abs), std::move(plan));
+    if (!options.calibration.empty()) {
+      auto table = workcell::load_calibration_for(options.calibration.string(),
+                                                  out.cell->abstraction, abstraction_path.string());
+      if (!table.calibration) {
+        out.cell.reset();
+        out.diagnostics.push_back(std::move(table.diagnostic));
+        out.errors.push_back(std::move(table.error));
+        return out;
+      }
+      Cell& c = *out.cell;
+      c.calibration = std::make_shared<const workcell::Calibration>(std::move(*table.calibration));
+      workcell::DecisionOptions o;
+      o.calibration = c.calibration;
+      c.rule = std::make_unique<workcell::DecisionRule>(c.rule->with(o));
+    }
   } catch (const std::exception& e) {
     out.cell.reset();
     out.diagnostics.push_back({.message = fmt::format("cannot load the cell: {}", e.what())});

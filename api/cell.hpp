@@ -32,6 +32,10 @@ struct CellOptions {
   /// (0: the memory available), and its threads (0: the hardware's).
   double memory_limit = 0;
   unsigned threads = 0;
+  /// A calibration table made with this cell's abstraction (`hrisk simulate
+  /// --write-calibration`, workcell/calibration.hpp): the decisions use its calibrated bounds.
+  /// Empty: the predictor's own bounds.
+  std::filesystem::path calibration;
 };
 
 /// The decision for the people seen at one instant (workcell/decide.hpp): HALT or GO, the
@@ -40,6 +44,8 @@ using Decision = workcell::Decision;
 using PersonSeen = workcell::PersonSeen;
 using RobotInput = workcell::RobotInput;
 using RobotMode = workcell::RobotMode;
+/// A robot without a task program: its committed joint positions from now (RobotInput).
+using Trajectory = workcell::Trajectory;
 using Reason = workcell::Reason;
 
 /// A robot cell ready for prediction: the scenario, the abstraction and its on-the-fly view,
@@ -53,6 +59,8 @@ struct Cell {
   workcell::Plan plan;
   std::unique_ptr<workcell::CollisionPredictor> predictor;
   std::unique_ptr<workcell::DecisionRule> rule;  ///< the one decision rule over the predictor
+  /// The calibration the rule's bounds go through (CellOptions::calibration), or null.
+  std::shared_ptr<const workcell::Calibration> calibration;
 
   Cell(workcell::Scenario s, abstraction::Abstraction a, workcell::Plan p);
   Cell(const Cell&) = delete;

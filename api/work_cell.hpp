@@ -35,8 +35,9 @@ class WorkCell {
   WorkCell& operator=(WorkCell&&) noexcept;
   ~WorkCell();
 
-  /// HALT or GO for `people` with the robot in state `robot`: the reason, the union bound of
-  /// P(any of them is hit), each person's decision. Fail-safe; may run from several threads.
+  /// HALT or GO for `people` with the robot in state `robot` (its mode, and its plan time or
+  /// committed trajectory): the reason, the union bound of P(any of them is hit), each person's
+  /// decision. Fail-safe; may run from several threads.
   [[nodiscard]] workcell::Decision decide(std::span<const workcell::PersonSeen> people,
                                           const workcell::RobotInput& robot) const noexcept;
   /// The HALT for a tracker silent for `silence` s (call it when no complete tick came for

@@ -25,6 +25,7 @@ namespace {
 
 struct MonitorCommand {
   std::string scenario, abstraction;
+  std::string calibration;  // --calibration FILE
   std::uint64_t seed = 1;
   double threshold = 0;      // 0: the scenario's
   double deadline_ms = 0;    // 0: dt
@@ -116,6 +117,7 @@ int run_monitor(const MonitorCommand& o) {
   CellOptions cell_options;
   cell_options.seed = o.seed;
   cell_options.plan_duration = o.plan_duration;
+  cell_options.calibration = o.calibration;
   cell_options.fast_share = o.fast_share;
   auto cell = load_cell(o.scenario, o.abstraction, cell_options);
   if (!cell) return 1;
@@ -146,6 +148,10 @@ void register_monitor(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<MonitorCommand>();
   cmd->add_option("--scenario", o->scenario, "scenario file (.yaml)")->required();
   cmd->add_option("--abstraction", o->abstraction, "abstraction file (.hra)")->required();
+  cmd->add_option("--calibration", o->calibration,
+                  "a calibration table of the abstraction (hrisk simulate --write-calibration): "
+                  "decide on the calibrated bounds (docs/prediction.md)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
       ->check(seed());
   cmd->add_option("--plan-duration", o->plan_duration,

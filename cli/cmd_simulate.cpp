@@ -37,6 +37,7 @@
 #include "sim/study.hpp"
 #include "sim/study_outputs.hpp"
 #include "sim/working_day.hpp"
+#include "workcell/calibration.hpp"
 
 namespace hrisk::cli {
 
@@ -60,6 +61,8 @@ struct SimulateCommand {
   double dropout = 0;
   std::vector<std::string> trajectories;
   std::string model, predictor_model;
+  std::string calibration;        // --calibration FILE: the predictor decides on its bounds
+  std::string write_calibration;  // --write-calibration FILE
   double arrivals_per_hour = 30;
   double approach_radius = 1.8;
   std::optional<double> entry_distance;
@@ -304,10 +307,23 @@ sim::StudyRecord study_record(const SimulateCommand& o, const Operators& ops,
   return r;
 }
 
+/// The decisions (or impacts) of a calibration table.
+std::size_t calibration_total(const workcell::Calibration& table, bool impacts) {
+  std::size_t n = 0;
+  for (const auto& b : table.bins) n += impacts ? b.impacts : b.decisions;
+  return n;
+}
+
 /// Refuses an output file of --out that is one of the inputs; false on an error (printed).
 bool check_outputs(const SimulateCommand& o) {
-  std::vector<fs::path> inputs{o.scenario, o.abstraction, o.model, o.predictor_model};
+  std::vector<fs::path> inputs{o.scenario, o.abstraction, o.model, o.predictor_model,
+                               o.calibration};
   inputs.insert(inputs.end(), o.trajectories.begin(), o.trajectories.end());
+  if (!o.write_calibration.empty())
+    if (auto e = base::output_is_input(o.write_calibration, inputs)) {
+      std::cerr << *e << "\n";
+      return false;
+    }
   for (const char* name :
        {"outcomes.csv", "outcomes.json", "summary.csv", "paired.csv", "matched.csv", "matched.json",
         "ratios.csv", "calibration.csv", "prediction_times.csv", "impacts.csv", "trace.csv"})
@@ -334,7 +350,16 @@ int run_simulate(const SimulateCommand& o) {
                            sweeps.reference_range, sweeps.range_rule,
                            fmt::join(sweeps.ranges, ", "));
 
-  const sim::StudyCell study_cell = make_study_cell(*cell);
+  sim::StudyCell study_cell = make_study_cell(*cell);
+  if (!o.calibration.empty()) {
+    auto loaded = workcell::load_calibration_for(o.calibration, cell->abstraction, o.abstraction);
+    if (!loaded.calibration) {
+      std::cerr << loaded.error << "\n";
+      return 1;
+    }
+    study_cell.calibration =
+        std::make_shared<const workcell::Calibration>(std::move(*loaded.calibration));
+  }
   sim::StudyOptions so = study_options(o, sc, sweeps, *shares);
   ProgressBar progress;
   so.progress = [&](std::size_t n, std::size_t total) { progress.add("simulating", n, total); };
@@ -353,11 +378,13 @@ int run_simulate(const SimulateCommand& o) {
       const fs::path replay = fs::path(o.record) / setting.label() / "replay.txt";
       if (auto e = base::write_file(
               replay,
-              fmt::format("hrisk monitor --scenario {} --abstraction {} --threshold {} "
+              fmt::format("hrisk monitor --scenario {} --abstraction {}{} --threshold {} "
                           "--seed {} --fast-share {} --plan-duration {} --tick-timeout -1 "
                           "--deadline-ms 1000000 < {}\n",
-                          o.scenario, o.abstraction, setting.knob, sim::plan_seed(o.seed, 0),
-                          so.fast_shares[0], so.hours * 3600 + 120,
+                          o.scenario, o.abstraction,
+                          o.calibration.empty() ? "" : " --calibration " + o.calibration,
+                          setting.knob, sim::plan_seed(o.seed, 0), so.fast_shares[0],
+                          so.hours * 3600 + 120,
                           (fs::path(o.record) / setting.label() / "stream.jsonl").string()))) {
         std::cerr << *e << "\n";
         return 1;
@@ -381,6 +408,21 @@ int run_simulate(const SimulateCommand& o) {
   if (files.error) {
     std::cerr << *files.error << "\n";
     return 1;
+  }
+  if (!o.write_calibration.empty()) {
+    workcell::Calibration table;
+    table.abstraction_checksum = workcell::abstraction_checksum(cell->abstraction);
+    table.scenario = o.scenario;
+    table.source = o.command_line;
+    table.bins = sim::calibration_counts(result);
+    workcell::set_bounds(table.bins, table.confidence);
+    if (auto e = base::write_file(o.write_calibration, workcell::calibration_json(table))) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
+    std::cout << fmt::format("wrote the calibration table {} ({} GO decisions, {} impacts)\n",
+                             o.write_calibration, calibration_total(table, false),
+                             calibration_total(table, true));
   }
   std::cout << fmt::format(
       "{} days × {} shares × {} settings, {} h each ({} steps of {} s); "
@@ -411,6 +453,8 @@ std::string command_line(const SimulateCommand& o) {
   if (!o.predictor_model.empty()) cl += " --predictor-model " + o.predictor_model;
   if (o.tracker_noise > 0) cl += fmt::format(" --tracker-noise {}", o.tracker_noise);
   if (o.dropout > 0) cl += fmt::format(" --dropout {}", o.dropout);
+  if (!o.calibration.empty()) cl += " --calibration " + o.calibration;
+  if (!o.write_calibration.empty()) cl += " --write-calibration " + o.write_calibration;
   cl += " --out " + o.out;
   return cl;
 }
@@ -485,6 +529,14 @@ void register_simulate(CLI::App& app, int& exit_code) {
                   "the motion-model.json the abstraction was built from: its training files are "
                   "compared with the operators' (held_out in outcomes.json)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--calibration", o->calibration,
+                  "a calibration table of the abstraction (hrisk-calibration JSON, "
+                  "--write-calibration): the predictor decides on the calibrated bounds")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--write-calibration", o->write_calibration,
+                  "write the calibration table of this run's predictor GO decisions (every "
+                  "share and threshold pooled) to FILE: run it on operators held apart from the "
+                  "motion model's fit (docs/prediction.md)");
   cmd->add_option("--arrivals-per-hour", o->arrivals_per_hour,
                   "rate of the Poisson process of operators entering (default 30)")
       ->check(positive_up_to(3600));

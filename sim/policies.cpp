@@ -1,10 +1,12 @@
 #include "sim/policies.hpp"
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -23,9 +25,11 @@ double speed_towards(const workcell::PlanarRobot& robot, const workcell::JointSt
 
 namespace {
 
-workcell::DecisionOptions simulated(double theta) {
+workcell::DecisionOptions simulated(double theta,
+                                    std::shared_ptr<const workcell::Calibration> calibration) {
   workcell::DecisionOptions o;
   o.threshold = theta;
+  o.calibration = std::move(calibration);
   // The simulated day does not halt on this machine's timing: its latencies are reported
   // apart (latencies_us), and a replay on the monitor decides the same ticks.
   o.deadline_ms = -1;
@@ -43,9 +47,11 @@ workcell::MonitorOptions replayed() {
 PredictorPolicy::PredictorPolicy(const models::CellTransitions& transitions,
                                  const workcell::PlanarRobot& robot, const workcell::Plan& plan,
                                  const workcell::Scenario& scenario,
-                                 workcell::PredictorOptions options)
+                                 workcell::PredictorOptions options,
+                                 std::shared_ptr<const workcell::Calibration> calibration)
     : predictor_(transitions, robot, plan, options),
-      rule_(transitions, predictor_, scenario, plan, simulated(options.halt_threshold)),
+      rule_(transitions, predictor_, scenario, plan,
+            simulated(options.halt_threshold, std::move(calibration))),
       monitor_(rule_, replayed()) {}
 
 std::string PredictorPolicy::name() const { return fmt::format("hrisk@{:g}", threshold()); }
@@ -86,6 +92,7 @@ bool PredictorPolicy::halt(std::span<const TrackedHuman> humans, const RobotView
     if (tr.probability) {
       d.bad = (*tr.probability)[0];
       d.upper = (*tr.probability)[1];
+      d.model_upper = tr.model_upper.value_or(d.upper);
     }
     if (tr.latency_ms) latencies_us_.push_back(static_cast<float>(1000 * *tr.latency_ms));
     decisions_.push_back(d);

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <iosfwd>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,9 +71,11 @@ class NoPolicy final : public Policy {
 class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
+  /// `calibration` (null: none) turns the predictor's bounds into calibrated ones.
   PredictorPolicy(const models::CellTransitions& transitions, const workcell::PlanarRobot& robot,
                   const workcell::Plan& plan, const workcell::Scenario& scenario,
-                  workcell::PredictorOptions options);
+                  workcell::PredictorOptions options,
+                  std::shared_ptr<const workcell::Calibration> calibration = nullptr);
   std::string name() const override;
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
   bool decides_unseen() const override { return true; }
@@ -85,6 +88,9 @@ class PredictorPolicy final : public Policy {
     std::size_t step = 0;
     std::size_t operator_id = 0;
     double bad = 0, upper = 1;
+    /// The predictor's own upper bound, before a calibration (workcell/calibration.hpp)
+    /// raised it to `upper`; equal to `upper` without one.
+    double model_upper = 1;
     bool halt = true;
     bool fail_safe = false;  ///< halted because it could not be judged (workcell::fail_safe)
     /// Decided without a prediction: a first sighting (CollisionPredictor::may_reach, the worst

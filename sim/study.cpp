@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -119,7 +120,8 @@ std::unique_ptr<Policy> make_policy(const StudyCell& cell, const workcell::Plana
     case PolicyKind::predictor: {
       auto o = cell.predictor;
       o.halt_threshold = s.knob;
-      return std::make_unique<PredictorPolicy>(*cell.transitions, robot, plan, *cell.scenario, o);
+      return std::make_unique<PredictorPolicy>(*cell.transitions, robot, plan, *cell.scenario, o,
+                                               cell.calibration);
     }
   }
   throw std::logic_error("make_policy: unknown policy kind");
@@ -303,6 +305,26 @@ void add_to_calibration(std::vector<CalibrationBin>& bins, std::span<const Decis
 
 void finish_calibration(std::vector<CalibrationBin>& bins) {
   for (auto& b : bins) b.observed_ci = wilson_interval(b.impacts, b.decisions);
+}
+
+std::vector<workcell::CalibrationBin> calibration_counts(const StudyResult& r) {
+  auto bins = workcell::calibration_bins();
+  for (std::size_t s = 0; s < r.fast_shares.size(); ++s)
+    for (std::size_t d = 0; d < r.days; ++d) {
+      std::set<std::pair<std::size_t, std::size_t>> counted;  // (operator, step) of the day
+      for (std::size_t p = 0; p < r.settings.size(); ++p) {
+        if (r.settings[p].kind != PolicyKind::predictor) continue;
+        for (const auto& dec : r.run(s, p, d).decisions) {
+          if (!counted.emplace(dec.operator_id, dec.step).second) continue;
+          auto bin = std::find_if(bins.begin(), bins.end(),
+                                  [&](const auto& b) { return dec.model_upper < b.high; });
+          if (bin == bins.end()) bin = std::prev(bins.end());
+          ++bin->decisions;
+          bin->impacts += dec.committed_impact;
+        }
+      }
+    }
+  return bins;
 }
 
 }  // namespace hrisk::sim

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "sim/operators.hpp"
 #include "sim/policies.hpp"
 #include "sim/working_day.hpp"
+#include "workcell/calibration.hpp"
 #include "workcell/collision_predictor.hpp"
 #include "workcell/scenario.hpp"
 
@@ -63,6 +65,8 @@ struct StudyCell {
   const models::CellTransitions* transitions = nullptr;
   workcell::PredictorOptions predictor;  ///< the scenario's; θ is set per setting
   SsmParameters ssm;                     ///< human_speed is set per setting
+  /// The predictor's calibration (null: its own bounds decide).
+  std::shared_ptr<const workcell::Calibration> calibration;
 };
 
 /// The experiment matrix.
@@ -178,5 +182,13 @@ void add_to_calibration(std::vector<CalibrationBin>& bins, std::span<const Decis
 
 /// Sets every bin's Wilson interval.
 void finish_calibration(std::vector<CalibrationBin>& bins);
+
+/// The counts of a calibration table (workcell/calibration.hpp, `hrisk simulate
+/// --write-calibration`): the predictor's GO decisions of every share and θ by their model
+/// upper bound (PredictorPolicy::Decision::model_upper) and whether the person, on their true
+/// path, had an impact with the robot doing what the GO committed it to. The settings run on the
+/// same days and operators: a (share, day, operator, step) that several settings decided counts
+/// once (the first setting's). The bounds are not set (workcell::set_bounds).
+std::vector<workcell::CalibrationBin> calibration_counts(const StudyResult& result);
 
 }  // namespace hrisk::sim

@@ -9,6 +9,7 @@ add_library(hrisk_workcell
   scenario.cpp
   robot_environment.cpp
   collision_predictor.cpp
+  calibration.cpp
   decide.cpp
   monitor.cpp
 )

@@ -367,9 +367,18 @@ CollisionPredictor::CollisionPredictor(const models::CellTransitions& transition
       tables_(std::make_shared<const Tables>(transitions, static_cast<int>(options.steps))) {}
 
 workcell::RobotMotion CollisionPredictor::motion_from(const workcell::RobotState& robot) const {
+  const workcell::Plan& plan = robot.trajectory != nullptr ? *robot.trajectory : plan_;
   return options_.question == workcell::Question::plan
-             ? workcell::RobotMotion::plan_only(plan_, robot.plan_time)
-             : workcell::RobotMotion::go_then_brake(plan_, robot, options_.go);
+             ? workcell::RobotMotion::plan_only(plan, robot.plan_time)
+             : workcell::RobotMotion::go_then_brake(plan, robot, options_.go);
+}
+
+double CollisionPredictor::horizon() const {
+  return static_cast<double>(options_.steps + 1) * transitions_.dt();
+}
+
+double CollisionPredictor::plan_read(const workcell::RobotState& robot) const {
+  return motion_from(robot).plan_time(horizon()) - robot.plan_time;
 }
 
 CollisionPredictor::CollisionPredictor(const CollisionPredictor& other, PredictorOptions options)
@@ -1144,10 +1153,19 @@ std::optional<Prediction> CollisionPredictor::unrepresentable(
   using S = PredictionStatus;
   if (!std::isfinite(robot.plan_time) || !std::isfinite(robot.rate))
     return cannot_predict(S::not_finite, "the plan time or the robot's rate is not finite");
-  if (robot.plan_time < 0 || robot.plan_time > plan_.duration())
+  if (robot.trajectory != nullptr) {
+    // The rest after a trajectory's last sample is never judged: it must cover what is read.
+    const double read = robot.plan_time + plan_read(robot);
+    if (robot.plan_time < 0 || !(read <= robot.trajectory->duration() * (1 + 1e-12)))
+      return cannot_predict(S::beyond_plan, "the trajectory covers " +
+                                                num(robot.trajectory->duration()) +
+                                                " s; the prediction reads it from " +
+                                                num(robot.plan_time) + " s to " + num(read) + " s");
+  } else if (robot.plan_time < 0 || robot.plan_time > plan_.duration()) {
     return cannot_predict(S::beyond_plan, "plan time " + num(robot.plan_time) +
                                               " s outside the plan [0, " + num(plan_.duration()) +
                                               "] s");
+  }
   if (start.empty()) return cannot_predict(S::bad_distribution, "no start state");
   const int radius = transitions_.velocity_radius();
   // The propagation indexes positions in 16 bits; its successors move at most `radius` cells
@@ -1218,7 +1236,7 @@ bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,
                                    const workcell::RobotState& robot, double head_start) const {
   const workcell::RobotMotion motion = motion_from(robot);
   const double dt = transitions_.dt();
-  const double horizon = static_cast<double>(options_.steps + 1) * dt;  // through the last step
+  const double horizon = this->horizon();  // through the last step
   const double h = dt / 20;
   const double threshold = options_.impact == workcell::ImpactRule::robot_speed
                                ? options_.robot_speed_threshold

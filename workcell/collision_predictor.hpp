@@ -161,6 +161,14 @@ class CollisionPredictor {
   bool may_reach(const Eigen::Vector2d& p, double max_speed, const workcell::RobotState& robot,
                  double head_start = 0) const;
 
+  /// s of the robot's motion a prediction reads: (steps + 1)·dt from now (the last step's
+  /// sweep, and may_reach, run through it).
+  double horizon() const;
+  /// Plan seconds after robot.plan_time that a prediction from `robot` reads: the plan time
+  /// its motion (the question's, from that state) reaches at horizon(); less than horizon()
+  /// when a GO ends in braking. A trajectory (RobotState::trajectory) must cover this much.
+  double plan_read(const workcell::RobotState& robot) const;
+
   const PredictorOptions& options() const { return options_; }
   /// Memory of the per-(V, class) tables built at construction (reachable boxes, row sums).
   std::size_t table_bytes() const;

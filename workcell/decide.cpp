@@ -115,7 +115,12 @@ DecisionRule::DecisionRule(const models::CellTransitions& transitions,
                                 ? options.first_sighting_speed
                                 : transitions.velocity_radius() * transitions.dv()),
       joint_tolerance_(options.joint_speed_tolerance),
-      early_(predictor, at_threshold(predictor, threshold_, true)) {}
+      calibration_(std::move(options.calibration)),
+      model_threshold_(calibration_ ? calibration_->model_threshold(threshold_) : threshold_),
+      // (A calibration whose lowest bound reaches θ leaves the predictor nothing to decide:
+      // judge() halts without it; the predictor keeps θ.)
+      early_(predictor,
+             at_threshold(predictor, model_threshold_ > 0 ? model_threshold_ : threshold_, true)) {}
 
 Decision DecisionRule::halt_for(Reason reason, std::string message) {
   Decision d;
@@ -132,30 +137,108 @@ Decision DecisionRule::watchdog(double silence) const {
                   fmt::format("no complete tick for {:.3f} s (max age {} s)", silence, max_age_));
 }
 
-std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r) const {
+std::optional<std::string> DecisionRule::trajectory_problem(const Trajectory& tr) const {
+  if (!std::isfinite(tr.dt) || !(tr.dt > 0))
+    return fmt::format("the trajectory's sample spacing dt = {} s is not finite and positive",
+                       tr.dt);
+  const std::size_t n = tr.q.size();
+  if (n < 2)
+    return fmt::format("the trajectory has {} sample{}; it needs at least 2 (now and later)", n,
+                       n == 1 ? "" : "s");
+  if (n > kMaxTrajectorySamples)
+    return fmt::format("the trajectory has {} samples, more than the {} supported", n,
+                       kMaxTrajectorySamples);
+  const RobotGeometry& g = scenario_.robot;
+  // The fastest the scenario lets a joint move: its limits under the faster speed class.
+  const TaskProgram& p = scenario_.program;
+  const double scale = std::max({1.0, p.fast.speed, p.slow.speed});
+  const double theta_max = scale * p.limits.theta.max_speed;
+  const double rho_max = scale * p.limits.rho.max_speed;
+  constexpr double slack = 1e-9;  // rounding of samples taken from a motion within the limits
+  constexpr double two_pi = 6.283185307179586;
+  for (std::size_t i = 0; i < n; ++i) {
+    const JointState& q = tr.q[i];
+    if (!std::isfinite(q.theta) || !std::isfinite(q.rho))
+      return fmt::format("trajectory q[{}] = ({}, {}) is not finite", i, q.theta, q.rho);
+    if (q.rho < g.rho_min - slack || q.rho > g.rho_max + slack)
+      return fmt::format("trajectory q[{}]: rho = {} m is outside the robot's reach [{}, {}] m", i,
+                         q.rho, g.rho_min, g.rho_max);
+    if (std::abs(q.theta) > two_pi + slack)
+      return fmt::format(
+          "trajectory q[{}]: theta = {} rad is outside [-2 pi, 2 pi] (360 degrees either way, as "
+          "the scenario's stations)",
+          i, q.theta);
+    if (i == 0) continue;
+    const JointState& prev = tr.q[i - 1];
+    const double theta_speed = std::abs(q.theta - prev.theta) / tr.dt;
+    const double rho_speed = std::abs(q.rho - prev.rho) / tr.dt;
+    if (theta_speed > theta_max * (1 + slack))
+      return fmt::format(
+          "trajectory q[{}] -> q[{}]: the base joint would turn at {} rad/s, beyond the robot's "
+          "{} rad/s",
+          i - 1, i, theta_speed, theta_max);
+    if (rho_speed > rho_max * (1 + slack))
+      return fmt::format(
+          "trajectory q[{}] -> q[{}]: the prismatic joint would move at {} m/s, beyond the "
+          "robot's {} m/s",
+          i - 1, i, rho_speed, rho_max);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r,
+                                                       std::optional<Plan>& committed) const {
   if (!std::isfinite(r.plan_time) || !std::isfinite(r.rate))
     return "the robot's plan time or rate is not a finite number";
   if (r.rate < 0 || r.rate > 1)
     return fmt::format("the robot's rate {} is outside [0, 1] (a fraction of the plan's speed)",
                        r.rate);
-  if (r.plan_time < 0 || r.plan_time > plan_.duration())
+  // Held is at rest: a held robot that reports a speed along its plan contradicts itself, and
+  // GO beside it would rest on the mode alone.
+  if (r.mode == RobotMode::held && r.rate != 0)
+    return fmt::format("a held robot is at rest: its rate must be 0 (found {})", r.rate);
+  if (r.trajectory) {
+    if (r.plan_time != 0)
+      return fmt::format(
+          "plan time {} s given with a trajectory (the trajectory starts now: plan time 0)",
+          r.plan_time);
+    if (auto why = trajectory_problem(*r.trajectory)) return why;
+    committed = from_samples(*r.trajectory, scenario_.robot_speed_threshold);
+    // What the prediction reads of it, from this state: the rest after the last sample is
+    // never assumed (held: nothing is predicted).
+    if (r.mode != RobotMode::held) {
+      const double read = early_.plan_read(robot_state(r));
+      const double covered = r.trajectory->duration();
+      if (!(read <= covered * (1 + 1e-12)))
+        return fmt::format(
+            "the trajectory covers {} s ({} samples {} s apart), less than the {:.6g} s of it "
+            "a prediction reads from this state",
+            covered, r.trajectory->q.size(), r.trajectory->dt, read);
+    }
+  } else if (r.plan_time < 0 || r.plan_time > plan_.duration()) {
     return fmt::format("plan time {} s outside the plan [0, {}] s", r.plan_time, plan_.duration());
+  }
   if (!r.joint_speeds) return std::nullopt;
   const auto& q = *r.joint_speeds;
   if (!std::isfinite(q.theta) || !std::isfinite(q.rho))
     return "a measured joint speed is not a finite number";
-  // What the predictor assumes the robot does now: the plan's rates scaled by the rate (held:
-  // nothing). A robot measured faster is not the robot being judged.
-  const JointRates planned = plan_.velocity(r.plan_time);
+  // What the predictor assumes the robot does now: the plan's (or trajectory's) rates scaled
+  // by the rate (held: nothing). A robot measured faster is not the robot being judged.
+  const JointRates planned = committed ? committed->velocity(0) : plan_.velocity(r.plan_time);
   const double scale = r.mode == RobotMode::held ? 0.0 : r.rate;
   const double tol = joint_tolerance_;
   if (std::abs(q.theta) > scale * std::abs(planned.theta) + tol ||
       std::abs(q.rho) > scale * std::abs(planned.rho) + tol)
-    return fmt::format(
-        "measured joint speeds ({}, {}) exceed what the robot's state allows "
-        "({}, {}) + {} ({} at plan time {} s)",
-        q.theta, q.rho, scale * std::abs(planned.theta), scale * std::abs(planned.rho), tol,
-        to_string(r.mode), r.plan_time);
+    return committed ? fmt::format(
+                           "measured joint speeds ({}, {}) exceed what the robot's state allows "
+                           "({}, {}) + {} ({} on its trajectory's first interval)",
+                           q.theta, q.rho, scale * std::abs(planned.theta),
+                           scale * std::abs(planned.rho), tol, to_string(r.mode))
+                     : fmt::format(
+                           "measured joint speeds ({}, {}) exceed what the robot's state allows "
+                           "({}, {}) + {} ({} at plan time {} s)",
+                           q.theta, q.rho, scale * std::abs(planned.theta),
+                           scale * std::abs(planned.rho), tol, to_string(r.mode), r.plan_time);
   return std::nullopt;
 }
 
@@ -211,6 +294,11 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
     d.upper = 0;
     return d;
   }
+  if (!(model_threshold_ > 0))
+    return halt(Reason::impact_bound,
+                fmt::format("impact probability may reach {}: the calibration's least bound is "
+                            "{:.3g} (too few calibration decisions for this threshold)",
+                            threshold_, calibration_->bound(0)));
   d.prediction = early_.predict(h, state);
   d.latency_ms = ms_since(start);
   const Prediction& p = *d.prediction;
@@ -221,10 +309,18 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
   if (auto why = invalid(p)) return halt(Reason::invalid_prediction, *why);
   d.lower = std::max(0.0, p.bad);
   d.upper = upper_of(p);
+  if (calibration_) {
+    d.model_upper = d.upper;
+    d.upper = calibration_->bound(*d.model_upper);
+  }
   if (p.halt || *d.upper >= threshold_)
     return halt(Reason::impact_bound,
-                fmt::format("impact probability may reach {} (bounds [{:.3g}, {:.3g}])", threshold_,
-                            *d.lower, *d.upper));
+                calibration_ ? fmt::format("impact probability may reach {} (bounds [{:.3g}, "
+                                           "{:.3g}], calibrated from the model's {:.3g})",
+                                           threshold_, *d.lower, *d.upper, *d.model_upper)
+                             : fmt::format("impact probability may reach {} (bounds [{:.3g}, "
+                                           "{:.3g}])",
+                                           threshold_, *d.lower, *d.upper));
   d.halt = false;
   d.reason = Reason::clear;
   return d;
@@ -234,12 +330,14 @@ Decision DecisionRule::decide(std::span<const PersonSeen> people,
                               const RobotInput& robot) const noexcept {
   const auto start = std::chrono::steady_clock::now();
   try {
-    if (auto why = robot_problem(robot)) {
+    std::optional<Plan> committed;  // the trajectory's plan, for this decision
+    if (auto why = robot_problem(robot, committed)) {
       Decision d = halt_for(Reason::robot_state, *why);
       d.latency_ms = ms_since(start);
       return d;
     }
-    const RobotState state = robot_state(robot);
+    RobotState state = robot_state(robot);
+    if (committed) state.trajectory = &*committed;
     Decision d;
     d.people.reserve(people.size());
     for (const auto& person : people) d.people.push_back(judge(person, state, robot));
@@ -264,15 +362,21 @@ Decision DecisionRule::decide(std::span<const PersonSeen> people,
       const double others = upper - *p.upper;
       const double room = threshold_ - others;
       if (!(room > 0)) break;  // the others alone reach θ
+      // The predictor's threshold for it: the model bound whose calibrated bound reaches room.
+      const double model_room = calibration_ ? calibration_->model_threshold(room) : room;
+      if (!(model_room > 0)) continue;  // no model bound is small enough
       const auto t = std::chrono::steady_clock::now();
-      const CollisionPredictor against(early_, at_threshold(early_, room, true));
+      const CollisionPredictor against(early_, at_threshold(early_, model_room, true));
       const Prediction q = against.predict(people[i].state, state);
       p.latency_ms += ms_since(t);
       if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
-      if (upper_of(q) > *p.upper) continue;                          // never loosen
+      const double model_upper = upper_of(q);
+      const double bound = calibration_ ? calibration_->bound(model_upper) : model_upper;
+      if (bound > *p.upper) continue;  // never loosen
       p.prediction = q;
       p.lower = std::max(*p.lower, q.bad);
-      p.upper = upper_of(q);
+      p.upper = bound;
+      if (calibration_) p.model_upper = model_upper;
       std::tie(lower, upper) = sums();
     }
     d.lower = lower;

@@ -6,12 +6,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "workcell/calibration.hpp"
 #include "workcell/collision_predictor.hpp"
 #include "workcell/scenario.hpp"
 
@@ -22,6 +24,7 @@ enum class RobotMode : std::uint8_t {
   running,   ///< following its plan (rate: its speed along the plan, 1 at full speed)
   braking,   ///< a halt is in effect (this device's or another's): slowing down, or at rest
   held,      ///< at rest, held there by another device; it stays there while the hold lasts
+             ///< (its rate must be 0)
   resuming,  ///< released: ramping up from `rate` towards the plan's speed
 };
 /// "running", "braking", "held", "resuming".
@@ -37,9 +40,19 @@ struct RobotInput {
   /// Measured joint speeds (rad/s of the base, m/s of the prismatic joint), when the drives
   /// report them: checked against the plan's rates at plan_time scaled by `rate` (held: zero).
   std::optional<JointRates> joint_speeds;
+  /// For a robot without a task program: its committed trajectory from now, followed instead
+  /// of the scenario's plan (plan_time must then be 0). It is the path at its commanded
+  /// timing: `rate` and `mode` act on it as on the plan (braking slows the robot along it).
+  /// Checked each decision: dt finite and > 0, 2 to kMaxTrajectorySamples samples, every
+  /// position finite, ρ within the robot's reach, |θ| ≤ 2π, joint speeds between samples
+  /// within the robot's joint limits (times a speed class's scale when above 1; accelerations
+  /// are not checked), and — unless held — covering what
+  /// a prediction reads (CollisionPredictor::plan_read). Otherwise a HALT, robot_state.
+  std::optional<Trajectory> trajectory = std::nullopt;
 };
 
-/// The predictor's view of the robot: plan time, rate, and whether a halt is in effect.
+/// The predictor's view of the robot: plan time, rate, and whether a halt is in effect (no
+/// trajectory: DecisionRule::decide builds the committed plan and points the state at it).
 RobotState robot_state(const RobotInput& input);
 
 /// One person as the tracker reports them at the tick.
@@ -84,6 +97,9 @@ struct PersonDecision {
   std::string detail;  ///< the reason in words (empty for GO)
   /// The impact probability's bounds [lower, upper], when predicted.
   std::optional<double> lower, upper;
+  /// With a calibration (DecisionOptions::calibration): the predictor's own upper bound, which
+  /// the calibration raised to `upper` (Calibration::bound).
+  std::optional<double> model_upper;
   std::optional<Prediction> prediction;  ///< when the predictor ran
   double latency_ms = 0;                 ///< the prediction's wall-clock time
 };
@@ -109,6 +125,10 @@ struct DecisionOptions {
   /// abstraction's velocity range, which the predictor cannot exceed either).
   double first_sighting_speed = 0;
   double joint_speed_tolerance = 0.05;  ///< rad/s and m/s, for RobotInput::joint_speeds
+  /// The predictor's calibration (workcell/calibration.hpp), made for this cell's abstraction;
+  /// null: the predictor's own bounds decide. With it a person's bound is
+  /// Calibration::bound(the predictor's upper bound), and the union bound adds those.
+  std::shared_ptr<const Calibration> calibration;
 };
 
 /// The rule over one cell's predictor. decide() is const and may run from several threads.
@@ -125,8 +145,10 @@ class DecisionRule {
   /// inside is a HALT (internal_error).
   Decision decide(std::span<const PersonSeen> people, const RobotInput& robot) const noexcept;
 
-  /// The same cell's rule with other settings (sharing the predictor's tables).
+  /// The same cell's rule with other settings (sharing the predictor's tables); a null
+  /// calibration keeps this rule's (other settings never drop it).
   DecisionRule with(DecisionOptions options) const {
+    if (!options.calibration) options.calibration = calibration_;
     return DecisionRule(transitions_, early_, scenario_, plan_, options);
   }
 
@@ -140,16 +162,26 @@ class DecisionRule {
   double deadline_ms() const { return deadline_ms_; }
   const Scenario& scenario() const { return scenario_; }
   const Plan& plan() const { return plan_; }
+  /// The calibration the bounds go through, or null.
+  const std::shared_ptr<const Calibration>& calibration() const { return calibration_; }
 
  private:
   PersonDecision judge(const PersonSeen& person, const RobotState& state,
                        const RobotInput& robot) const;
-  std::optional<std::string> robot_problem(const RobotInput& robot) const;
+  /// Why `robot` cannot be judged, or nullopt; with a trajectory that passes its checks,
+  /// `committed` is its plan (from_samples).
+  std::optional<std::string> robot_problem(const RobotInput& robot,
+                                           std::optional<Plan>& committed) const;
+  std::optional<std::string> trajectory_problem(const Trajectory& trajectory) const;
 
   const models::CellTransitions& transitions_;
   const Scenario& scenario_;
   const Plan& plan_;
   double threshold_, max_age_, deadline_ms_, first_sighting_speed_, joint_tolerance_;
+  std::shared_ptr<const Calibration> calibration_;
+  /// The predictor's threshold: θ, or with a calibration the least model upper bound whose
+  /// calibrated bound reaches θ (Calibration::model_threshold).
+  double model_threshold_;
   CollisionPredictor early_;
 };
 

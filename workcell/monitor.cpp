@@ -6,7 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <set>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -35,13 +38,41 @@ std::optional<TrackerSample> sample_of(const nlohmann::json& j, std::string& err
   return p;
 }
 
-std::optional<TrackerSample> parse_json_line(std::string_view line, std::string& error) {
-  const auto j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
+/// The line as a JSON object, or nullopt with `error`. A key twice in one object is refused
+/// (JSON leaves it open; nlohmann keeps the last, so `"x": 1.29, ..., "x": 5.5` would move a
+/// person away from the arm without a word).
+std::optional<nlohmann::json> parse_object(std::string_view line, std::string& error) {
+  std::vector<std::set<std::string>> keys;  // of the objects open at each depth
+  std::string duplicate;
+  const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event,
+                                                      nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) keys.emplace_back();
+    if (event == Event::object_end && !keys.empty()) keys.pop_back();
+    if (event == Event::key && !keys.empty() &&
+        !keys.back().insert(parsed.get<std::string>()).second && duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
+  auto j = nlohmann::json::parse(line.begin(), line.end(), check, false);
   if (j.is_discarded() || !j.is_object()) {
     error = "not a JSON object";
     return std::nullopt;
   }
-  return sample_of(j, error);
+  if (!duplicate.empty()) {
+    error = fmt::format(
+        "the key \"{}\" appears twice in one object (which one is meant is "
+        "unknown)",
+        duplicate);
+    return std::nullopt;
+  }
+  return j;
+}
+
+std::optional<TrackerSample> parse_json_line(std::string_view line, std::string& error) {
+  const auto j = parse_object(line, error);
+  if (!j) return std::nullopt;
+  return sample_of(*j, error);
 }
 
 std::optional<TrackerSample> parse_csv_line(std::string_view line, std::string& error) {
@@ -72,10 +103,73 @@ std::optional<TrackerSample> parse_csv_line(std::string_view line, std::string& 
   return p;
 }
 
+/// A robot line's "trajectory": {"dt": s, "q": [[θ, ρ], ...]}. Only the form is checked here
+/// (numbers, finite, dt > 0, at least two samples, at most kMaxTrajectorySamples); the robot's
+/// limits and the horizon are the decision rule's.
+std::optional<Trajectory> trajectory_of(const nlohmann::json& j, std::string& error) {
+  constexpr const char* field = "\"robot\".\"trajectory\"";
+  if (!j.is_object()) {
+    error = fmt::format("expected an object {{\"dt\": s, \"q\": [[theta rad, rho m], ...]}} for {}",
+                        field);
+    return std::nullopt;
+  }
+  for (const auto& [key, value] : j.items())
+    if (key != "dt" && key != "q") {
+      error = fmt::format("unknown key \"{}\" in {} (expected \"dt\" and \"q\")", key, field);
+      return std::nullopt;
+    }
+  Trajectory tr;
+  if (!j.contains("dt") || !j["dt"].is_number()) {
+    error = fmt::format("expected a number for {}.\"dt\" (s between samples)", field);
+    return std::nullopt;
+  }
+  tr.dt = j["dt"].get<double>();
+  if (!std::isfinite(tr.dt) || !(tr.dt > 0)) {
+    error = fmt::format("{}.\"dt\" must be finite and positive, found {}", field, tr.dt);
+    return std::nullopt;
+  }
+  if (!j.contains("q") || !j["q"].is_array()) {
+    error = fmt::format("expected an array of samples [theta rad, rho m] for {}.\"q\"", field);
+    return std::nullopt;
+  }
+  const auto& q = j["q"];
+  if (q.size() < 2 || q.size() > kMaxTrajectorySamples) {
+    error = fmt::format("{}.\"q\" has {} sample{}, expected 2 to {} (now and later)", field,
+                        q.size(), q.size() == 1 ? "" : "s", kMaxTrajectorySamples);
+    return std::nullopt;
+  }
+  tr.q.reserve(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const auto& s = q[i];
+    if (!s.is_array() || s.size() != 2 || !s[0].is_number() || !s[1].is_number()) {
+      error = fmt::format("expected [theta rad, rho m] (two numbers) for {}.\"q\"[{}]", field, i);
+      return std::nullopt;
+    }
+    const JointState joint{s[0].get<double>(), s[1].get<double>()};
+    if (!std::isfinite(joint.theta) || !std::isfinite(joint.rho)) {
+      error = fmt::format("{}.\"q\"[{}] must be finite", field, i);
+      return std::nullopt;
+    }
+    tr.q.push_back(joint);
+  }
+  return tr;
+}
+
 std::optional<InputLine> parse_json_input(std::string_view line, std::string& error) {
-  const auto j = nlohmann::json::parse(line.begin(), line.end(), nullptr, false);
-  if (j.is_discarded() || !j.is_object()) {
-    error = "not a JSON object";
+  const auto parsed = parse_object(line, error);
+  if (!parsed) return std::nullopt;
+  const nlohmann::json& j = *parsed;
+  // One line, one kind: a sample, a robot line or an end line. A line that mixes them would
+  // lose its sample (a person beside the arm) to the other kind.
+  const bool is_end = j.contains("end"), is_robot = j.contains("robot");
+  const bool is_sample = j.contains("id") || j.contains("x") || j.contains("y");
+  if (is_end + is_robot + is_sample > 1) {
+    error = fmt::format(
+        "a line is a sample (\"id\", \"x\", \"y\"), a robot line (\"robot\") or an end line "
+        "(\"end\"), not {}",
+        is_sample && is_end ? "a sample and an end line"
+        : is_sample         ? "a sample and a robot line"
+                            : "a robot line and an end line");
     return std::nullopt;
   }
   InputLine in;
@@ -116,11 +210,24 @@ std::optional<InputLine> parse_json_input(std::string_view line, std::string& er
       return std::nullopt;
     }
     robot.mode = *mode;
-    if (!r.contains("plan_time") || !r["plan_time"].is_number()) {
-      error = "expected a number for \"plan_time\" in \"robot\"";
-      return std::nullopt;
+    if (r.contains("trajectory")) {
+      if (r.contains("plan_time")) {
+        error =
+            "\"plan_time\" and \"trajectory\" in \"robot\" exclude each other (a trajectory "
+            "starts now)";
+        return std::nullopt;
+      }
+      auto trajectory = trajectory_of(r["trajectory"], error);
+      if (!trajectory) return std::nullopt;
+      robot.trajectory = std::move(*trajectory);
+      robot.plan_time = 0;
+    } else {
+      if (!r.contains("plan_time") || !r["plan_time"].is_number()) {
+        error = "expected a number for \"plan_time\" in \"robot\" (or a \"trajectory\")";
+        return std::nullopt;
+      }
+      robot.plan_time = r["plan_time"].get<double>();
     }
-    robot.plan_time = r["plan_time"].get<double>();
     if (r.contains("rate")) {
       if (!r["rate"].is_number()) {
         error = "expected a number for \"rate\" in \"robot\"";
@@ -152,6 +259,10 @@ std::optional<InputLine> parse_json_input(std::string_view line, std::string& er
 std::optional<TrackerSample> parse_tracker_line(std::string_view line,
                                                 std::string& error) noexcept {
   try {
+    if (line.starts_with("\xEF\xBB\xBF")) {
+      error = "a UTF-8 byte-order mark (BOM) at the start of the line: send plain UTF-8 lines";
+      return std::nullopt;
+    }
     auto p = !line.empty() && line.front() == '{' ? parse_json_line(line, error)
                                                   : parse_csv_line(line, error);
     if (p && (!std::isfinite(p->t) || !std::isfinite(p->x) || !std::isfinite(p->y))) {
@@ -169,6 +280,10 @@ std::optional<TrackerSample> parse_tracker_line(std::string_view line,
 
 std::optional<InputLine> parse_input_line(std::string_view line, std::string& error) noexcept {
   try {
+    if (line.starts_with("\xEF\xBB\xBF")) {
+      error = "a UTF-8 byte-order mark (BOM) at the start of the line: send plain UTF-8 lines";
+      return std::nullopt;
+    }
     if (!line.empty() && line.front() == '{') {
       auto in = parse_json_input(line, error);
       if (in && in->kind == InputLine::Kind::sample) {
@@ -196,8 +311,15 @@ std::optional<InputLine> parse_input_line(std::string_view line, std::string& er
 }
 
 std::string robot_line(double t, const RobotInput& robot) {
-  nlohmann::ordered_json r{
-      {"mode", to_string(robot.mode)}, {"plan_time", robot.plan_time}, {"rate", robot.rate}};
+  nlohmann::ordered_json r{{"mode", to_string(robot.mode)}};
+  if (robot.trajectory) {
+    auto q = nlohmann::ordered_json::array();
+    for (const auto& s : robot.trajectory->q) q.push_back({s.theta, s.rho});
+    r["trajectory"] = {{"dt", robot.trajectory->dt}, {"q", std::move(q)}};
+  } else {
+    r["plan_time"] = robot.plan_time;
+  }
+  r["rate"] = robot.rate;
   if (robot.joint_speeds) r["joint_speeds"] = {robot.joint_speeds->theta, robot.joint_speeds->rho};
   nlohmann::ordered_json j{{"t", t}, {"robot", std::move(r)}};
   return j.dump();
@@ -220,6 +342,7 @@ std::string to_json_line(const TickDecision& d) {
   for (const auto& tr : d.tracks) {
     nlohmann::ordered_json tj{{"id", tr.id}};
     if (tr.probability) tj["probability"] = {(*tr.probability)[0], (*tr.probability)[1]};
+    if (tr.model_upper) tj["model_upper"] = *tr.model_upper;
     if (tr.latency_ms) tj["latency_ms"] = *tr.latency_ms;
     tj["verdict"] = tr.halt ? "HALT" : "GO";
     if (tr.halt) {
@@ -251,7 +374,7 @@ bool same_rule_options(const DecisionOptions& o) {
   const DecisionOptions d;
   return o.threshold == d.threshold && o.max_age == d.max_age && o.deadline_ms == d.deadline_ms &&
          o.first_sighting_speed == d.first_sighting_speed &&
-         o.joint_speed_tolerance == d.joint_speed_tolerance;
+         o.joint_speed_tolerance == d.joint_speed_tolerance && !o.calibration;
 }
 
 }  // namespace
@@ -278,7 +401,27 @@ Monitor::Monitor(const DecisionRule& rule, MonitorOptions options)
 }
 
 void Monitor::restart(double t) {
-  tracks_.clear();
+  // A person inside the workspace does not vanish with the old time base: their track is kept,
+  // halting, until they are seen on the new one or forgotten there (forget_inside, counted in
+  // the new base's ticks). Tracks in the border band go, as a track leaving the view does.
+  const auto& ws = rule().scenario().workspace;
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    auto& track = it->second;
+    const auto& last = track.samples.back();
+    const bool near_border =
+        last.x - ws.x_min < options_.border || ws.x_max - last.x < options_.border ||
+        last.y - ws.y_min < options_.border || ws.y_max - last.y < options_.border;
+    if (near_border) {
+      it = tracks_.erase(it);
+      continue;
+    }
+    track.carried = true;
+    track.carried_since = t;
+    track.restart = true;  // its samples are on the old time base: no differencing across
+    track.unseen_ticks = 0;
+    track.problem.clear();
+    ++it;
+  }
   tick_.reset();
   decided_.reset();
   opened_at_.reset();
@@ -380,6 +523,7 @@ std::vector<TickDecision> Monitor::feed(const InputLine& in, double now, std::si
         robot_lines_ = true;
         if (robot_) tainted_ = fmt::format("two robot lines for tick {}", in.t);
         robot_ = in.robot.robot;
+        robot_line_ = ln;
         break;
       case InputLine::Kind::end: out.push_back(decide(now)); break;
     }
@@ -404,6 +548,7 @@ void Monitor::add(const TrackerSample& p) {
     track.samples.clear();
     track.restart = false;
   }
+  track.carried = false;
   // A track unseen for longer than the max age starts anew: no differencing across the gap.
   if (!track.samples.empty() && p.t - track.samples.back().t > rule().max_age())
     track.samples.clear();
@@ -493,18 +638,28 @@ TickDecision Monitor::decide(double now) {
         last.x - ws.x_min < options_.border || ws.x_max - last.x < options_.border ||
         last.y - ws.y_min < options_.border || ws.y_max - last.y < options_.border;
     // Not seen at this tick: leaving through the border is normal; vanishing inside is not, and
-    // halts (stale) until forget_inside.
-    const double unseen = t - track.last_seen;
-    if (unseen > 0 &&
-        ((near_border && unseen > options_.forget_after) || unseen > options_.forget_inside)) {
+    // halts (stale) until forget_inside has passed *and* as many ticks have been decided without
+    // it — a jump of the time stamps (a clock glitch) does not forget a person beside the arm.
+    const double unseen = t - (track.carried ? track.carried_since : track.last_seen);
+    const bool seen_now = !track.carried && unseen <= 0;
+    track.unseen_ticks = seen_now ? 0 : track.unseen_ticks + 1;
+    const auto ticks_needed =
+        static_cast<std::size_t>(std::max(1.0, std::ceil(options_.forget_inside / dt - 1e-9)));
+    if (!seen_now && ((near_border && unseen > options_.forget_after) ||
+                      (unseen > options_.forget_inside && track.unseen_ticks >= ticks_needed))) {
       it = tracks_.erase(it);
       continue;
     }
     PersonSeen p;
     p.id = id;
-    p.age = t - track.last_seen;
+    p.age = track.carried ? 0.0 : t - track.last_seen;
     p.problem = std::move(track.problem);
     track.problem.clear();
+    if (track.carried && p.problem.empty())
+      p.problem = fmt::format(
+          "last seen before the time base changed (a clock glitch or a tracker restart) at {} "
+          "and not seen since",
+          track.carried_since);
     const auto& s = track.samples;
     const std::size_t n = s.size();
     p.samples = n;
@@ -554,6 +709,10 @@ TickDecision Monitor::decide(double now) {
   out.halt = d.halt;
   out.code = d.reason;
   out.reason = d.message;
+  // The rule refused the robot line's state (a trajectory beyond the robot's reach, ...): say
+  // which line.
+  if (d.reason == Reason::robot_state && robot_ && robot_line_ > 0)
+    out.reason = fmt::format("robot line {}: {}", robot_line_, d.message);
   out.lower = d.lower;
   out.upper = d.upper;
   out.latency_ms = d.latency_ms;
@@ -564,6 +723,7 @@ TickDecision Monitor::decide(double now) {
     tr.code = p.reason;
     tr.reason = p.detail;
     if (p.lower && p.upper) tr.probability = std::array<double, 2>{*p.lower, *p.upper};
+    tr.model_upper = p.model_upper;
     if (p.prediction) tr.latency_ms = p.latency_ms;
     out.tracks.push_back(std::move(tr));
   }

@@ -34,7 +34,9 @@ struct RobotSample {
 
 /// One input line, parsed: a tracker sample (CSV `t,id,x,y` or JSON {"t", "id", "x", "y"}), a
 /// robot line (JSON {"t": …, "robot": {"mode": …, "plan_time": …, "rate": …,
-/// "joint_speeds": [θ̇, ρ̇]}}) or an end-of-tick line (JSON {"t": …, "end": true}).
+/// "joint_speeds": [θ̇, ρ̇]}}, or instead of "plan_time" a committed trajectory
+/// "trajectory": {"dt": s, "q": [[θ rad, ρ m], …]}) or an end-of-tick line (JSON {"t": …,
+/// "end": true}).
 struct InputLine {
   enum class Kind { sample, robot, end } kind = Kind::sample;
   TrackerSample sample;  ///< kind sample
@@ -80,7 +82,9 @@ struct TrackDecision {
   Reason code = Reason::clear;
   std::string reason;                                ///< why it halts (empty: GO)
   std::optional<std::array<double, 2>> probability;  ///< impact bounds, when predicted
-  std::optional<double> latency_ms;                  ///< the prediction's time, when predicted
+  /// The predictor's own upper bound, when a calibration raised it (PersonDecision).
+  std::optional<double> model_upper;
+  std::optional<double> latency_ms;  ///< the prediction's time, when predicted
 };
 
 /// The decision at one tick (or a failure, or the watchdog).
@@ -147,6 +151,11 @@ class Monitor {
     double last_seen = 0;
     std::string problem;   // of this tick (a duplicate id)
     bool restart = false;  // the next sample starts the track anew (its last one is ambiguous)
+    std::size_t unseen_ticks = 0;  // decided ticks in a row without a sample of it
+    /// Kept across a change of time base (restart()) from the new base's time `carried_since`:
+    /// it halts until seen again on the new base or forgotten there.
+    bool carried = false;
+    double carried_since = 0;
   };
   TickDecision failure(Reason code, std::string reason, double now);
   TickDecision decide(double now);
@@ -168,6 +177,7 @@ class Monitor {
   std::optional<std::string> tainted_;
   bool robot_lines_ = false;         // the stream gives the robot's state
   std::optional<RobotInput> robot_;  // the open tick's
+  std::size_t robot_line_ = 0;       // its line number (0: not known)
   std::map<std::string, Track> tracks_;
   std::optional<double> resync_last_;  // the newest tick time seen on a time base gone back
   std::size_t resync_ticks_ = 0;       // ticks that followed each other on it

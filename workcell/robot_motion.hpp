@@ -30,6 +30,9 @@ struct RobotState {
   double plan_time = 0;
   double rate = 1;       ///< fraction of the plan's speed (< 1 while braking or resuming)
   bool halting = false;  ///< a halt is in effect: it keeps braking until a GO acts
+  /// Non-null: the robot's committed trajectory (from_samples), followed instead of the
+  /// predictor's plan for this prediction; plan_time is then on it (0: now). Not owned.
+  const Plan* trajectory = nullptr;
 };
 
 /// How a GO plays out, from the scenario: the command acts `latency` after the decision, a

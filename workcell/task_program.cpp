@@ -23,7 +23,9 @@ double TrapezoidProfile::position(double t) const {
 
 double TrapezoidProfile::speed(double t) const {
   const double total = duration();
-  if (t <= 0 || t >= total) return 0;
+  // At t = 0 a ramped profile starts from rest (accel·0); one without ramps (t_accel = 0, a
+  // trajectory's interval) is at its speed from its first instant.
+  if (t < 0 || t >= total) return 0;
   if (t < t_accel) return accel * t;
   if (t <= t_accel + t_cruise) return peak_speed;
   return accel * (total - t);
@@ -116,7 +118,8 @@ JointState Plan::pose(double t) const {
 }
 
 JointRates Plan::velocity(double t) const {
-  if (t <= 0 || t >= duration()) return {};
+  // Right-continuous: at a segment's start, that segment's (a trajectory moves at plan time 0).
+  if (t < 0 || t >= duration()) return {};
   const PlanSegment& s = segment_at(t);
   if (!s.moving) return {};
   const double v = s.profile.speed(t - s.start);
@@ -226,6 +229,45 @@ Plan realize(const TaskProgram& program, std::uint64_t seed, double min_duration
       }
     }
   } while (t < min_duration && t > 0);
+  return plan;
+}
+
+Plan from_samples(const Trajectory& trajectory, double fast_speed) {
+  const auto& q = trajectory.q;
+  const double dt = trajectory.dt;
+  if (!(std::isfinite(dt) && dt > 0))
+    throw std::invalid_argument("from_samples: the sample spacing must be finite and positive");
+  if (q.size() < 2 || q.size() > kMaxTrajectorySamples)
+    throw std::invalid_argument("from_samples: " + std::to_string(q.size()) +
+                                " samples, not 2 to " + std::to_string(kMaxTrajectorySamples));
+  for (const auto& s : q)
+    if (!std::isfinite(s.theta) || !std::isfinite(s.rho))
+      throw std::invalid_argument("from_samples: a joint position is not finite");
+  Plan plan;
+  plan.phase_names_.push_back("trajectory");
+  plan.cycles_ = 1;
+  plan.segments_.reserve(q.size() - 1);
+  for (std::size_t i = 0; i + 1 < q.size(); ++i) {
+    PlanSegment seg;
+    seg.start = static_cast<double>(i) * dt;
+    // Exact (Sterbenz): consecutive multiples of dt, so end() is (i + 1)·dt to the bit.
+    seg.duration = static_cast<double>(i + 1) * dt - seg.start;
+    seg.from = q[i];
+    seg.to = q[i + 1];
+    seg.moving = seg.from.theta != seg.to.theta || seg.from.rho != seg.to.rho;
+    if (seg.moving) {
+      // s ∈ [0, 1] at the constant speed 1/duration: no ramps (t_accel = 0), so position(t) =
+      // t/duration, speed 1/duration, acceleration 0 inside the interval.
+      seg.profile.distance = 1;
+      seg.profile.peak_speed = 1 / seg.duration;
+      seg.profile.t_cruise = seg.duration;
+      seg.fast = PlanarRobot::max_point_speed(
+                     std::max(std::abs(seg.from.rho), std::abs(seg.to.rho)),
+                     seg.profile.peak_speed * (seg.to.theta - seg.from.theta),
+                     seg.profile.peak_speed * (seg.to.rho - seg.from.rho)) > fast_speed;
+    }
+    plan.segments_.push_back(seg);
+  }
   return plan;
 }
 

@@ -23,6 +23,8 @@ struct TrapezoidProfile {
   double duration() const { return 2 * t_accel + t_cruise; }
   /// Covered distance at time t (clamped to [0, duration()]).
   double position(double t) const;
+  /// Speed at time t; 0 outside [0, duration()), right-continuous at 0 (peak_speed there
+  /// when t_accel = 0).
   double speed(double t) const;
   double acceleration(double t) const;
 };
@@ -101,6 +103,22 @@ struct PlanSegment {
   double end() const { return start + duration; }
 };
 
+/// A committed trajectory, as a robot without a task program reports it: joint positions
+/// q[0], q[1], ..., q[n] at times 0, dt, ..., n·dt from now (q[0]: where the robot is now).
+/// Between two samples the robot follows the straight joint-space line between them at
+/// constant speed: that piecewise-linear motion is what its controller guarantees to follow.
+struct Trajectory {
+  double dt = 0;              ///< s between consecutive samples
+  std::vector<JointState> q;  ///< θ (rad), ρ (m)
+
+  /// s covered: n·dt (0 with fewer than two samples).
+  double duration() const { return q.size() < 2 ? 0 : dt * static_cast<double>(q.size() - 1); }
+};
+
+/// The most samples a trajectory may have (each becomes a PlanSegment of ~200 bytes, per
+/// decision): 10 s at 1 kHz.
+inline constexpr std::size_t kMaxTrajectorySamples = 10'000;
+
 /// A concrete timeline of whole cycles, random dwells drawn. Plan time starts at 0; outside
 /// [0, duration()] the robot rests at the start station. Halts are modelled outside, by
 /// mapping wall time to plan time (PlanClock): a halted plan is delayed, not skipped.
@@ -116,6 +134,8 @@ class Plan {
   bool fast_at(double t) const;
 
   JointState pose(double t) const;
+  /// Joint rates at t, right-continuous (at a segment's start, that segment's; zero outside
+  /// [0, duration())).
   JointRates velocity(double t) const;
   JointRates acceleration(double t) const;
 
@@ -128,6 +148,7 @@ class Plan {
 
  private:
   friend Plan realize(const TaskProgram& program, std::uint64_t seed, double min_duration);
+  friend Plan from_samples(const Trajectory& trajectory, double fast_speed);
   std::vector<PlanSegment> segments_;
   std::vector<std::string> phase_names_;
   std::size_t cycles_ = 0;
@@ -141,6 +162,17 @@ inline constexpr double kMaxPlanSegments = 1e7;
 /// kMaxPlanSegments segments. Dwell durations come from a seeded std::mt19937_64 (53-bit uniforms,
 /// the same on every platform): the same seed gives the same plan.
 Plan realize(const TaskProgram& program, std::uint64_t seed, double min_duration = 0);
+
+/// A trajectory as a plan from plan time 0 (now): one segment per sample interval, moving at
+/// constant speed from q[i] to q[i + 1] (a profile with t_accel = 0), at rest at q[n] after the
+/// last sample (the predictor refuses a trajectory shorter than what it reads, so that rest is
+/// never judged). A segment is `moving` when its samples differ, and `fast` when its link
+/// points may move faster than `fast_speed` m/s (the scenario's robot-speed threshold: the
+/// speed at which a contact counts as an impact), by PlanarRobot::max_point_speed.
+/// std::invalid_argument unless dt is finite and > 0, there are 2 to kMaxTrajectorySamples
+/// samples, and every coordinate is finite (the decision rule checks all of that, and the
+/// robot's limits, before).
+Plan from_samples(const Trajectory& trajectory, double fast_speed);
 
 /// Maps wall-clock time to plan time for a robot that is halted now and then: while halted the
 /// plan time stands still. Calls must come in non-decreasing wall time.

@@ -8,6 +8,9 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "tests/support/jitter_kernel.hpp"
 
@@ -313,6 +316,103 @@ TEST(LibraryMonitor, AClockGlitchHaltsThenTheMonitorResyncs) {
   EXPECT_EQ(d[6].t, 1.98);
   EXPECT_FALSE(d[6].halt) << d[6].reason;
   EXPECT_TRUE(d[6].tracks.at(0).latency_ms);
+}
+
+// Second hostile pass: a person beside the arm is never forgotten by a jump of the time stamps.
+TEST(LibraryMonitor, AJumpOfTheTimeStampsDoesNotForgetAPersonInside) {
+  Cell cell;
+  Monitor m(cell.rule);
+  // Person 1 stands inside, person 2 keeps the ticks going; then the stamps jump 100 s ahead
+  // without person 1. Unseen for 99 s but for one tick only: stale, HALT — not forgotten
+  // until forget_inside (2 s) has passed in ticks decided without them (7 of 0.33 s).
+  std::vector<std::string> lines{"0,1,1,1",      "0,2,-2,-2",  "0.33,1,1,1",
+                                 "0.33,2,-2,-2", "0.66,1,1,1", "0.66,2,-2,-2"};
+  for (int k = 0; k < 9; ++k) lines.push_back(fmt::format("{},2,-2,-2", 100 + 0.33 * k));
+  const auto d = run(m, lines);
+  ASSERT_EQ(d.size(), 12u);
+  for (std::size_t k = 3; k < 9; ++k) {
+    ASSERT_EQ(d[k].tracks.size(), 2u) << k;
+    EXPECT_TRUE(d[k].halt) << k;
+    EXPECT_EQ(d[k].tracks[0].id, "1");
+    EXPECT_EQ(d[k].tracks[0].code, workcell::Reason::stale_track) << d[k].tracks[0].reason;
+  }
+  EXPECT_EQ(d[9].tracks.size(), 1u);  // the 7th tick without them (2.31 s): forgotten
+}
+
+TEST(LibraryMonitor, APersonInsideOutlastsAResyncToANewTimeBase) {
+  Cell cell;
+  Monitor m(cell.rule);
+  // The stream restarts at t = 0 after 500 s (a tracker restart) without person 1: three
+  // lines halt as backwards, then the monitor takes the new base — and person 1, last seen
+  // inside, still halts there (bad_track: not seen since the change) until forgotten on it.
+  std::vector<std::string> lines{"500,1,1,1", "500,2,-2,-2", "500.33,1,1,1", "500.33,2,-2,-2"};
+  for (int k = 0; k < 12; ++k) lines.push_back(fmt::format("{},2,-2,-2", 0.33 * k));
+  const auto d = run(m, lines);
+  std::size_t carried = 0, after = 0;
+  bool forgotten = false;
+  for (const auto& x : d) {
+    if (x.t >= 400 || x.code == workcell::Reason::bad_input) continue;
+    ++after;
+    const bool has_one = !x.tracks.empty() && x.tracks[0].id == "1";
+    if (!has_one) {
+      forgotten = true;
+      continue;
+    }
+    EXPECT_FALSE(forgotten) << "person 1 came back at t = " << x.t;
+    EXPECT_TRUE(x.halt) << x.t;
+    EXPECT_EQ(x.tracks[0].code, workcell::Reason::bad_track) << x.tracks[0].reason;
+    EXPECT_NE(x.tracks[0].reason.find("last seen before the time base changed"), std::string::npos)
+        << x.tracks[0].reason;
+    ++carried;
+  }
+  EXPECT_GE(after, 8u);
+  EXPECT_GE(carried, 7u);  // forget_inside in ticks of the new base
+  EXPECT_TRUE(forgotten);
+}
+
+TEST(InputLine, OneKindALineAndEveryKeyOnce) {
+  std::string error;
+  // The last of two "x" would move a person away from the arm: refused.
+  EXPECT_FALSE(parse_input_line(R"({"t":0,"id":"7","x":1.29,"y":2.21,"x":5.5})", error));
+  EXPECT_EQ(error, "the key \"x\" appears twice in one object (which one is meant is unknown)");
+  EXPECT_FALSE(parse_tracker_line(R"({"t":0,"id":"7","x":1.29,"y":2.21,"x":5.5})", error));
+  EXPECT_EQ(error, "the key \"x\" appears twice in one object (which one is meant is unknown)");
+  EXPECT_FALSE(parse_input_line(
+      R"({"t":0,"robot":{"mode":"running","plan_time":3.5,"rate":0,"mode":"held"}})", error));
+  EXPECT_EQ(error, "the key \"mode\" appears twice in one object (which one is meant is unknown)");
+  // The same key in two objects is fine.
+  EXPECT_TRUE(parse_input_line(
+      R"({"t":0,"robot":{"mode":"running","plan_time":3.5,"trajectory_note":{"t":1}}})", error))
+      << error;
+  // A sample that also says "end" or "robot" would be lost to the other kind.
+  EXPECT_FALSE(parse_input_line(R"({"t":0,"id":"7","x":1.29,"y":2.21,"end":true})", error));
+  EXPECT_EQ(error,
+            "a line is a sample (\"id\", \"x\", \"y\"), a robot line (\"robot\") or an end "
+            "line (\"end\"), not a sample and an end line");
+  EXPECT_FALSE(parse_input_line(
+      R"({"t":0,"id":"7","x":1.29,"y":2.21,"robot":{"mode":"running","plan_time":3.5}})", error));
+  EXPECT_NE(error.find("not a sample and a robot line"), std::string::npos) << error;
+  EXPECT_FALSE(
+      parse_input_line(R"({"t":0,"end":true,"robot":{"mode":"held","plan_time":1}})", error));
+  EXPECT_NE(error.find("not a robot line and an end line"), std::string::npos) << error;
+  // A byte-order mark says so (not "expected a number for t").
+  EXPECT_FALSE(
+      parse_input_line("\xEF\xBB\xBF"
+                       "0,1,2.5,2.5",
+                       error));
+  EXPECT_EQ(error,
+            "a UTF-8 byte-order mark (BOM) at the start of the line: send plain UTF-8 lines");
+  EXPECT_FALSE(parse_tracker_line("\xEF\xBB\xBF{\"t\":0,\"id\":1,\"x\":0,\"y\":0}", error));
+  EXPECT_NE(error.find("byte-order mark"), std::string::npos);
+  // Through the monitor: a HALT that names the line.
+  Cell cell;
+  Monitor m(cell.rule);
+  const auto d = run(m, {R"({"t":0,"id":"7","x":1,"y":1,"x":2.9})"});
+  ASSERT_FALSE(d.empty());
+  EXPECT_TRUE(d[0].halt);
+  EXPECT_EQ(d[0].code, workcell::Reason::bad_input);
+  EXPECT_EQ(d[0].reason.rfind("bad input at line 1: the key \"x\" appears twice", 0), 0u)
+      << d[0].reason;
 }
 
 TEST(LibraryMonitor, AShiftLongerThanThePlanDoesNotEndInAHalt) {

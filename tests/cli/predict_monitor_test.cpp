@@ -279,6 +279,54 @@ TEST_F(Cell, MonitorJudgesTheRobotItIsToldAbout) {
   EXPECT_EQ(resuming[3]["code"], "impact_bound") << resuming[3].dump();
 }
 
+TEST_F(Cell, MonitorFollowsTheCommittedTrajectoryOfARobotWithoutAProgram) {
+  // The arm at the conveyor (θ = π, ρ = 1.2): swung towards the person beside the arc at
+  // 1.4 rad/s, or held where it is, sampled every 10 ms over 1.5 s; or a malformed trajectory.
+  auto trajectory = [](double speed) {
+    std::string q;
+    for (int i = 0; i <= 150; ++i)
+      q += (i ? ", [" : "[") + std::to_string(3.141592653589793 - speed * 0.01 * i) + ", 1.2]";
+    return R"({"dt": 0.01, "q": [)" + q + "]}";
+  };
+  auto stream = [](const std::string& traj) {
+    std::string s;
+    for (int k = 0; k < 4; ++k) {
+      const std::string t = std::to_string(0.33 * k);
+      s += "{\"t\": " + t + R"(, "robot": {"mode": "running", "trajectory": )" + traj + "}}\n";
+      s += t + ",7,1.29,2.21\n";
+      s += "{\"t\": " + t + ", \"end\": true}\n";
+    }
+    return s;
+  };
+  const auto towards = monitor(stream(trajectory(1.4)));
+  ASSERT_EQ(towards.size(), 4u);
+  for (const auto& j : towards) EXPECT_EQ(j["decision"], "HALT") << j.dump();
+  EXPECT_EQ(towards[0]["code"], "unknown_velocity") << towards[0].dump();
+  EXPECT_EQ(towards[3]["code"], "impact_bound") << towards[3].dump();
+  EXPECT_EQ(towards[3]["plan_time"], 0) << towards[3].dump();
+  const auto still = monitor(stream(trajectory(0)));
+  ASSERT_EQ(still.size(), 4u);
+  for (const auto& j : still) EXPECT_EQ(j["decision"], "GO") << j.dump();
+  const auto zero_dt = monitor(stream(R"({"dt": 0, "q": [[3.14, 1.2], [3.14, 1.2]]})"));
+  ASSERT_FALSE(zero_dt.empty());
+  for (const auto& j : zero_dt) EXPECT_EQ(j["decision"], "HALT") << j.dump();
+  EXPECT_EQ(zero_dt[0]["code"], "bad_input");
+  EXPECT_EQ(zero_dt[0]["reason"],
+            R"(bad input at line 1: "robot"."trajectory"."dt" must be finite and positive, )"
+            R"(found 0)");
+  std::string beyond = trajectory(0);
+  beyond.replace(beyond.rfind("1.2]"), 3, "1.5");  // the last sample beyond the reach
+  const auto out_of_reach = monitor(stream(beyond));
+  ASSERT_EQ(out_of_reach.size(), 4u);
+  for (const auto& j : out_of_reach) {
+    EXPECT_EQ(j["decision"], "HALT") << j.dump();
+    EXPECT_EQ(j["code"], "robot_state") << j.dump();
+  }
+  EXPECT_EQ(out_of_reach[1]["reason"],
+            "robot line 4: trajectory q[150]: rho = 1.5 m is outside the robot's reach [0.3, 1.4] "
+            "m");
+}
+
 TEST_F(Cell, MonitorNeverCrashesOnRandomBytes) {
   std::mt19937 rng(3);
   std::string junk;

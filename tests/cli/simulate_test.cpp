@@ -3,9 +3,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -261,6 +263,86 @@ TEST_F(SimulateCommand, TheMonitorReplaysTheRecordedDayToTheSameDecisions) {
     ++settings;
   }
   EXPECT_EQ(settings, 2u);
+}
+
+// The calibration layer end to end: a run writes the table of its GO decisions; a second run
+// on other days decides on it, and every decision's bound is at least its bin's.
+TEST_F(SimulateCommand, WritesACalibrationTableAndDecidesOnIt) {
+  const fs::path table = dir_.path() / "cal.json";
+  ASSERT_EQ(hrisk(simulate("a", " --write-calibration " + table.string())), 0) << err_;
+  EXPECT_NE(out_.find("wrote the calibration table " + table.string()), std::string::npos) << out_;
+  const auto j = nlohmann::json::parse(read(table));
+  EXPECT_EQ(j["format"], "hrisk-calibration");
+  EXPECT_EQ(j["confidence"], 0.95);
+  ASSERT_EQ(j["bins"].size(), 7u);
+  // Its counts are the GO decisions of calibration.csv, the two θ pooled, a (day, person,
+  // step) that both decided counted once: at least the larger setting's, at most their sum.
+  std::size_t pooled = 0, in_csv = 0, largest = 0;
+  for (const auto& b : j["bins"]) pooled += b["decisions"].get<std::size_t>();
+  std::map<std::string, std::size_t> per_theta;
+  std::istringstream csv(read(dir_.path() / "a" / "calibration.csv"));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    per_theta[f[1]] += std::stoull(f[4]);
+    in_csv += std::stoull(f[4]);
+  }
+  for (const auto& [theta, n] : per_theta) largest = std::max(largest, n);
+  EXPECT_GT(pooled, 0u);
+  EXPECT_GE(pooled, largest);
+  EXPECT_LE(pooled, in_csv);
+  // Other days, deciding on the table: the bounds of calibration.csv are the calibrated ones.
+  const fs::path record = dir_.path() / "rec";
+  const std::string again =
+      simulate("b", " --calibration " + table.string() + " --record " + record.string())
+          .replace(simulate("b").find("--seed 3"), 8, "--seed 5");
+  ASSERT_EQ(hrisk(again), 0) << err_;
+  const double least = j["bins"][0]["bound"];
+  std::istringstream csv2(read(dir_.path() / "b" / "calibration.csv"));
+  std::getline(csv2, line);
+  std::size_t decided = 0;
+  while (std::getline(csv2, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (std::stoull(f[4]) == 0) continue;
+    decided += std::stoull(f[4]);
+    EXPECT_GE(std::stod(f[7]), least * (1 - 1e-5)) << line;  // mean_upper, 6 digits
+  }
+  EXPECT_GT(decided, 0u);
+  // The monitor with the same table replays the recorded day to the same decisions, and says
+  // both bounds.
+  std::string replay = ::hrisk::testing::read_file(record / "hrisk@0.01" / "replay.txt");
+  ASSERT_NE(replay.find(" --calibration " + table.string()), std::string::npos) << replay;
+  replay.replace(0, 5, HRISK_BINARY);
+  while (!replay.empty() && replay.back() == '\n') replay.pop_back();
+  const auto run = ::hrisk::testing::sh(replay);
+  ASSERT_EQ(run.exit_code, 0) << replay << "\n" << run.out;
+  const auto recorded =
+      replay::lines_of(::hrisk::testing::read_file(record / "hrisk@0.01" / "decisions.jsonl"));
+  const auto replayed = replay::lines_of(run.out);
+  ASSERT_EQ(replayed.size(), recorded.size());
+  std::size_t calibrated = 0;
+  for (std::size_t k = 0; k < recorded.size(); ++k) {
+    ASSERT_EQ(replayed[k], recorded[k]) << "tick " << k;
+    for (const auto& tr : recorded[k]["tracks"])
+      if (tr.contains("model_upper")) {
+        ++calibrated;
+        EXPECT_GE(tr["probability"][1].get<double>(), least * (1 - 1e-9)) << tr;
+        EXPECT_GE(tr["probability"][1].get<double>(), tr["model_upper"].get<double>()) << tr;
+      }
+  }
+  EXPECT_GT(calibrated, 0u);
+  // A table is an input: writing it over one is refused; a damaged one is located.
+  EXPECT_EQ(hrisk(simulate("c", " --write-calibration " + abstraction_)), 1);
+  EXPECT_NE(err_.find(abstraction_), std::string::npos) << err_;
+  const auto bad = dir_.write("bad.json", "{\"format\": \"hrisk-calibration\"}");
+  EXPECT_EQ(hrisk(simulate("d", " --calibration " + bad.string())), 1);
+  EXPECT_NE(err_.find(bad.string() + ": error: $.version: missing field"), std::string::npos)
+      << err_;
 }
 
 }  // namespace

@@ -256,6 +256,21 @@ TEST(CollisionPredictorStatus, StatesItCannotRepresentAreHaltsWithTheReason) {
   EXPECT_EQ(predictor.predict(still, workcell::RobotState{cell.plan.duration(), 1, false}).status,
             S::ok);
   EXPECT_STREQ(to_string(S::outside_velocity_range), "outside the velocity range");
+  // A committed trajectory must cover what the prediction reads: (m + 1)·dt of it here (the
+  // plan question at full speed); the rest after its last sample is never assumed.
+  const double read = predictor.plan_read(at_start);
+  EXPECT_DOUBLE_EQ(read, predictor.horizon());
+  workcell::Trajectory tr{0.01, {}};
+  const int n = static_cast<int>(std::lround(read / tr.dt));  // n·dt = read: just covering
+  for (int i = 0; i < n; ++i) tr.q.push_back(cell.plan.pose(1.0 + i * tr.dt));  // 10 ms short
+  const workcell::Plan short_of = workcell::from_samples(tr, 0.25);
+  expect_cannot_predict(predictor.predict(still, workcell::RobotState{0, 1, false, &short_of}),
+                        S::beyond_plan, "the trajectory covers");
+  tr.q.push_back(cell.plan.pose(1.0 + static_cast<double>(tr.q.size()) * tr.dt));
+  const workcell::Plan covering = workcell::from_samples(tr, 0.25);
+  EXPECT_EQ(predictor.predict(still, workcell::RobotState{0, 1, false, &covering}).status, S::ok);
+  expect_cannot_predict(predictor.predict(still, workcell::RobotState{0.05, 1, false, &covering}),
+                        S::beyond_plan, "the trajectory covers");
 }
 
 // Work that follows from the inputs is bounded: a prediction that would classify more states

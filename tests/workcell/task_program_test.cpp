@@ -195,6 +195,100 @@ TEST(Plan, FastTimeAndPointSpeedBound) {
   EXPECT_EQ(plan.max_point_speed(0.1, 0.2), 0);  // picking
 }
 
+TEST(TrapezoidProfile, ConstantSpeedWithoutRampsHasNoNaN) {
+  // What from_samples builds: t_accel = 0, accel = 0, cruise over the whole interval.
+  TrapezoidProfile p;
+  p.distance = 1;
+  p.peak_speed = 1 / 0.1;
+  p.t_cruise = 0.1;
+  EXPECT_DOUBLE_EQ(p.duration(), 0.1);
+  for (double t : {-1.0, 0.0, 1e-12, 0.025, 0.05, 0.0999999, 0.1, 5.0}) {
+    EXPECT_TRUE(std::isfinite(p.position(t)) && std::isfinite(p.speed(t)) &&
+                std::isfinite(p.acceleration(t)))
+        << t;
+    EXPECT_EQ(p.acceleration(t), 0) << t;
+  }
+  EXPECT_DOUBLE_EQ(p.position(0.025), 0.25);
+  EXPECT_DOUBLE_EQ(p.speed(0.05), 10);
+  EXPECT_DOUBLE_EQ(p.speed(0), 10);  // no ramp: at speed from its first instant
+  EXPECT_EQ(p.speed(0.1), 0);
+  EXPECT_EQ(p.position(0.1), 1);
+  EXPECT_EQ(p.position(0), 0);
+}
+
+TEST(FromSamples, PiecewiseLinearThroughTheSamplesThenAtRest) {
+  Trajectory tr;
+  tr.dt = 0.1;
+  tr.q = {{0, 1.0}, {0.1, 1.0}, {0.1, 1.0}, {0.05, 1.2}};
+  // Fast: a link point faster than 0.5 m/s (|ρ̇| + ρ|θ̇|: 1 m/s, 0, 2 + 1.2·0.5 = 2.6 m/s).
+  const Plan plan = from_samples(tr, 0.5);
+  ASSERT_EQ(plan.segments().size(), 3u);
+  EXPECT_DOUBLE_EQ(plan.duration(), 0.3);
+  EXPECT_EQ(plan.duration(), tr.duration());  // to the bit: the coverage checks compare them
+  EXPECT_TRUE(plan.segments()[0].moving);
+  EXPECT_TRUE(plan.segments()[0].fast);
+  EXPECT_FALSE(plan.segments()[1].moving);
+  EXPECT_FALSE(plan.segments()[1].fast);
+  EXPECT_TRUE(plan.segments()[2].fast);
+  EXPECT_FALSE(from_samples(tr, 5).segments()[2].fast);
+  for (std::size_t i = 0; i < tr.q.size(); ++i) {
+    const JointState q = plan.pose(0.1 * static_cast<double>(i));
+    EXPECT_NEAR(q.theta, tr.q[i].theta, 1e-15) << i;
+    EXPECT_NEAR(q.rho, tr.q[i].rho, 1e-15) << i;
+  }
+  // In between: the straight joint-space line at constant speed.
+  EXPECT_NEAR(plan.pose(0.025).theta, 0.025, 1e-15);
+  EXPECT_NEAR(plan.pose(0.275).theta, 0.0625, 1e-15);
+  EXPECT_NEAR(plan.pose(0.275).rho, 1.15, 1e-15);
+  EXPECT_NEAR(plan.velocity(0.05).theta, 1, 1e-12);
+  // At a sample instant, the next interval's (right-continuous): moving from now, at t = 0.
+  EXPECT_NEAR(plan.velocity(0).theta, 1, 1e-12);
+  EXPECT_EQ(plan.velocity(0.1).theta, 0);
+  EXPECT_NEAR(plan.velocity(0.2).rho, 2, 1e-12);
+  EXPECT_EQ(plan.velocity(plan.duration()).rho, 0);  // at rest from the last sample on
+  EXPECT_EQ(plan.velocity(0.15).theta, 0);
+  EXPECT_NEAR(plan.velocity(0.25).theta, -0.5, 1e-12);
+  EXPECT_NEAR(plan.velocity(0.25).rho, 2, 1e-12);
+  EXPECT_EQ(plan.acceleration(0.05).theta, 0);
+  EXPECT_DOUBLE_EQ(plan.max_point_speed(0, 0.3), 2 + 1.2 * 0.5);
+  EXPECT_DOUBLE_EQ(plan.max_point_speed(0.11, 0.19), 0);
+  // After the last sample: at rest there.
+  EXPECT_EQ(plan.pose(1).theta, 0.05);
+  EXPECT_EQ(plan.pose(1).rho, 1.2);
+  EXPECT_EQ(plan.velocity(1).rho, 0);
+  EXPECT_EQ(plan.phase_name(0.2), "trajectory");
+}
+
+TEST(FromSamples, ASampledPlanFollowsThePlan) {
+  // The plan's own motion sampled every 5 ms: within a·h²/8 of it between the samples.
+  const Plan plan = realize(two_stations(), 5, 60);
+  const double go = plan.segments()[1].start;
+  Trajectory tr;
+  tr.dt = 0.005;
+  for (int i = 0; i <= 400; ++i) tr.q.push_back(plan.pose(go - 0.2 + tr.dt * i));
+  const Plan sampled = from_samples(tr, 0.25);
+  const double a = pi;  // the fast class's θ acceleration bound
+  for (double t = 0; t <= 2; t += 0.0013) {
+    EXPECT_NEAR(sampled.pose(t).theta, plan.pose(go - 0.2 + t).theta, a * 0.005 * 0.005 / 8 + 1e-12)
+        << t;
+    EXPECT_NEAR(sampled.velocity(t).theta, plan.velocity(go - 0.2 + t).theta, a * 0.005 + 1e-9)
+        << t;
+  }
+}
+
+TEST(FromSamples, RefusesWhatIsNotATrajectory) {
+  const auto refused = [](double dt, std::vector<JointState> q) {
+    Trajectory tr{dt, std::move(q)};
+    EXPECT_THROW((void)from_samples(tr, 0.25), std::invalid_argument) << dt;
+  };
+  refused(0, {{0, 1}, {0, 1}});
+  refused(-0.1, {{0, 1}, {0, 1}});
+  refused(std::nan(""), {{0, 1}, {0, 1}});
+  refused(0.1, {{0, 1}});
+  refused(0.1, {{0, 1}, {std::nan(""), 1}});
+  refused(0.1, std::vector<JointState>(kMaxTrajectorySamples + 1, JointState{0, 1}));
+}
+
 TEST(PlanClock, DelaysWhileHalted) {
   PlanClock clock(10);
   EXPECT_DOUBLE_EQ(clock.plan_time(12), 2);
