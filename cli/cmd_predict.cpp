@@ -1,11 +1,13 @@
 // hrisk predict: one collision prediction from a measured human state, by the fast path, and
 // optionally by the general path (properties checked on the exported local DTMC).
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -17,6 +19,7 @@
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/model_input.hpp"
+#include "workcell/calibration.hpp"
 #include "workcell/robot_environment.hpp"
 
 namespace hrisk::cli {
@@ -25,6 +28,7 @@ namespace {
 
 struct PredictCommand {
   std::string scenario, abstraction, state, props;
+  std::string calibration;  // --calibration FILE
   double time = 0;
   std::uint64_t seed = 1;
   bool json = false;
@@ -129,14 +133,19 @@ void print_prediction(const PredictCommand& o, const CellSetup& cell, const std:
   std::cout << fmt::format("  bad {}, truncation {}, undecided {}, safe {}\n", format_number(p.bad),
                            format_number(p.truncation), format_number(p.undecided),
                            format_number(p.safe));
+  if (j.contains("calibrated_upper"))
+    std::cout << fmt::format(
+        "Calibrated (--calibration): P(impact) <= {} (the model's {}, raised to its bin's bound; "
+        "docs/prediction.md)\n",
+        format_number(j["calibrated_upper"].get<double>()), format_number(p.upper()));
   if (p.status != workcell::PredictionStatus::ok)
     std::cout << fmt::format("Verdict: HALT (cannot predict: {}: {})\n",
                              workcell::to_string(p.status), p.decided_by);
   else
     std::cout << fmt::format(
         "Verdict: {} (threshold {}: {}; {} of {} steps, {} states, {:.1f} us)\n",
-        p.halt ? "HALT" : "GO", sc.halt_threshold, p.decided_by, p.steps_run, options.steps,
-        p.states_touched, us);
+        j["verdict"].get<std::string>(), sc.halt_threshold, p.decided_by, p.steps_run,
+        options.steps, p.states_touched, us);
   if (j.contains("properties")) {
     std::cout << fmt::format("\nGeneral path on the local DTMC ({} states):\n",
                              j["local_dtmc_states"].get<std::size_t>());
@@ -174,6 +183,18 @@ int run_predict(const PredictCommand& o) {
       workcell::cell_state_of(*cell->transitions, s[0], s[1], s[2], s[3], s[4], s[5]);
   auto options = cell->predictor_options();
   options.early_exit = !o.no_early_exit;
+  std::optional<workcell::Calibration> calibration;
+  if (!o.calibration.empty()) {
+    auto loaded = workcell::load_calibration_for(o.calibration, cell->abstraction, o.abstraction);
+    if (!loaded.calibration) {
+      std::cerr << loaded.error << "\n";
+      return 1;
+    }
+    calibration = std::move(loaded.calibration);
+    // The predictor decides at the model bound that stands for θ (u < t ⇔ bound(u) < θ).
+    const double t = calibration->model_threshold(sc.halt_threshold);
+    if (t > 0) options.halt_threshold = t;
+  }
   workcell::CollisionPredictor predictor(*cell->transitions, cell->robot, cell->plan, options);
   const auto t_start = std::chrono::steady_clock::now();
   const auto p = predictor.predict(workcell::HumanState{s[0], s[1], s[2], s[3], s[4], s[5]},
@@ -197,7 +218,14 @@ int run_predict(const PredictCommand& o) {
   j["truncation"] = p.truncation;
   j["undecided"] = p.undecided;
   j["safe"] = p.safe;
-  j["verdict"] = p.halt ? "HALT" : "GO";
+  bool halt = p.halt || p.status != workcell::PredictionStatus::ok;
+  if (calibration) {
+    const double bound = calibration->bound(std::max(p.upper(), 1.0 - p.safe));
+    j["model_upper"] = p.upper();
+    j["calibrated_upper"] = bound;
+    halt = halt || bound >= sc.halt_threshold;
+  }
+  j["verdict"] = halt ? "HALT" : "GO";
   j["status"] = workcell::to_string(p.status);
   j["decided_by"] = p.decided_by;
   j["steps_run"] = p.steps_run;
@@ -240,6 +268,10 @@ void register_predict(CLI::App& app, int& exit_code) {
                   "plan time of the robot, s (default 0; the plan is realised up to it)")
       ->check(real_in(0, kMaxPlanTime, Ends::closed,
                       "the plan is realised up to this time, in memory"));
+  cmd->add_option("--calibration", o->calibration,
+                  "a calibration table of the abstraction (hrisk simulate --write-calibration): "
+                  "the verdict on the calibrated bound (docs/prediction.md)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
       ->check(seed());
   cmd->add_option("--props", o->props,

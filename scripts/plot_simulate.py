@@ -100,13 +100,26 @@ def fig_pareto(d, out):
 
 
 def ratio_panel(ax, rows, key, title, ylabel, claim):
+    drawn = False
     for share in shares_of(rows):
         rs = sorted((r for r in rows if float(r["fast_share"]) == share),
                     key=lambda r: float(r["threshold"]))
         x = [float(r["threshold"]) for r in rs]
         y = [fnum(r[key]) for r in rs]
+        if not any(math.isfinite(v) for v in y):
+            continue  # no matched value at this share (outside the baseline's sweep)
         e = err(y, [fnum(r[key + "_ci95_low"]) for r in rs], [fnum(r[key + "_ci95_high"]) for r in rs])
         ax.errorbar(x, y, yerr=e, marker="o", capsize=3, label=f"fast share {share:g}")
+        drawn = True
+    thresholds = [float(r["threshold"]) for r in rows]
+    if not drawn:
+        # Nothing to draw: say so (a log axis over no data cannot be drawn at all).
+        ax.text(0.5, 0.5, "no matched value: the predictor's impact rate\nis outside this "
+                "baseline's sweep at every θ", transform=ax.transAxes, ha="center", va="center",
+                fontsize=9, color="grey")
+        if thresholds:
+            ax.set_xlim(min(thresholds) / 2, max(thresholds) * 2)
+        ax.set_ylim(0, 1)
     if claim is not None:
         ax.axhline(claim, color="grey", ls=":", lw=1)
         ax.text(min((float(r["threshold"]) for r in rows), default=1), claim,
@@ -117,7 +130,8 @@ def ratio_panel(ax, rows, key, title, ylabel, claim):
     ax.set_ylim(bottom=0)
     ax.grid(True, which="both", alpha=0.3)
     ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=8)
+    if drawn:
+        ax.legend(fontsize=8)
 
 
 def fig5(d, out):

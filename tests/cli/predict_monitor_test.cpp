@@ -3,14 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <random>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "abstraction/abstraction_file.hpp"
 #include "tests/cli/run.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "workcell/calibration.hpp"
 
 namespace {
 
@@ -93,6 +96,59 @@ TEST_F(Cell, PredictFarAwayIsGoAndNearTheFastArmIsHalt) {
   EXPECT_TRUE(n["robot_fast"].get<bool>());
   EXPECT_EQ(n["verdict"], "HALT");
   EXPECT_GT(n["bad"].get<double>(), 0.5);
+}
+
+// predict and monitor with a calibration table (docs/prediction.md): the verdict on the larger
+// of the model's bound and its bin's; a table of another abstraction refused.
+TEST_F(Cell, PredictAndMonitorDecideOnTheCalibratedBound) {
+  const auto hra = hrisk::abstraction::load_abstraction(abstraction_);
+  ASSERT_TRUE(hra.abstraction) << hra.error;
+  hrisk::workcell::Calibration c;
+  c.abstraction_checksum = hrisk::workcell::abstraction_checksum(*hra.abstraction);
+  // The checksum is the file's own XXH3 (what `xxhsum -H3 cell.hra` prints).
+  std::ifstream in(abstraction_, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(c.abstraction_checksum, hrisk::abstraction::file_checksum(bytes));
+  c.bins = hrisk::workcell::calibration_bins();
+  auto table = [&](std::size_t decisions, const std::string& name) {
+    for (auto& b : c.bins) b.decisions = decisions;
+    hrisk::workcell::set_bounds(c.bins, c.confidence);
+    return dir_->write(name, hrisk::workcell::calibration_json(c)).string();
+  };
+  const std::string rich = table(1000000, "rich.json");
+  const double least = c.bins[0].bound;             // 4.9e-6
+  const std::string poor = table(50, "poor.json");  // 0.094: above θ = 0.05
+  auto go = sh(hrisk("predict --state 0.3,2.8,0,0 --time 0 --json --calibration " + rich));
+  ASSERT_EQ(go.exit_code, 0) << go.out;
+  auto j = nlohmann::json::parse(go.out);
+  EXPECT_EQ(j["verdict"], "GO");
+  EXPECT_GE(j["calibrated_upper"].get<double>(), least);
+  EXPECT_GE(j["calibrated_upper"].get<double>(), j["model_upper"].get<double>());
+  auto halt = sh(hrisk("predict --state 0.3,2.8,0,0 --time 0 --json --calibration " + poor));
+  ASSERT_EQ(halt.exit_code, 0) << halt.out;
+  EXPECT_EQ(nlohmann::json::parse(halt.out)["verdict"], "HALT");
+  auto text = sh(hrisk("predict --state 0.3,2.8,0,0 --time 0 --calibration " + poor));
+  EXPECT_NE(text.out.find("Calibrated (--calibration): P(impact) <= 0.094"), std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("Verdict: HALT"), std::string::npos) << text.out;
+  // The monitor: every track's probability is calibrated, model_upper beside it.
+  const auto d = monitor(standing(0.3, 2.8, 4), "--calibration " + rich);
+  ASSERT_EQ(d.size(), 4u);
+  const auto& tr = d[3]["tracks"][0];
+  ASSERT_TRUE(tr.contains("model_upper")) << d[3];
+  EXPECT_GE(tr["probability"][1].get<double>(), least);
+  EXPECT_EQ(monitor(standing(0.3, 2.8, 4), "--calibration " + poor)[3]["decision"], "HALT");
+  // Another abstraction's table: refused by both, naming the file and the field.
+  c.abstraction_checksum ^= 1;
+  const std::string other = table(1000000, "other.json");
+  auto refused = sh(hrisk("predict --state 0.3,2.8,0,0 --time 0 --calibration " + other));
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.out.find(other + ": error: $.abstraction_checksum: the table was made with"),
+            std::string::npos)
+      << refused.out;
+  auto m = sh(hrisk("monitor --calibration " + other) + " < /dev/null");
+  EXPECT_EQ(m.exit_code, 1);
+  EXPECT_NE(m.out.find("$.abstraction_checksum"), std::string::npos) << m.out;
 }
 
 TEST_F(Cell, PredictGeneralPathAgreesWithTheFastPath) {

@@ -144,6 +144,34 @@ TEST_F(SimulateCommand, WritesOutcomesThatAddUpAndRepeatBitForBit) {
   EXPECT_NE(read(a / "trace.csv"), read(dir_.path() / "c" / "trace.csv"));
 }
 
+// The figures of a study where a baseline's sweep matches no θ (the predictor's impact rate
+// below it everywhere, as on every held-out scene with the in-step rule): the panel says so
+// instead of the script failing on a log axis without data (README's simulate, exit 1).
+TEST_F(SimulateCommand, TheFiguresDrawAStudyWithoutAMatchedValue) {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "python3-matplotlib is not installed";
+  ASSERT_EQ(hrisk(simulate("a")), 0) << err_;
+  const fs::path a = dir_.path() / "a";
+  // Every ratio of matched.csv missing (the columns after halted_fraction emptied).
+  std::istringstream in(read(a / "matched.csv"));
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    for (std::size_t i = 5; i < 11 && i < f.size(); ++i) f[i].clear();
+    for (std::size_t i = 0; i < f.size(); ++i) out += (i ? "," : "") + f[i];
+    out += "\n";
+  }
+  std::ofstream(a / "matched.csv") << out;
+  const auto r = ::hrisk::testing::sh(
+      "/usr/bin/python3 " HRISK_SOURCE_DIR "/scripts/plot_simulate.py " + a.string() + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(a / "fig_matched.png")) << r.out;
+}
+
 TEST_F(SimulateCommand, RefusesADayWithoutPathsAndAnUnreachableFastShare) {
   EXPECT_EQ(hrisk("simulate --scenario " + scenario_ + " --abstraction " + abstraction_ +
                   " --out " + (dir_.path() / "x").string()),
