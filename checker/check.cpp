@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "checker/bounded_until.hpp"
@@ -427,7 +428,21 @@ class Checker {
           // The further `lower` products: with e the error before one, P' y' - P y =
           // P (y' - y) + (P' - P) y' is at most (1 + delta) e + delta, so e + 1 grows by
           // 1 + delta a step (to at most 1: these are probabilities).
-          const double delta = solved.row_defect;
+          // The products run over every phi row (prob0 and prob1 states too), not only the
+          // linear system's: delta is the largest defect among them.
+          double delta = solved.row_defect;
+          for (std::size_t s = 0; s < n; ++s) {
+            if (!phi[s]) continue;
+            double row = 0;
+            std::size_t entries = 0;
+            for (models::TransitionMatrix::InnerIterator it(P, static_cast<Eigen::Index>(s)); it;
+                 ++it, ++entries)
+              row += it.value();
+            // A defect within the sum's own rounding counts as rounding, as in linear_solve.
+            const double d = std::abs(1 - row);
+            if (d > static_cast<double>(entries) * std::numeric_limits<double>::epsilon())
+              delta = std::max(delta, d);
+          }
           const double grown =
               delta > 0 ? std::expm1(static_cast<double>(path.lower) * std::log1p(delta)) : 0;
           bound = std::min(1.0, solved.error_bound + (1 + solved.error_bound) * grown);

@@ -351,6 +351,10 @@ int run_simulate(const SimulateCommand& o) {
                            fmt::join(sweeps.ranges, ", "));
 
   sim::StudyCell study_cell = make_study_cell(*cell);
+  // A calibration table bins the model's own bound for each state: every prediction runs to
+  // the horizon, unpruned (the verdicts are the same; an early exit's bound would sit just
+  // below each setting's θ, and the deployed rule's just below another threshold).
+  study_cell.exact_bounds = !o.write_calibration.empty();
   if (!o.calibration.empty()) {
     auto loaded = workcell::load_calibration_for(o.calibration, cell->abstraction, o.abstraction);
     if (!loaded.calibration) {

@@ -26,10 +26,12 @@ double speed_towards(const workcell::PlanarRobot& robot, const workcell::JointSt
 namespace {
 
 workcell::DecisionOptions simulated(double theta,
-                                    std::shared_ptr<const workcell::Calibration> calibration) {
+                                    std::shared_ptr<const workcell::Calibration> calibration,
+                                    bool exact_bounds) {
   workcell::DecisionOptions o;
   o.threshold = theta;
   o.calibration = std::move(calibration);
+  o.exact_bounds = exact_bounds;
   // The simulated day does not halt on this machine's timing: its latencies are reported
   // apart (latencies_us), and a replay on the monitor decides the same ticks.
   o.deadline_ms = -1;
@@ -48,10 +50,11 @@ PredictorPolicy::PredictorPolicy(const models::CellTransitions& transitions,
                                  const workcell::PlanarRobot& robot, const workcell::Plan& plan,
                                  const workcell::Scenario& scenario,
                                  workcell::PredictorOptions options,
-                                 std::shared_ptr<const workcell::Calibration> calibration)
+                                 std::shared_ptr<const workcell::Calibration> calibration,
+                                 bool exact_bounds)
     : predictor_(transitions, robot, plan, options),
       rule_(transitions, predictor_, scenario, plan,
-            simulated(options.halt_threshold, std::move(calibration))),
+            simulated(options.halt_threshold, std::move(calibration), exact_bounds)),
       monitor_(rule_, replayed()) {}
 
 std::string PredictorPolicy::name() const { return fmt::format("hrisk@{:g}", threshold()); }

@@ -71,11 +71,13 @@ class NoPolicy final : public Policy {
 class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
-  /// `calibration` (null: none) turns the predictor's bounds into calibrated ones.
+  /// `calibration` (null: none) turns the predictor's bounds into calibrated ones;
+  /// `exact_bounds` runs every prediction to the horizon (DecisionOptions::exact_bounds).
   PredictorPolicy(const models::CellTransitions& transitions, const workcell::PlanarRobot& robot,
                   const workcell::Plan& plan, const workcell::Scenario& scenario,
                   workcell::PredictorOptions options,
-                  std::shared_ptr<const workcell::Calibration> calibration = nullptr);
+                  std::shared_ptr<const workcell::Calibration> calibration = nullptr,
+                  bool exact_bounds = false);
   std::string name() const override;
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
   bool decides_unseen() const override { return true; }

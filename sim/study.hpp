@@ -67,6 +67,9 @@ struct StudyCell {
   SsmParameters ssm;                     ///< human_speed is set per setting
   /// The predictor's calibration (null: its own bounds decide).
   std::shared_ptr<const workcell::Calibration> calibration;
+  /// Every prediction to the horizon, unpruned (DecisionOptions::exact_bounds): the runs that
+  /// make a calibration table.
+  bool exact_bounds = false;
 };
 
 /// The experiment matrix.
@@ -185,7 +188,9 @@ void finish_calibration(std::vector<CalibrationBin>& bins);
 
 /// The counts of a calibration table (workcell/calibration.hpp, `hrisk simulate
 /// --write-calibration`): the predictor's GO decisions of every share and θ by their model
-/// upper bound (PredictorPolicy::Decision::model_upper) and whether the person, on their true
+/// upper bound (PredictorPolicy::Decision::model_upper; run the study with
+/// StudyCell::exact_bounds, so that it is the model's bound for the state, not an early exit's
+/// just below the setting's θ) and whether the person, on their true
 /// path, had an impact with the robot doing what the GO committed it to. The settings run on the
 /// same days and operators: a (share, day, operator, step) that several settings decided counts
 /// once (the first setting's). The bounds are not set (workcell::set_bounds).

@@ -119,8 +119,9 @@ Calibration read_calibration(const json& j) {
     fail("$.version", fmt::format("expected {}, found {}", kCalibrationVersion, version.dump()));
   Calibration c;
   c.confidence = number(field(j, "$", "confidence"), "$.confidence");
-  if (!(c.confidence > 0 && c.confidence < 1))
-    fail("$.confidence", fmt::format("must be in (0, 1) (found {})", c.confidence));
+  // The statement a calibrated bound carries (docs/prediction.md) is at 95 % at least.
+  if (!(c.confidence >= 0.95 && c.confidence < 1))
+    fail("$.confidence", fmt::format("must be in [0.95, 1) (found {})", c.confidence));
   const std::string sum = text(field(j, "$", "abstraction_checksum"), "$.abstraction_checksum");
   if (sum.size() != 16 ||
       !std::all_of(sum.begin(), sum.end(), [](unsigned char ch) { return std::isxdigit(ch); }))

@@ -8,9 +8,10 @@
 // decisions of which k ended in an impact of that person with the robot doing what the GO
 // committed it to. Its bound is the one-sided Clopper–Pearson upper limit of k / n at level
 // 1 − α / B (Bonferroni over the B bins, so that all bins hold together with confidence 1 − α),
-// raised to the bin's upper edge where the data say less than the model does not — never below
-// what the model itself claims — and made non-decreasing along the bins. A decision then uses
-// bound(u) = max(u, bin bound of u): the larger of the model's claim and the calibration's.
+// made non-decreasing along the bins. A decision then uses bound(u) = max(u, bin bound of u):
+// the larger of the model's claim and the calibration's. The table bins the model's bound run to
+// the horizon (DecisionOptions::exact_bounds); online the early exit's bound is at least that,
+// and bound() is non-decreasing, so a decision claims at least what its exact bound's bin says.
 #include <cstddef>
 #include <cstdint>
 #include <optional>

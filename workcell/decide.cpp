@@ -71,6 +71,13 @@ PredictorOptions at_threshold(const CollisionPredictor& p, double theta, bool ea
   return o;
 }
 
+/// The rule's predictor options: early exit at θ, or (exact bounds) to the horizon, unpruned.
+PredictorOptions rule_options(const CollisionPredictor& p, double theta, bool exact) {
+  PredictorOptions o = at_threshold(p, theta, !exact);
+  if (exact) o.drop_fraction = 0;
+  return o;
+}
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -116,11 +123,13 @@ DecisionRule::DecisionRule(const models::CellTransitions& transitions,
                                 : transitions.velocity_radius() * transitions.dv()),
       joint_tolerance_(options.joint_speed_tolerance),
       calibration_(std::move(options.calibration)),
+      exact_bounds_(options.exact_bounds),
       model_threshold_(calibration_ ? calibration_->model_threshold(threshold_) : threshold_),
       // (A calibration whose lowest bound reaches θ leaves the predictor nothing to decide:
       // judge() halts without it; the predictor keeps θ.)
       early_(predictor,
-             at_threshold(predictor, model_threshold_ > 0 ? model_threshold_ : threshold_, true)) {}
+             rule_options(predictor, model_threshold_ > 0 ? model_threshold_ : threshold_,
+                          exact_bounds_)) {}
 
 Decision DecisionRule::halt_for(Reason reason, std::string message) {
   Decision d;
@@ -298,7 +307,7 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
     return halt(Reason::impact_bound,
                 fmt::format("impact probability may reach {}: the calibration's least bound is "
                             "{:.3g} (too few calibration decisions for this threshold)",
-                            threshold_, calibration_->bound(0)));
+                            threshold_, calibration_ ? calibration_->bound(0) : 1.0));
   d.prediction = early_.predict(h, state);
   d.latency_ms = ms_since(start);
   const Prediction& p = *d.prediction;

@@ -129,6 +129,11 @@ struct DecisionOptions {
   /// null: the predictor's own bounds decide. With it a person's bound is
   /// Calibration::bound(the predictor's upper bound), and the union bound adds those.
   std::shared_ptr<const Calibration> calibration;
+  /// Run every prediction to the horizon without pruning (no early exit, no drop floor): the
+  /// upper bound is then the model's own bound for the state, independent of θ — what a
+  /// calibration table bins (`hrisk simulate --write-calibration`). The verdicts are the same
+  /// (the early exit and the floor never change one); only slower.
+  bool exact_bounds = false;
 };
 
 /// The rule over one cell's predictor. decide() is const and may run from several threads.
@@ -162,6 +167,7 @@ class DecisionRule {
   double deadline_ms() const { return deadline_ms_; }
   const Scenario& scenario() const { return scenario_; }
   const Plan& plan() const { return plan_; }
+  bool exact_bounds() const { return exact_bounds_; }
   /// The calibration the bounds go through, or null.
   const std::shared_ptr<const Calibration>& calibration() const { return calibration_; }
 
@@ -179,6 +185,7 @@ class DecisionRule {
   const Plan& plan_;
   double threshold_, max_age_, deadline_ms_, first_sighting_speed_, joint_tolerance_;
   std::shared_ptr<const Calibration> calibration_;
+  bool exact_bounds_;
   /// The predictor's threshold: θ, or with a calibration the least model upper bound whose
   /// calibrated bound reaches θ (Calibration::model_threshold).
   double model_threshold_;

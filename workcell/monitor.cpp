@@ -199,6 +199,16 @@ std::optional<InputLine> parse_json_input(std::string_view line, std::string& er
     in.kind = InputLine::Kind::robot;
     in.robot.t = in.t;
     auto& robot = in.robot.robot;
+    // A misspelt key ("rate_") would silently take the default: every key is known or refused.
+    for (const auto& [key, value] : r.items())
+      if (key != "mode" && key != "plan_time" && key != "trajectory" && key != "rate" &&
+          key != "joint_speeds") {
+        error = fmt::format(
+            "unknown key \"{}\" in \"robot\" (expected mode, plan_time or trajectory, rate, "
+            "joint_speeds)",
+            key);
+        return std::nullopt;
+      }
     if (!r.contains("mode") || !r["mode"].is_string()) {
       error = "expected \"mode\" in \"robot\": running, braking, held or resuming";
       return std::nullopt;
@@ -234,6 +244,11 @@ std::optional<InputLine> parse_json_input(std::string_view line, std::string& er
         return std::nullopt;
       }
       robot.rate = r["rate"].get<double>();
+    } else if (robot.mode == RobotMode::braking || robot.mode == RobotMode::resuming) {
+      // Braking or resuming, the rate is the state: taking a default would judge another robot.
+      error = fmt::format("expected a number for \"rate\" in \"robot\" (mode {} needs it)",
+                          to_string(robot.mode));
+      return std::nullopt;
     } else {
       robot.rate = robot.mode == RobotMode::running ? 1.0 : 0.0;
     }
@@ -374,7 +389,7 @@ bool same_rule_options(const DecisionOptions& o) {
   const DecisionOptions d;
   return o.threshold == d.threshold && o.max_age == d.max_age && o.deadline_ms == d.deadline_ms &&
          o.first_sighting_speed == d.first_sighting_speed &&
-         o.joint_speed_tolerance == d.joint_speed_tolerance && !o.calibration;
+         o.joint_speed_tolerance == d.joint_speed_tolerance && !o.calibration && !o.exact_bounds;
 }
 
 }  // namespace

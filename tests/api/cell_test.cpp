@@ -11,6 +11,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
 #include <thread>
@@ -609,6 +610,36 @@ TEST(CellApi, ACalibrationRaisesTheBoundsThatDecide) {
   workcell::DecisionOptions other;
   other.threshold = 0.04;
   EXPECT_EQ(rule.with(other).calibration(), o.calibration);
+}
+
+// What a calibration run bins: every prediction to the horizon, unpruned — the same verdicts,
+// and a bound the early exit's never undercuts (so online a decision's bin claims at least what
+// its exact bound's bin says).
+TEST(CellApi, ExactBoundsDecideAsTheEarlyExitWithBoundsBelowIts) {
+  const Cell& cell = shoe_cell();
+  workcell::DecisionOptions o;
+  o.exact_bounds = true;
+  const auto exact = cell.rule->with(o);
+  EXPECT_TRUE(exact.exact_bounds());
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> px(0.5, 3.5), py(0.2, 3.0), v(-1.2, 1.2), t(0, 40);
+  int tested = 0, looser = 0;
+  for (int k = 0; k < 30; ++k) {
+    const PersonSeen p{"p", {px(rng), py(rng), v(rng), v(rng)}, 3, 0, {}};
+    const RobotInput robot{RobotMode::running, t(rng), 1, std::nullopt};
+    const auto a = cell.decide({&p, 1}, robot);
+    const auto b = exact.decide({&p, 1}, robot);
+    ASSERT_EQ(a.halt, b.halt) << k << ": " << a.message << " / " << b.message;
+    if (!a.people[0].upper || !b.people[0].upper) continue;
+    ++tested;
+    EXPECT_LE(*b.people[0].upper, *a.people[0].upper + 1e-12) << k;
+    looser += *b.people[0].upper < *a.people[0].upper - 1e-12;
+    ASSERT_TRUE(b.people[0].prediction);
+    EXPECT_FALSE(b.people[0].prediction->stopped_early);
+    EXPECT_EQ(b.people[0].prediction->dropped, 0);
+  }
+  EXPECT_GE(tested, 20);
+  EXPECT_GT(looser, 3);  // the early exit's bounds are looser, not the same numbers
 }
 
 TEST(CellApi, LoadsACalibrationMadeForItsAbstractionOnly) {

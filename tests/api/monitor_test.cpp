@@ -382,7 +382,8 @@ TEST(InputLine, OneKindALineAndEveryKeyOnce) {
   EXPECT_EQ(error, "the key \"mode\" appears twice in one object (which one is meant is unknown)");
   // The same key in two objects is fine.
   EXPECT_TRUE(parse_input_line(
-      R"({"t":0,"robot":{"mode":"running","plan_time":3.5,"trajectory_note":{"t":1}}})", error))
+      R"({"t":0,"robot":{"mode":"running","plan_time":3.5,"joint_speeds":[0,0]},"x_note":{"t":1}})",
+      error))
       << error;
   // A sample that also says "end" or "robot" would be lost to the other kind.
   EXPECT_FALSE(parse_input_line(R"({"t":0,"id":"7","x":1.29,"y":2.21,"end":true})", error));
@@ -395,6 +396,19 @@ TEST(InputLine, OneKindALineAndEveryKeyOnce) {
   EXPECT_FALSE(
       parse_input_line(R"({"t":0,"end":true,"robot":{"mode":"held","plan_time":1}})", error));
   EXPECT_NE(error.find("not a robot line and an end line"), std::string::npos) << error;
+  // A misspelt robot key would take a default ("rate_": the robot judged at rest): refused; so
+  // is a braking or resuming robot without its rate.
+  EXPECT_FALSE(
+      parse_input_line(R"({"t":0,"robot":{"mode":"braking","plan_time":3.5,"rate_":0.9}})", error));
+  EXPECT_EQ(error,
+            "unknown key \"rate_\" in \"robot\" (expected mode, plan_time or trajectory, rate, "
+            "joint_speeds)");
+  EXPECT_FALSE(parse_input_line(R"({"t":0,"robot":{"mode":"braking","plan_time":3.5}})", error));
+  EXPECT_EQ(error, "expected a number for \"rate\" in \"robot\" (mode braking needs it)");
+  EXPECT_FALSE(parse_input_line(R"({"t":0,"robot":{"mode":"resuming","plan_time":3.5}})", error));
+  EXPECT_EQ(error, "expected a number for \"rate\" in \"robot\" (mode resuming needs it)");
+  EXPECT_TRUE(parse_input_line(R"({"t":0,"robot":{"mode":"held","plan_time":3.5}})", error))
+      << error;  // held: at rest, rate 0
   // A byte-order mark says so (not "expected a number for t").
   EXPECT_FALSE(
       parse_input_line("\xEF\xBB\xBF"

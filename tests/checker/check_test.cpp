@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "tests/support/chains.hpp"
 #include "tests/support/check_text.hpp"
 
@@ -268,6 +270,34 @@ TEST(Check, ATimeVaryingBoundBeyondTheLimitIsRefusedAtOnce) {
           .error.find("a step bound of 5000 needs more than 1000"),
       std::string::npos);
   EXPECT_EQ(check_text("P=? [ F<=1000 here ]", ring, &env, options).error, "");
+}
+
+// U[a, inf)'s further products run over every phi row, not only the linear system's: a prob1
+// state whose row sums to 1 - 8e-10 (inside the tolerance) moves the value, and the certificate
+// must hold it (review of the certificate widening).
+models::Dtmc defective_prob1(double to_goal) {
+  models::DtmcBuilder b(4);
+  b.add_transition(0, 0, 0.5);  // unknown: the linear system's
+  b.add_transition(0, 1, 0.25);
+  b.add_transition(0, 3, 0.25);
+  b.add_transition(1, 2, to_goal);  // prob1, its row short of 1 by 1 - to_goal
+  b.add_transition(2, 2, 1.0);      // goal
+  b.add_transition(3, 3, 1.0);      // trap
+  b.set_label("goal", {false, false, true, false});
+  return testing::build(std::move(b));
+}
+
+TEST(Check, TheStepsOfUFromAHoldEveryRowsDefect) {
+  const auto loaded = defective_prob1(1 - 8e-10);
+  const auto renormalised = defective_prob1(1.0);
+  for (const char* text : {"P=? [ true U>=3 \"goal\" ]", "P=? [ true U>=40 \"goal\" ]"}) {
+    const auto a = check_text(text, loaded);
+    const auto b = check_text(text, renormalised);
+    ASSERT_TRUE(a.error.empty()) << a.error;
+    ASSERT_TRUE(a.error_bound) << text;
+    EXPECT_GT(std::abs(a.value - b.value), 1e-11) << text;  // the defect shows
+    EXPECT_GE(*a.error_bound, std::abs(a.value - b.value)) << text;
+  }
 }
 
 }  // namespace

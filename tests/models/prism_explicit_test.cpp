@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -86,6 +87,7 @@ struct BadCase {
   const char* name;
   std::string tra;
   std::string expected;
+  friend void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 };
 
 class BadTra : public ::testing::TestWithParam<BadCase> {};
@@ -210,6 +212,8 @@ struct BadAux {
   const char* name;
   std::string lab, sta;
   std::string expected;
+  // gtest prints a parameter in the test's name as its bytes without this.
+  friend void PrintTo(const BadAux& c, std::ostream* os) { *os << c.name; }
 };
 
 class BadLabSta : public ::testing::TestWithParam<BadAux> {};

@@ -309,7 +309,26 @@ TEST(ReadingDeathTest, AFileTruncatedWhileItIsReadIsAnErrorNamingIt) {
   EXPECT_EXIT(read_truncated(), ::testing::ExitedWithCode(1), message);
 }
 
-// Only a fault in a live mapping is the file's: any other SIGBUS keeps its default action.
+#if defined(__SANITIZE_ADDRESS__)
+#define HRISK_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HRISK_TEST_ASAN 1
+#endif
+#endif
+
+/// How a SIGBUS that is not the file's ends the process: by the action installed before
+/// MappedFile's — the default (killed by SIGBUS), or under AddressSanitizer its own report
+/// ("AddressSanitizer: BUS", exit 1).
+bool died_of_the_previous_sigbus_action(int status) {
+#ifdef HRISK_TEST_ASAN
+  return ::testing::ExitedWithCode(1)(status);
+#else
+  return ::testing::KilledBySignal(SIGBUS)(status);
+#endif
+}
+
+// Only a fault in a live mapping is the file's: any other SIGBUS keeps its previous action.
 TEST(ReadingDeathTest, AnyOtherSigbusStillKillsTheProcess) {
   GTEST_FLAG_SET(death_test_style, "fast");  // forked: the child sees this TempDir
   TempDir dir;
@@ -321,7 +340,7 @@ TEST(ReadingDeathTest, AnyOtherSigbusStillKillsTheProcess) {
         raise(SIGBUS);  // sent, not a fault
         _exit(3);
       },
-      ::testing::KilledBySignal(SIGBUS), "");
+      died_of_the_previous_sigbus_action, "");
   EXPECT_EXIT(
       {
         base::MappedFile file;
@@ -334,7 +353,7 @@ TEST(ReadingDeathTest, AnyOtherSigbusStillKillsTheProcess) {
         (void)p[1 << 15];
         _exit(4);
       },
-      ::testing::KilledBySignal(SIGBUS), "");
+      died_of_the_previous_sigbus_action, "");
   // After a MappedFile is closed, its range is no longer the handler's: a raw mapping the
   // kernel places at the same address (it reuses the hole) faults as any other.
   dir.write("m.tra", std::string(1 << 16, '1'));  // the child above truncated it
@@ -350,7 +369,7 @@ TEST(ReadingDeathTest, AnyOtherSigbusStillKillsTheProcess) {
     (void)static_cast<const volatile char*>(mapping)[1 << 15];
     _exit(5);
   };
-  EXPECT_EXIT(fault_where_a_closed_mapping_was(), ::testing::KilledBySignal(SIGBUS), "");
+  EXPECT_EXIT(fault_where_a_closed_mapping_was(), died_of_the_previous_sigbus_action, "");
 }
 
 }  // namespace

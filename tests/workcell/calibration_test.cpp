@@ -140,7 +140,10 @@ TEST(Calibration, EveryBadFieldIsLocated) {
   EXPECT_EQ(error_with("/format", "x"), "c.json: error: $.format: expected \"hrisk-calibration\"");
   EXPECT_EQ(error_with("/version", 2), "c.json: error: $.version: expected 1, found 2");
   EXPECT_EQ(error_with("/confidence", 1),
-            "c.json: error: $.confidence: must be in (0, 1) (found 1)");
+            "c.json: error: $.confidence: must be in [0.95, 1) (found 1)");
+  // A lower confidence would pass the recomputed bounds at that level: refused.
+  EXPECT_EQ(error_with("/confidence", 0.5),
+            "c.json: error: $.confidence: must be in [0.95, 1) (found 0.5)");
   EXPECT_EQ(error_with("/abstraction_checksum", "0x23456789abcdef"),
             "c.json: error: $.abstraction_checksum: expected 16 hex digits, found "
             "\"0x23456789abcdef\"");
