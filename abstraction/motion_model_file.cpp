@@ -9,18 +9,16 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "base/mapped_file.hpp"
+#include "abstraction/detail/json_file.hpp"
 
 namespace hrisk::abstraction {
 
+using detail::fail;
+using detail::field;
+using detail::number;
 using nlohmann::json;
 
 namespace {
-
-/// What can start a motion model's JSON: blanks, its object, or a UTF-8 byte-order mark.
-bool can_start_json(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '{' || c == '\xef';
-}
 
 constexpr const char* kFormat = "hrisk-motion-model";
 
@@ -55,29 +53,6 @@ json component_json(const ComponentFit& c) {
 }
 
 // --- reading -------------------------------------------------------------------------------
-
-struct SchemaError {
-  std::string path;
-  std::string message;
-};
-
-[[noreturn]] void fail(const std::string& path, std::string message) {
-  throw SchemaError{path, std::move(message)};
-}
-
-const json& field(const json& obj, const std::string& path, const char* key) {
-  if (!obj.is_object()) fail(path, "expected an object");
-  auto it = obj.find(key);
-  if (it == obj.end()) fail(path + "." + key, "missing field");
-  return *it;
-}
-
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, fmt::format("expected a number, found {}", j.dump()));
-  const double x = j.get<double>();
-  if (!std::isfinite(x)) fail(path, "must be finite");
-  return x;
-}
 
 double number_field(const json& obj, const std::string& path, const char* key) {
   return number(field(obj, path, key), path + "." + key);
@@ -342,38 +317,23 @@ std::string motion_model_json(const MotionModelFile& model) {
   return j.dump(1) + "\n";
 }
 
+namespace {
+
+/// The shared reader's result as this file's.
+MotionModelLoad as_load(detail::JsonRead<MotionModelFile> read) {
+  return {std::move(read.value), std::move(read.diagnostic), std::move(read.error)};
+}
+
+}  // namespace
+
 MotionModelLoad parse_motion_model(const std::string& name, const std::string& text) {
-  MotionModelLoad r;
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    r.diagnostic = Diagnostic{.message = fmt::format("not valid JSON: {}", e.what()), .file = name};
-    r.error = headline(r.diagnostic);
-    return r;
-  }
-  try {
-    r.model = read_model(j);
-  } catch (const SchemaError& e) {
-    r.diagnostic = Diagnostic{.message = fmt::format("{}: {}", e.path, e.message), .file = name};
-    r.error = headline(r.diagnostic);
-  }
-  return r;
+  return as_load(detail::parse_json<MotionModelFile>(name, text, read_model));
 }
 
 MotionModelLoad load_motion_model(const std::string& path) {
   // A fitted model is ~100 KB; the cap bounds the JSON tree (about ten times the text).
   constexpr std::size_t kMaxMotionModelBytes = std::size_t{256} << 20;
-  base::MappedFile file;
-  if (auto err = file.open(path, base::MappedFile::Access::sequential,
-                           {.max_bytes = kMaxMotionModelBytes, .can_start = &can_start_json})) {
-    MotionModelLoad r;
-    r.diagnostic = Diagnostic{
-        .message = err->starts_with("cannot open") ? "cannot open the file" : *err, .file = path};
-    r.error = headline(r.diagnostic);
-    return r;
-  }
-  return parse_motion_model(path, std::string(file.text()));
+  return as_load(detail::load_json<MotionModelFile>(path, kMaxMotionModelBytes, read_model));
 }
 
 }  // namespace hrisk::abstraction

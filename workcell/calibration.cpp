@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "abstraction/abstraction_file.hpp"
-#include "base/mapped_file.hpp"
+#include "abstraction/detail/json_file.hpp"
 
 namespace hrisk::workcell {
 
@@ -78,27 +78,9 @@ std::string calibration_json(const Calibration& c) {
 
 namespace {
 
-struct SchemaError {
-  std::string path, message;
-};
-
-[[noreturn]] void fail(const std::string& path, std::string message) {
-  throw SchemaError{path, std::move(message)};
-}
-
-const json& field(const json& obj, const std::string& path, const char* key) {
-  if (!obj.is_object()) fail(path, "expected an object");
-  const auto it = obj.find(key);
-  if (it == obj.end()) fail(path + "." + key, "missing field");
-  return *it;
-}
-
-double number(const json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, fmt::format("expected a number, found {}", j.dump()));
-  const double x = j.get<double>();
-  if (!std::isfinite(x)) fail(path, "must be finite");
-  return x;
-}
+using abstraction::detail::fail;
+using abstraction::detail::field;
+using abstraction::detail::number;
 
 std::size_t count(const json& j, const std::string& path) {
   if (!j.is_number_unsigned())
@@ -173,43 +155,18 @@ Calibration read_calibration(const json& j) {
   return c;
 }
 
-bool can_start_json(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '{' || c == '\xef';
-}
-
 }  // namespace
 
 CalibrationLoad parse_calibration(const std::string& name, const std::string& text) {
-  CalibrationLoad r;
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    r.diagnostic = Diagnostic{.message = fmt::format("not valid JSON: {}", e.what()), .file = name};
-    r.error = headline(r.diagnostic);
-    return r;
-  }
-  try {
-    r.calibration = read_calibration(j);
-  } catch (const SchemaError& e) {
-    r.diagnostic = Diagnostic{.message = fmt::format("{}: {}", e.path, e.message), .file = name};
-    r.error = headline(r.diagnostic);
-  }
-  return r;
+  auto r = abstraction::detail::parse_json<Calibration>(name, text, read_calibration);
+  return {std::move(r.value), std::move(r.diagnostic), std::move(r.error)};
 }
 
 CalibrationLoad load_calibration(const std::string& path) {
   constexpr std::size_t kMaxCalibrationBytes = std::size_t{1} << 20;  // ~1 KB per table
-  base::MappedFile file;
-  if (auto err = file.open(path, base::MappedFile::Access::sequential,
-                           {.max_bytes = kMaxCalibrationBytes, .can_start = &can_start_json})) {
-    CalibrationLoad r;
-    r.diagnostic = Diagnostic{
-        .message = err->starts_with("cannot open") ? "cannot open the file" : *err, .file = path};
-    r.error = headline(r.diagnostic);
-    return r;
-  }
-  return parse_calibration(path, std::string(file.text()));
+  auto r =
+      abstraction::detail::load_json<Calibration>(path, kMaxCalibrationBytes, read_calibration);
+  return {std::move(r.value), std::move(r.diagnostic), std::move(r.error)};
 }
 
 std::uint64_t abstraction_checksum(const abstraction::Abstraction& abstraction) {
