@@ -617,17 +617,22 @@ TEST(CellApi, ACalibrationRaisesTheBoundsThatDecide) {
 // its exact bound's bin says).
 TEST(CellApi, ExactBoundsDecideAsTheEarlyExitWithBoundsBelowIts) {
   const Cell& cell = shoe_cell();
+  // No deadline on either rule: it compares verdicts and bounds, and the slower exact run
+  // overruns dt under a sanitizer (a deadline HALT, CI's ASan stage, 2026-12-22).
   workcell::DecisionOptions o;
+  o.deadline_ms = -1;
+  const auto early = cell.rule->with(o);
   o.exact_bounds = true;
   const auto exact = cell.rule->with(o);
   EXPECT_TRUE(exact.exact_bounds());
+  EXPECT_FALSE(early.exact_bounds());
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> px(0.5, 3.5), py(0.2, 3.0), v(-1.2, 1.2), t(0, 40);
   int tested = 0, looser = 0;
   for (int k = 0; k < 30; ++k) {
     const PersonSeen p{"p", {px(rng), py(rng), v(rng), v(rng)}, 3, 0, {}};
     const RobotInput robot{RobotMode::running, t(rng), 1, std::nullopt};
-    const auto a = cell.decide({&p, 1}, robot);
+    const auto a = early.decide({&p, 1}, robot);
     const auto b = exact.decide({&p, 1}, robot);
     ASSERT_EQ(a.halt, b.halt) << k << ": " << a.message << " / " << b.message;
     if (!a.people[0].upper || !b.people[0].upper) continue;
