@@ -25,7 +25,8 @@ namespace {
 
 struct MonitorCommand {
   std::string scenario, abstraction;
-  std::string calibration;  // --calibration FILE
+  std::string calibration;   // --calibration FILE
+  double tracker_sigma = 0;  // m
   std::uint64_t seed = 1;
   double threshold = 0;      // 0: the scenario's
   double deadline_ms = 0;    // 0: dt
@@ -125,6 +126,7 @@ int run_monitor(const MonitorCommand& o) {
   options.decision.threshold = o.threshold;
   options.decision.max_age = o.max_age;
   options.decision.deadline_ms = o.deadline_ms;
+  options.decision.tracker_sigma = o.tracker_sigma;
   options.forget_after = o.forget_after;
   options.forget_inside = o.forget_inside;
   options.border = o.border;
@@ -170,6 +172,11 @@ void register_monitor(CLI::App& app, int& exit_code) {
          "decide a tick this long (wall clock, s) after its first line when no end-of-tick "
          "line or later tick comes (default 0: dt/2; -1: never)")
       ->check(real_in(-1, 1e6));
+  cmd->add_option("--tracker-sigma", o->tracker_sigma,
+                  "m: the tracker's position noise per sample and axis (Gaussian): each "
+                  "prediction starts from the cells the estimate's error allows (default 0: "
+                  "the point)")
+      ->check(real_in(0, 1));
   cmd->add_option("--deadline-ms", o->deadline_ms,
                   "a prediction slower than this halts, ms (default 0: dt)")
       ->check(real_in(0, 1e6));

@@ -30,6 +30,7 @@ struct PredictCommand {
   std::string scenario, abstraction, state, props;
   std::string calibration;  // --calibration FILE
   double time = 0;
+  double tracker_sigma = 0;  // m
   std::uint64_t seed = 1;
   bool json = false;
   bool no_early_exit = false;
@@ -118,6 +119,10 @@ void print_prediction(const PredictCommand& o, const CellSetup& cell, const std:
   std::cout << fmt::format(
       "Human at ({}, {}) m moving ({}, {}) m/s: cell P=({}, {}) V=({}, {}) A=({}, {})\n", s[0],
       s[1], s[2], s[3], start.px, start.py, start.vx, start.vy, start.ax, start.ay);
+  if (o.tracker_sigma > 0)
+    std::cout << fmt::format(
+        "  a tracker's estimate with {} m of noise: the prediction starts from {} cells\n",
+        o.tracker_sigma, j["start_cells"].get<std::size_t>());
   std::cout << fmt::format("Robot at t = {} s: {} ({})\n", o.time, cell.plan.phase_name(o.time),
                            cell.plan.fast_at(o.time) ? "fast" : "slow");
   if (sc.question == workcell::Question::go_commitment)
@@ -167,6 +172,11 @@ int run_predict(const PredictCommand& o) {
               << o.state << "'\n";
     return 1;
   }
+  if (o.tracker_sigma > 0 && !o.props.empty()) {
+    std::cerr << "hrisk predict: error: --props checks the local DTMC from the state's one "
+                 "cell; with --tracker-sigma the prediction starts from several (give one)\n";
+    return 1;
+  }
   auto cell = load_cell(o.scenario, o.abstraction, o.seed, o.time + 60);
   if (!cell) return 1;
   const auto& sc = cell->scenario;
@@ -197,8 +207,12 @@ int run_predict(const PredictCommand& o) {
   }
   workcell::CollisionPredictor predictor(*cell->transitions, cell->robot, cell->plan, options);
   const auto t_start = std::chrono::steady_clock::now();
-  const auto p = predictor.predict(workcell::HumanState{s[0], s[1], s[2], s[3], s[4], s[5]},
-                                   workcell::RobotState{o.time, 1, false});
+  const workcell::HumanState human{s[0], s[1], s[2], s[3], s[4], s[5]};
+  const workcell::RobotState robot_now{o.time, 1, false};
+  // With a tracker's noise: from the cells the estimate's error allows (DecisionOptions).
+  const auto spread = workcell::noisy_start(*cell->transitions, human, o.tracker_sigma, sc.dt);
+  const auto p = o.tracker_sigma > 0 ? predictor.predict(spread, robot_now)
+                                     : predictor.predict(human, robot_now);
   const double us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t_start).count();
 
@@ -207,6 +221,8 @@ int run_predict(const PredictCommand& o) {
   j["phase"] = cell->plan.phase_name(o.time);
   j["robot_fast"] = cell->plan.fast_at(o.time);
   j["cell"] = {start.px, start.py, start.vx, start.vy, start.ax, start.ay};
+  j["tracker_sigma"] = o.tracker_sigma;
+  j["start_cells"] = spread.size();
   j["steps"] = options.steps;
   j["question"] = sc.question == workcell::Question::plan ? "plan" : "go_commitment";
   j["go_time"] = sc.question == workcell::Question::plan ? nlohmann::ordered_json(nullptr)
@@ -274,6 +290,11 @@ void register_predict(CLI::App& app, int& exit_code) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", o->seed, "seed of the plan's random dwell times (default 1)")
       ->check(seed());
+  cmd->add_option("--tracker-sigma", o->tracker_sigma,
+                  "m: the state is a tracker's estimate with this Gaussian position noise per "
+                  "sample and axis; predict from the cells its error allows (default 0: the "
+                  "point)")
+      ->check(real_in(0, 1));
   cmd->add_option("--props", o->props,
                   "also check these properties on the local DTMC (general path; time-varying "
                   "atoms: occupied = the inflated robot covers the cell, moving = ... a part of "

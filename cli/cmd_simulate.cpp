@@ -56,8 +56,9 @@ struct SimulateCommand {
   double proximity_quantile = 0.999;
   std::vector<double> ssm_speeds{0.4, 0.8, 1.2, 1.6, 2.0};
   std::uint64_t seed = 1;
-  std::string record;        // --record DIR
-  double tracker_noise = 0;  // m
+  std::string record;                   // --record DIR
+  double tracker_noise = 0;             // m
+  std::optional<double> tracker_sigma;  // m, what the predictor assumes (default: tracker_noise)
   double dropout = 0;
   std::vector<std::string> trajectories;
   std::string model, predictor_model;
@@ -355,6 +356,7 @@ int run_simulate(const SimulateCommand& o) {
   // the horizon, unpruned (the verdicts are the same; an early exit's bound would sit just
   // below each setting's θ, and the deployed rule's just below another threshold).
   study_cell.exact_bounds = !o.write_calibration.empty();
+  study_cell.tracker_sigma = o.tracker_sigma.value_or(o.tracker_noise);
   if (!o.calibration.empty()) {
     auto loaded = workcell::load_calibration_for(o.calibration, cell->abstraction, o.abstraction);
     if (!loaded.calibration) {
@@ -382,11 +384,14 @@ int run_simulate(const SimulateCommand& o) {
       const fs::path replay = fs::path(o.record) / setting.label() / "replay.txt";
       if (auto e = base::write_file(
               replay,
-              fmt::format("hrisk monitor --scenario {} --abstraction {}{} --threshold {} "
+              fmt::format("hrisk monitor --scenario {} --abstraction {}{}{} --threshold {} "
                           "--seed {} --fast-share {} --plan-duration {} --tick-timeout -1 "
                           "--deadline-ms 1000000 < {}\n",
                           o.scenario, o.abstraction,
                           o.calibration.empty() ? "" : " --calibration " + o.calibration,
+                          study_cell.tracker_sigma > 0
+                              ? fmt::format(" --tracker-sigma {}", study_cell.tracker_sigma)
+                              : "",
                           setting.knob, sim::plan_seed(o.seed, 0), so.fast_shares[0],
                           so.hours * 3600 + 120,
                           (fs::path(o.record) / setting.label() / "stream.jsonl").string()))) {
@@ -457,6 +462,7 @@ std::string command_line(const SimulateCommand& o) {
   if (!o.predictor_model.empty()) cl += " --predictor-model " + o.predictor_model;
   if (o.tracker_noise > 0) cl += fmt::format(" --tracker-noise {}", o.tracker_noise);
   if (o.dropout > 0) cl += fmt::format(" --dropout {}", o.dropout);
+  if (o.tracker_sigma) cl += fmt::format(" --tracker-sigma {}", *o.tracker_sigma);
   if (!o.calibration.empty()) cl += " --calibration " + o.calibration;
   if (!o.write_calibration.empty()) cl += " --write-calibration " + o.write_calibration;
   cl += " --out " + o.out;
@@ -515,6 +521,10 @@ void register_simulate(CLI::App& app, int& exit_code) {
   cmd->add_option("--tracker-noise", o->tracker_noise,
                   "m: Gaussian position noise per tracker sample and axis, the same for every "
                   "policy (default 0: exact)")
+      ->check(real_in(0, 1));
+  cmd->add_option("--tracker-sigma", o->tracker_sigma,
+                  "m: the tracker noise the predictor assumes: it starts each prediction from "
+                  "the cells the estimate's error allows (default: --tracker-noise; 0: the point)")
       ->check(real_in(0, 1));
   cmd->add_option(
          "--dropout", o->dropout,

@@ -27,11 +27,12 @@ namespace {
 
 workcell::DecisionOptions simulated(double theta,
                                     std::shared_ptr<const workcell::Calibration> calibration,
-                                    bool exact_bounds) {
+                                    bool exact_bounds, double tracker_sigma) {
   workcell::DecisionOptions o;
   o.threshold = theta;
   o.calibration = std::move(calibration);
   o.exact_bounds = exact_bounds;
+  o.tracker_sigma = tracker_sigma;
   // The simulated day does not halt on this machine's timing: its latencies are reported
   // apart (latencies_us), and a replay on the monitor decides the same ticks.
   o.deadline_ms = -1;
@@ -51,10 +52,10 @@ PredictorPolicy::PredictorPolicy(const models::CellTransitions& transitions,
                                  const workcell::Scenario& scenario,
                                  workcell::PredictorOptions options,
                                  std::shared_ptr<const workcell::Calibration> calibration,
-                                 bool exact_bounds)
+                                 bool exact_bounds, double tracker_sigma)
     : predictor_(transitions, robot, plan, options),
       rule_(transitions, predictor_, scenario, plan,
-            simulated(options.halt_threshold, std::move(calibration), exact_bounds)),
+            simulated(options.halt_threshold, std::move(calibration), exact_bounds, tracker_sigma)),
       monitor_(rule_, replayed()) {}
 
 std::string PredictorPolicy::name() const { return fmt::format("hrisk@{:g}", threshold()); }

@@ -72,12 +72,13 @@ class PredictorPolicy final : public Policy {
  public:
   /// Keeps references: they must outlive the policy.
   /// `calibration` (null: none) turns the predictor's bounds into calibrated ones;
-  /// `exact_bounds` runs every prediction to the horizon (DecisionOptions::exact_bounds).
+  /// `exact_bounds` runs every prediction to the horizon (DecisionOptions::exact_bounds);
+  /// `tracker_sigma` is the noise the rule assumes of its tracker (DecisionOptions).
   PredictorPolicy(const models::CellTransitions& transitions, const workcell::PlanarRobot& robot,
                   const workcell::Plan& plan, const workcell::Scenario& scenario,
                   workcell::PredictorOptions options,
                   std::shared_ptr<const workcell::Calibration> calibration = nullptr,
-                  bool exact_bounds = false);
+                  bool exact_bounds = false, double tracker_sigma = 0);
   std::string name() const override;
   bool halt(std::span<const TrackedHuman> humans, const RobotView& robot) override;
   bool decides_unseen() const override { return true; }

@@ -121,7 +121,8 @@ std::unique_ptr<Policy> make_policy(const StudyCell& cell, const workcell::Plana
       auto o = cell.predictor;
       o.halt_threshold = s.knob;
       return std::make_unique<PredictorPolicy>(*cell.transitions, robot, plan, *cell.scenario, o,
-                                               cell.calibration, cell.exact_bounds);
+                                               cell.calibration, cell.exact_bounds,
+                                               cell.tracker_sigma);
     }
   }
   throw std::logic_error("make_policy: unknown policy kind");

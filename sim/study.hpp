@@ -70,6 +70,8 @@ struct StudyCell {
   /// Every prediction to the horizon, unpruned (DecisionOptions::exact_bounds): the runs that
   /// make a calibration table.
   bool exact_bounds = false;
+  /// m, the tracker noise the predictor's rule assumes (DecisionOptions::tracker_sigma).
+  double tracker_sigma = 0;
 };
 
 /// The experiment matrix.

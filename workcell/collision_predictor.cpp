@@ -341,6 +341,52 @@ models::CellState cell_state_of(const models::CellTransitions& t, double x, doub
           centred(vy, dv),          centred(ax, da),          centred(ay, da)};
 }
 
+std::vector<std::pair<models::CellState, double>> noisy_start(const models::CellTransitions& t,
+                                                              const HumanState& h, double sigma,
+                                                              double spacing) {
+  const models::CellState point = cell_state_of(t, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
+  const int radius = t.velocity_radius();
+  // No noise, or an estimate the predictor refuses as it is (its status says why).
+  if (!(sigma > 0) || std::abs(point.vx) > radius || std::abs(point.vy) > radius)
+    return {{point, 1.0}};
+  // Probabilists' Gauss–Hermite, 3 points: E f(Z) ≈ Σ w_k f(z_k) for Z ~ N(0, 1), exact for
+  // polynomials up to degree 5.
+  constexpr int kNodes = 3;
+  constexpr double z[kNodes] = {-1.7320508075688772, 0.0, 1.7320508075688772};
+  constexpr double w[kNodes] = {1.0 / 6, 2.0 / 3, 1.0 / 6};
+  const double dx = t.dx(), dv = t.dv();
+  // One axis: (position cell, velocity cell) -> weight, over the two samples' errors.
+  auto axis = [&](double p, double v) {
+    std::vector<std::pair<std::pair<int, int>, double>> cells;
+    for (int i = 0; i < kNodes; ++i)
+      for (int j = 0; j < kNodes; ++j) {
+        const double e1 = sigma * z[i], e0 = sigma * z[j];
+        const double cp = std::floor((p - e1) / dx);
+        const double cv = std::clamp(std::floor((v - (e1 - e0) / spacing) / dv + 0.5),
+                                     static_cast<double>(-radius), static_cast<double>(radius));
+        const std::pair key{static_cast<int>(std::clamp(cp, -1e9, 1e9)), static_cast<int>(cv)};
+        auto it =
+            std::find_if(cells.begin(), cells.end(), [&](const auto& c) { return c.first == key; });
+        if (it == cells.end())
+          cells.push_back({key, w[i] * w[j]});
+        else
+          it->second += w[i] * w[j];
+      }
+    return cells;
+  };
+  const auto xs = axis(h.x, h.vx), ys = axis(h.y, h.vy);
+  std::vector<std::pair<models::CellState, double>> start;
+  start.reserve(xs.size() * ys.size());
+  double total = 0;
+  for (const auto& [cx, wx] : xs)
+    for (const auto& [cy, wy] : ys) {
+      start.push_back({{cx.first, cy.first, cx.second, cy.second, point.ax, point.ay}, wx * wy});
+      total += wx * wy;
+    }
+  for (auto& [s, weight] : start) weight /= total;
+  return start;
+}
+
 const char* to_string(PredictionStatus status) {
   switch (status) {
     case PredictionStatus::ok: return "ok";

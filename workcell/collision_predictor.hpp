@@ -202,4 +202,21 @@ PredictorOptions predictor_options(const workcell::Scenario& scenario);
 models::CellState cell_state_of(const models::CellTransitions& transitions, double x, double y,
                                 double vx, double vy, double ax = 0, double ay = 0);
 
+/// The start distribution of a tracked person whose every sampled position carries independent
+/// Gaussian noise of `sigma` m per axis, the velocity differenced from the last two samples
+/// `spacing` s apart (the monitor's estimate): the true position is the estimate minus the last
+/// sample's error e1, the true velocity the estimate minus (e1 - e0) / spacing, so the two are
+/// correlated. Each error is integrated by 3-point Gauss–Hermite quadrature (nodes 0, ±√3σ,
+/// weights 2/3, 1/6: the Gaussian's moments up to the fifth; 81 points for the two axes), each
+/// point mapped to its cell (cell_state_of), equal cells merged; the weights sum to 1. An
+/// approximation of the pushforward of the error's law, not a worst case over it: it makes the
+/// prediction the model's probability given the measurement rather than given the point.
+/// Velocity cells are clamped to the abstraction's range (a true velocity beyond it is outside
+/// the model; only the noise took the point there); the acceleration cell is the estimate's.
+/// sigma = 0, or an estimate whose own velocity cell is beyond the range: the point's cell with
+/// weight 1 (predict() then says why it refuses).
+std::vector<std::pair<models::CellState, double>> noisy_start(
+    const models::CellTransitions& transitions, const HumanState& estimate, double sigma,
+    double spacing);
+
 }  // namespace hrisk::workcell

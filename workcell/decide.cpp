@@ -124,6 +124,7 @@ DecisionRule::DecisionRule(const models::CellTransitions& transitions,
       joint_tolerance_(options.joint_speed_tolerance),
       calibration_(std::move(options.calibration)),
       exact_bounds_(options.exact_bounds),
+      tracker_sigma_(options.tracker_sigma),
       model_threshold_(calibration_ ? calibration_->model_threshold(threshold_) : threshold_),
       // (A calibration whose lowest bound reaches θ leaves the predictor nothing to decide:
       // judge() halts without it; the predictor keeps θ.)
@@ -251,6 +252,14 @@ std::optional<std::string> DecisionRule::robot_problem(const RobotInput& r,
   return std::nullopt;
 }
 
+Prediction DecisionRule::predict_person(const CollisionPredictor& predictor, const HumanState& h,
+                                        const RobotState& state) const {
+  if (tracker_sigma_ == 0) return predictor.predict(h, state);
+  for (const double c : {h.x, h.y, h.vx, h.vy, h.ax, h.ay})
+    if (!std::isfinite(c)) return predictor.predict(h, state);  // which says why it refuses
+  return predictor.predict(noisy_start(transitions_, h, tracker_sigma_, scenario_.dt), state);
+}
+
 PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& state,
                                    const RobotInput& robot) const {
   PersonDecision d;
@@ -281,12 +290,18 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
     d.upper = 0;
     return d;
   }
+  if (!std::isfinite(tracker_sigma_) || tracker_sigma_ < 0)
+    return halt(Reason::cannot_predict,
+                fmt::format("the tracker's noise sigma = {} m is not a finite number >= 0",
+                            tracker_sigma_));
   const auto start = std::chrono::steady_clock::now();
   if (person.samples < 2 || person.age > 0) {
     // No velocity yet, or not seen at this tick (the last state is `age` old): the worst case
     // over every velocity up to the speed bound, from where they were `age` ago.
-    const bool reach =
-        early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state, person.age);
+    // A noisy position: the person may be up to 4 sigma from it (reached by walking that
+    // much longer at the speed bound).
+    const bool reach = early_.may_reach(Eigen::Vector2d(h.x, h.y), first_sighting_speed_, state,
+                                        person.age + 4 * tracker_sigma_ / first_sighting_speed_);
     d.latency_ms = ms_since(start);
     if (reach)
       return halt(Reason::unknown_velocity,
@@ -308,7 +323,7 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
                 fmt::format("impact probability may reach {}: the calibration's least bound is "
                             "{:.3g} (too few calibration decisions for this threshold)",
                             threshold_, calibration_ ? calibration_->bound(0) : 1.0));
-  d.prediction = early_.predict(h, state);
+  d.prediction = predict_person(early_, h, state);
   d.latency_ms = ms_since(start);
   const Prediction& p = *d.prediction;
   if (p.status != PredictionStatus::ok)
@@ -376,7 +391,7 @@ Decision DecisionRule::decide(std::span<const PersonSeen> people,
       if (!(model_room > 0)) continue;  // no model bound is small enough
       const auto t = std::chrono::steady_clock::now();
       const CollisionPredictor against(early_, at_threshold(early_, model_room, true));
-      const Prediction q = against.predict(people[i].state, state);
+      const Prediction q = predict_person(against, people[i].state, state);
       p.latency_ms += ms_since(t);
       if (q.status != PredictionStatus::ok || invalid(q)) continue;  // keep the looser bound
       const double model_upper = upper_of(q);

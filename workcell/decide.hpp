@@ -134,6 +134,13 @@ struct DecisionOptions {
   /// calibration table bins (`hrisk simulate --write-calibration`). The verdicts are the same
   /// (the early exit and the floor never change one); only slower.
   bool exact_bounds = false;
+  /// m, the tracker's position noise: Gaussian, per axis, independent from sample to sample
+  /// (its standard deviation, from the tracker's datasheet or a calibration of it). Above 0,
+  /// a prediction starts from the cells the estimate's error allows, position and the velocity
+  /// differenced from it together (noisy_start, with the scenario's dt as the spacing), not
+  /// from the point; a first sighting's reach grows by 4 sigma. 0: the point (an ideal
+  /// tracker). Not finite or negative: every prediction halts (cannot_predict).
+  double tracker_sigma = 0;
 };
 
 /// The rule over one cell's predictor. decide() is const and may run from several threads.
@@ -168,6 +175,7 @@ class DecisionRule {
   const Scenario& scenario() const { return scenario_; }
   const Plan& plan() const { return plan_; }
   bool exact_bounds() const { return exact_bounds_; }
+  double tracker_sigma() const { return tracker_sigma_; }
   /// The calibration the bounds go through, or null.
   const std::shared_ptr<const Calibration>& calibration() const { return calibration_; }
 
@@ -179,6 +187,10 @@ class DecisionRule {
   std::optional<std::string> robot_problem(const RobotInput& robot,
                                            std::optional<Plan>& committed) const;
   std::optional<std::string> trajectory_problem(const Trajectory& trajectory) const;
+  /// `predictor`'s prediction for the person's estimate `h`: from the point, or with a
+  /// tracker_sigma from noisy_start.
+  Prediction predict_person(const CollisionPredictor& predictor, const HumanState& h,
+                            const RobotState& state) const;
 
   const models::CellTransitions& transitions_;
   const Scenario& scenario_;
@@ -186,6 +198,7 @@ class DecisionRule {
   double threshold_, max_age_, deadline_ms_, first_sighting_speed_, joint_tolerance_;
   std::shared_ptr<const Calibration> calibration_;
   bool exact_bounds_;
+  double tracker_sigma_;
   /// The predictor's threshold: θ, or with a calibration the least model upper bound whose
   /// calibrated bound reaches θ (Calibration::model_threshold).
   double model_threshold_;

@@ -647,6 +647,70 @@ TEST(CellApi, ExactBoundsDecideAsTheEarlyExitWithBoundsBelowIts) {
   EXPECT_GT(looser, 3);  // the early exit's bounds are looser, not the same numbers
 }
 
+// A tracker with noise (DecisionOptions::tracker_sigma): the prediction starts from the cells
+// the estimate's error allows, so a person walking past whose point estimate is nearly safe is
+// judged on where the noise says they may be; a first sighting reaches 4 sigma further; a
+// sigma that is not a number is a HALT.
+TEST(CellApi, ATrackersNoiseSpreadsThePredictionsStart) {
+  const Cell& cell = shoe_cell();
+  workcell::DecisionOptions o;
+  o.deadline_ms = -1;
+  o.threshold = 1e-4;
+  const auto ideal = cell.rule->with(o);
+  o.tracker_sigma = 0.05;
+  const auto noisy = cell.rule->with(o);
+  EXPECT_EQ(noisy.tracker_sigma(), 0.05);
+  // 3 m out at 0.3 m/s (5 cm of noise per sample: the differenced velocity is uncertain by
+  // 0.21 m/s); tests/cli's PredictAndMonitorTakeTheTrackersNoise shows the bound it moves.
+  const PersonSeen walker{"w", {3, 3, 0.3, 0}, 3, 0, {}};
+  const RobotInput robot{RobotMode::running, 3, 1, std::nullopt};
+  const auto a = ideal.decide({&walker, 1}, robot), b = noisy.decide({&walker, 1}, robot);
+  ASSERT_TRUE(a.people[0].upper && b.people[0].upper) << a.message << " / " << b.message;
+  EXPECT_FALSE(a.halt);
+  EXPECT_NE(*a.people[0].upper, *b.people[0].upper);
+  // The decision's bound is the spread's: the rule's predictor from noisy_start gives the same.
+  const workcell::CollisionPredictor at_theta(*cell.predictor, [&] {
+    auto p = cell.predictor->options();
+    p.halt_threshold = 1e-4;
+    return p;
+  }());
+  const auto direct = at_theta.predict(
+      workcell::noisy_start(*cell.transitions, walker.state, 0.05, cell.scenario.dt),
+      workcell::robot_state(robot));
+  ASSERT_EQ(direct.status, workcell::PredictionStatus::ok) << direct.decided_by;
+  EXPECT_EQ(b.halt, direct.halt);
+  EXPECT_NEAR(*b.people[0].upper, std::min(1.0, std::max(direct.upper(), 1 - direct.safe)), 1e-9);
+
+  // First sightings: walk out from the arm to the first place the ideal tracker's rule lets
+  // go; with 0.05 m of noise that place can still be reached.
+  // (The fast move of plan seed 1 at 3.5 s, as in PredictFarAwayIsGoAndNearTheFastArmIsHalt.)
+  const RobotInput moving{RobotMode::running, 3.5, 1, std::nullopt};
+  std::optional<double> first_go;
+  for (double y = 2.0; y < 7.5 && !first_go; y += 0.01) {  // out from the base (2, 1.5)
+    const PersonSeen seen{"new", {2.0, y, 0, 0}, 1, 0, {}};
+    const auto d = ideal.decide({&seen, 1}, moving);
+    if (!d.halt)
+      first_go = y;
+    else
+      ASSERT_EQ(d.reason, Reason::unknown_velocity) << y << ": " << d.message;
+  }
+  ASSERT_TRUE(first_go);
+  ASSERT_GT(*first_go, 2.1);
+  const PersonSeen edge{"new", {2.0, *first_go, 0, 0}, 1, 0, {}};
+  const auto e = noisy.decide({&edge, 1}, moving);
+  EXPECT_TRUE(e.halt) << *first_go;
+  EXPECT_EQ(e.reason, Reason::unknown_velocity) << e.message;
+
+  for (const double bad :
+       {-0.01, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    o.tracker_sigma = bad;
+    const auto d = cell.rule->with(o).decide({&walker, 1}, robot);
+    EXPECT_TRUE(d.halt);
+    EXPECT_EQ(d.reason, Reason::cannot_predict);
+    EXPECT_NE(d.message.find("the tracker's noise sigma"), std::string::npos) << d.message;
+  }
+}
+
 TEST(CellApi, LoadsACalibrationMadeForItsAbstractionOnly) {
   const Cell& cell = shoe_cell();
   hrisk::testing::TempDir dir;

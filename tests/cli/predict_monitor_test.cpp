@@ -203,6 +203,46 @@ TEST_F(Cell, PredictRejectsBadStatesAndMismatchedFiles) {
       << mismatch.out;
 }
 
+// A tracker's estimate with noise: predict and monitor start from the cells its error allows
+// (DecisionOptions::tracker_sigma); --props, which checks from one cell, is refused beside it.
+TEST_F(Cell, PredictAndMonitorTakeTheTrackersNoise) {
+  // 3 m out, walking past at 0.3 m/s: the point's bound is ~1e-8; 0.1 m of noise per sample
+  // makes the differenced velocity uncertain by ~0.43 m/s, and some of it reaches the arm.
+  auto point = sh(hrisk("predict --state 3,3,0.3,0 --time 3 --json --no-early-exit"));
+  auto noisy =
+      sh(hrisk("predict --state 3,3,0.3,0 --time 3 --json --no-early-exit --tracker-sigma 0.1"));
+  ASSERT_EQ(point.exit_code, 0) << point.out;
+  ASSERT_EQ(noisy.exit_code, 0) << noisy.out;
+  const auto p = nlohmann::json::parse(point.out), n = nlohmann::json::parse(noisy.out);
+  EXPECT_EQ(p["start_cells"], 1);
+  EXPECT_GT(n["start_cells"].get<int>(), 9);
+  EXPECT_EQ(n["tracker_sigma"], 0.1);
+  EXPECT_LT(p["probability"][1].get<double>(), 1e-6) << point.out;
+  EXPECT_GT(n["probability"][1].get<double>(), 1e-3) << noisy.out;
+  auto text = sh(hrisk("predict --state 0.3,2.8,0,0 --tracker-sigma 0.1"));
+  EXPECT_NE(text.out.find("a tracker's estimate with 0.1 m of noise: the prediction starts from"),
+            std::string::npos)
+      << text.out;
+  auto props = sh(hrisk("predict --state 0.3,2.8,0,0 --tracker-sigma 0.1 --props " +
+                        std::string(HRISK_SOURCE_DIR) + "/examples/collision.pctl"));
+  EXPECT_EQ(props.exit_code, 1);
+  EXPECT_NE(props.out.find("with --tracker-sigma the prediction starts from several"),
+            std::string::npos)
+      << props.out;
+  for (const char* bad : {"-0.1", "nan", "2"}) {
+    auto r = sh(hrisk(std::string("predict --state 0.3,2.8,0,0 --tracker-sigma ") + bad));
+    EXPECT_NE(r.exit_code, 0) << bad;
+    EXPECT_NE(r.out.find("--tracker-sigma"), std::string::npos) << r.out;
+    auto m = sh(hrisk(std::string("monitor --tracker-sigma ") + bad) + " < /dev/null");
+    EXPECT_NE(m.exit_code, 0) << bad;
+    EXPECT_NE(m.out.find("--tracker-sigma"), std::string::npos) << m.out;
+  }
+  // The monitor with the noise: the same stream decides, the predictions from the spread.
+  const auto d = monitor("t,id,x,y\n" + standing(0.3, 2.8, 3), "--tracker-sigma 0.05");
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_EQ(d[2]["decision"], "GO") << d[2].dump();
+}
+
 // A state the predictor cannot represent (20 m/s) is a HALT with its status, not an abort.
 TEST_F(Cell, PredictBeyondTheVelocityRangeIsAHaltWithTheReason) {
   auto r = sh(hrisk("predict --state 1,1,20,0 --json"));

@@ -307,5 +307,64 @@ TEST(CollisionPredictorStatus, CellStateOfSaturatesInsteadOfOverflowing) {
   EXPECT_EQ(s.ay, 0);
 }
 
+// A tracker's estimate with noise (DecisionOptions::tracker_sigma): the start distribution is
+// the error's law pushed onto the grid. Its moments are the error model's (mean the estimate,
+// velocity variance 2σ²/h², position–velocity covariance +σ²/h: the last sample's error is in
+// both), up to the cells' rounding.
+TEST(NoisyStart, IsTheTrackersErrorOnTheGridWithItsCorrelation) {
+  JitterKernel kernel(0.05, 12);  // dx 0.1 m, dv = dx / dt
+  const double dx = kernel.dx(), dv = kernel.dv(), h = 0.33, sigma = 0.08;
+  const HumanState est{1.234, -0.56, 0.41, -0.2, 0, 0};
+  const auto point = noisy_start(kernel, est, 0, h);
+  ASSERT_EQ(point.size(), 1u);
+  EXPECT_EQ(point[0].first, cell_state_of(kernel, est.x, est.y, est.vx, est.vy));
+  EXPECT_EQ(point[0].second, 1.0);
+
+  const auto start = noisy_start(kernel, est, sigma, h);
+  ASSERT_GT(start.size(), 9u);
+  double total = 0, mx = 0, mvx = 0, mvy = 0;
+  for (const auto& [c, w] : start) {
+    EXPECT_GT(w, 0);
+    total += w;
+    mx += w * (c.px + 0.5) * dx;
+    mvx += w * c.vx * dv;
+    mvy += w * c.vy * dv;
+  }
+  EXPECT_NEAR(total, 1, 1e-12);
+  EXPECT_NEAR(mx, est.x, dx / 2);
+  EXPECT_NEAR(mvx, est.vx, dv / 2);
+  EXPECT_NEAR(mvy, est.vy, dv / 2);
+  double var_v = 0, cov = 0;
+  for (const auto& [c, w] : start) {
+    var_v += w * (c.vx * dv - mvx) * (c.vx * dv - mvx);
+    cov += w * ((c.px + 0.5) * dx - mx) * (c.vx * dv - mvx);
+  }
+  const double sv = std::sqrt(2.0) * sigma / h;  // 0.34 m/s against dv = 0.30
+  EXPECT_NEAR(std::sqrt(var_v), sv, 0.5 * dv) << var_v;
+  EXPECT_GT(cov, 0.25 * sigma * sigma / h) << cov;  // the same error moves both the same way
+  // Distinct cells: equal cells are merged.
+  for (std::size_t i = 0; i < start.size(); ++i)
+    for (std::size_t j = i + 1; j < start.size(); ++j)
+      EXPECT_FALSE(start[i].first == start[j].first);
+}
+
+TEST(NoisyStart, StaysInTheVelocityRangeAndLeavesARefusedPointAsItIs) {
+  JitterKernel kernel(0.05, 4);
+  const double top = 4 * kernel.dv();
+  const auto edge = noisy_start(kernel, {1, 1, top, -top, 0, 0}, 0.1, 0.33);
+  ASSERT_GT(edge.size(), 1u);
+  for (const auto& [c, w] : edge) {
+    EXPECT_LE(std::abs(c.vx), 4);
+    EXPECT_LE(std::abs(c.vy), 4);
+  }
+  // Beyond the range already: the point, which predict() refuses with its status.
+  const auto beyond = noisy_start(kernel, {1, 1, 3 * top, 0, 0, 0}, 0.1, 0.33);
+  ASSERT_EQ(beyond.size(), 1u);
+  Cell cell;
+  CollisionPredictor predictor(kernel, cell.robot, cell.plan, {});
+  EXPECT_EQ(predictor.predict(beyond, 0).status, PredictionStatus::outside_velocity_range);
+  EXPECT_EQ(predictor.predict(edge, 0).status, PredictionStatus::ok);
+}
+
 }  // namespace
 }  // namespace hrisk::workcell
