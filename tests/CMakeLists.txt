@@ -14,6 +14,7 @@ function(hrisk_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(support)
 add_subdirectory(diagnostics)
 add_subdirectory(models)
 add_subdirectory(checker)

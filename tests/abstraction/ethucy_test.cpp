@@ -6,6 +6,7 @@
 #include "abstraction/kinematics.hpp"
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/motion_model_fit.hpp"
+#include "tests/support/shared_data.hpp"
 
 namespace hrisk::abstraction {
 namespace {
@@ -23,8 +24,9 @@ std::vector<std::string> ethucy_paths() {
 
 TEST(EthUcy, LoadsAllFiles) {
   const auto paths = ethucy_paths();
-  if (paths.size() != 4)
-    GTEST_SKIP() << "ETH/UCY data not found under " HRISK_SHARED_DIR "/data/ethucy";
+  for (const char* f : kFiles)
+    HRISK_NEEDS_SHARED(std::filesystem::path(HRISK_SHARED_DIR) / "data" / "ethucy" / f,
+                       "ETH/UCY data");
   const LoadResult r = load_trajectories(paths, {});
   ASSERT_TRUE(r.errors.empty()) << format_error(r.errors.front());
   EXPECT_DOUBLE_EQ(r.set.dt, 0.4);
@@ -40,8 +42,9 @@ TEST(EthUcy, LoadsAllFiles) {
 // cells + standing, each component): 3 kernels better in 56 of 56.
 TEST(EthUcy, ThreeKernelsBeatTheGaussianOnHeldOutLikelihood) {
   const auto paths = ethucy_paths();
-  if (paths.size() != 4)
-    GTEST_SKIP() << "ETH/UCY data not found under " HRISK_SHARED_DIR "/data/ethucy";
+  for (const char* f : kFiles)
+    HRISK_NEEDS_SHARED(std::filesystem::path(HRISK_SHARED_DIR) / "data" / "ethucy" / f,
+                       "ETH/UCY data");
   const LoadResult r = load_trajectories(paths, {});
   ASSERT_TRUE(r.errors.empty());
   const MotionModelFitOptions o;

@@ -115,11 +115,24 @@ TEST(Kernel, ProbabilitiesMatchDirectIntegrationForEveryQuadrant) {
     const double n = std::hypot(vx, vy);
     const KernelView k = a.successors(vx, vy, 0, 0);
     ASSERT_GT(k.size(), 10u);
+    const double ux = vx / n, uy = vy / n, da = g.da();
     for (const Successor& s : k) {
-      double err = 0;
-      const double direct =
-          cell_probability(p.pdfs[0], vx / n, vy / n, s.ax, s.ay, g.da(), 1e-15, err);
-      EXPECT_NEAR(s.probability, direct, 1e-14) << vx << "," << vy;
+      // Not the abstraction's integrator: a 240 x 240 midpoint rule over the acceleration cell
+      // of the density f_par(a . u) f_perp(a . n), n = (-u_y, u_x) (turning left positive).
+      // Measured: within 1.0e-6 of the abstraction's (the midpoint rule's error at the
+      // support's edges, ±1.5 m/s^2).
+      constexpr int kN = 240;
+      const double h = da / kN;
+      double sum = 0;
+      for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j) {
+          const double ax = (s.ax - 0.5) * da + (i + 0.5) * h;
+          const double ay = (s.ay - 0.5) * da + (j + 0.5) * h;
+          sum += p.pdfs[0].a_par.pdf(ax * ux + ay * uy) * p.pdfs[0].a_perp.pdf(-ax * uy + ay * ux);
+        }
+      const double direct = sum * h * h;
+      EXPECT_NEAR(s.probability, direct, 2e-6)
+          << vx << "," << vy << " cell " << s.ax << "," << s.ay;
     }
   }
 }

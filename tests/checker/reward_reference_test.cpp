@@ -36,7 +36,16 @@ TEST_P(PrismRewardReference, AgreesWithPrism) {
   std::ifstream in(folder / "expected.json");
   const auto expected = nlohmann::json::parse(in);
   ASSERT_GT(expected.size(), 5u);
-  std::size_t checked = 0;
+  // expected.json answers every property of NAME.props, in order, no more and no fewer.
+  {
+    std::ifstream props(folder / (name + ".props"));
+    std::stringstream text;
+    text << props.rdbuf();
+    const auto properties = testing::resolve(text.str(), model);
+    ASSERT_EQ(properties.size(), expected.size());
+    for (std::size_t i = 0; i < properties.size(); ++i)
+      EXPECT_EQ(expected[i]["index"].get<std::size_t>(), i + 1) << properties[i].text;
+  }
   for (const auto& e : expected) {
     const std::string property = e["property"];
     SCOPED_TRACE(name + ": " + property);
@@ -70,9 +79,7 @@ TEST_P(PrismRewardReference, AgreesWithPrism) {
         EXPECT_NEAR(r.value, prism, 1e-9 * std::max(1.0, std::abs(prism)));
       }
     }
-    ++checked;
   }
-  EXPECT_EQ(checked, expected.size());
 }
 
 TEST(ExampleFiles, DieRewardsGivesItsResultLines) {

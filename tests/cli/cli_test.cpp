@@ -8,6 +8,7 @@
 
 #include "models/prism_explicit.hpp"
 #include "tests/cli/run.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace {
@@ -337,7 +338,7 @@ class CliReference : public ::testing::TestWithParam<const char*> {};
 TEST_P(CliReference, InfoExportAndCheckWorkOnPrismModels) {
   const std::string name = GetParam();
   const auto folder = std::filesystem::path(HRISK_SHARED_DIR) / "reference" / name;
-  if (!std::filesystem::exists(folder)) GTEST_SKIP() << folder << " is absent";
+  HRISK_NEEDS_SHARED(folder, "no PRISM reference models");
   const auto tra = (folder / (name + ".tra")).string();
   EXPECT_EQ(hrisk("info " + tra + " --json").exit_code, 0);
   hrisk::testing::TempDir dir;

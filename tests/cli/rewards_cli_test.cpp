@@ -19,7 +19,7 @@ const std::filesystem::path kData =
 TEST(PrismRewards, CliReadsSiblingsOrTheGivenFiles) {
   ASSERT_TRUE(std::filesystem::exists(HRISK_BINARY)) << HRISK_BINARY << " is not built";
   const auto die = kData / "die";
-  if (!std::filesystem::exists(die)) GTEST_SKIP() << die << " is absent";
+  ASSERT_TRUE(std::filesystem::exists(die)) << die << " is absent (it is in the repository)";
   auto siblings = hrisk("info " + (die / "die.tra").string());
   EXPECT_EQ(siblings.exit_code, 0) << siblings.out;
   EXPECT_NE(siblings.out.find("Rewards:        2\n"

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/cli/run.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hrisk::sim {
@@ -200,7 +201,7 @@ TEST_F(SimulateCommand, SaysWhetherTheOperatorsAreHeldOutFromThePredictorsModel)
 
 TEST_F(SimulateCommand, LeaveOneSceneOutOperatorsAreHeldOutAndTheRangeIsThePapers) {
   const std::string data = HRISK_SHARED_DIR "/data/ethucy/";
-  if (!fs::exists(data + "biwi_hotel.txt")) GTEST_SKIP() << "no ETH/UCY data in " << data;
+  HRISK_NEEDS_SHARED(data + "biwi_hotel.txt", "ETH/UCY data");
   // A model fitted on three scenes; the operators walk the fourth.
   const std::string model = (dir_.path() / "loso.json").string();
   const std::string hra = (dir_.path() / "loso.hra").string();

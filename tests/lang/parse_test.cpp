@@ -7,6 +7,7 @@
 
 #include "properties/printer.hpp"
 #include "tests/lang/tree.hpp"
+#include "tests/support/shared_data.hpp"
 
 namespace hrisk::lang {
 namespace {
@@ -322,9 +323,7 @@ TEST(RoundTrip, RewardBlocks) {
 
 TEST(RoundTrip, ReferenceProperties) {
   const std::filesystem::path dir = std::filesystem::path(HRISK_SHARED_DIR) / "reference";
-  if (!std::filesystem::is_directory(dir)) {
-    GTEST_SKIP() << "no reference suite at " << dir;
-  }
+  HRISK_NEEDS_SHARED(dir, "no reference suite");
   std::size_t count = 0;
   for (const auto& model : std::filesystem::directory_iterator(dir)) {
     if (!model.is_directory()) continue;

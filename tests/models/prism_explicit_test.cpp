@@ -15,6 +15,7 @@
 #include "models/detail/prism_explicit.hpp"
 
 #include "tests/support/chains.hpp"
+#include "tests/support/shared_data.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace hrisk::models {
@@ -307,8 +308,7 @@ class Reference : public ::testing::TestWithParam<const char*> {};
 TEST_P(Reference, LoadsWhatPrismExported) {
   const std::filesystem::path folder =
       std::filesystem::path(HRISK_SHARED_DIR) / "reference" / GetParam();
-  if (!std::filesystem::exists(folder))
-    GTEST_SKIP() << folder << " is absent: no PRISM reference models";
+  HRISK_NEEDS_SHARED(folder, "no PRISM reference models");
   auto r = load_prism_explicit(sibling_paths(folder / (std::string(GetParam()) + ".tra")));
   ASSERT_TRUE(r.model) << (r.issues.empty() ? "" : format(r.issues.front()));
   EXPECT_TRUE(r.issues.empty());
@@ -330,7 +330,7 @@ INSTANTIATE_TEST_SUITE_P(Prism, Reference,
 TEST(PrismExplicit, ReferenceCountsMatchTheReadme) {
   const std::filesystem::path folder =
       std::filesystem::path(HRISK_SHARED_DIR) / "reference" / "zeroconf";
-  if (!std::filesystem::exists(folder)) GTEST_SKIP() << folder << " is absent";
+  HRISK_NEEDS_SHARED(folder, "no PRISM reference models");
   auto r = load_prism_explicit(sibling_paths(folder / "zeroconf.tra"));
   ASSERT_TRUE(r.model);
   EXPECT_EQ(r.model->num_states(), 31954u);
@@ -487,8 +487,7 @@ void expect_same_model(const Dtmc& a, const Dtmc& b) {
 
 TEST(PrismExplicit, EveryReferenceModelGivesTheCsrOfAnIndependentReading) {
   const auto root = std::filesystem::path(HRISK_SHARED_DIR) / "reference";
-  if (!std::filesystem::exists(root))
-    GTEST_SKIP() << root << " is absent: no PRISM reference models";
+  HRISK_NEEDS_SHARED(root, "no PRISM reference models");
   std::size_t models = 0;
   for (const auto& entry : std::filesystem::directory_iterator(root)) {
     if (!entry.is_directory()) continue;

@@ -58,7 +58,7 @@ class PrismExported : public ::testing::TestWithParam<Expected> {};
 TEST_P(PrismExported, ReadsBothStructuresWithTheirNames) {
   const auto& e = GetParam();
   const auto tra = kData / e.model / (std::string(e.model) + ".tra");
-  if (!std::filesystem::exists(tra)) GTEST_SKIP() << tra << " is absent";
+  ASSERT_TRUE(std::filesystem::exists(tra)) << tra << " is absent (it is in the repository)";
   const auto paths = sibling_paths(tra);
   ASSERT_EQ(paths.state_rewards.size(), 2u);
   ASSERT_EQ(paths.transition_rewards.size(), 2u);
@@ -87,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(Data, PrismExported,
 
 TEST(PrismRewards, TransitionRewardsLandOnTheirTransitionsWhateverTheTraOrder) {
   const auto tra = kData / "random" / "random.tra";
-  if (!std::filesystem::exists(tra)) GTEST_SKIP() << tra << " is absent";
+  ASSERT_TRUE(std::filesystem::exists(tra)) << tra << " is absent (it is in the repository)";
   auto r = load_prism_explicit(sibling_paths(tra));
   ASSERT_TRUE(r.model);
   // random.tra lists 6 -> 7, 10, 39 (go) then 31, 36 (jump); random2.trew sorts by target.
@@ -287,7 +287,7 @@ TEST(PrismRewards, ExportWritesWhatPrismWritesAndReadsBack) {
 
 TEST(PrismRewards, PrismDataRoundTripsThroughDrn) {
   const auto tra = kData / "random" / "random.tra";
-  if (!std::filesystem::exists(tra)) GTEST_SKIP() << tra << " is absent";
+  ASSERT_TRUE(std::filesystem::exists(tra)) << tra << " is absent (it is in the repository)";
   auto prism = load_prism_explicit(sibling_paths(tra));
   ASSERT_TRUE(prism.model);
   TempDir dir;

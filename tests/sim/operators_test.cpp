@@ -13,6 +13,7 @@
 
 #include "abstraction/load_trajectories.hpp"
 #include "tests/sim/sim_test_support.hpp"
+#include "tests/support/shared_data.hpp"
 
 namespace hrisk::sim {
 namespace {
@@ -203,7 +204,7 @@ TEST(Operators, MinEntryDistanceKeepsFirstSightingsAwayFromTheBase) {
 
 TEST(Operators, RecordedEthUcyTracksArePlacedInTheCell) {
   const std::string file = HRISK_SHARED_DIR "/data/ethucy/biwi_hotel.txt";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
+  HRISK_NEEDS_SHARED(file, "ETH/UCY data");
   auto loaded = abstraction::load_trajectories({file}, {});
   ASSERT_TRUE(loaded.errors.empty());
   const auto paths = recorded_paths(loaded.set.tracks, loaded.set.dt, 0.33, 2.0);

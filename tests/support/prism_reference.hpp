@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 #include <vector>
+#include "tests/support/shared_data.hpp"
 
 namespace hrisk::testing {
 
@@ -27,10 +28,7 @@ inline std::filesystem::path prism_reference_folder(const std::string& name) {
 /// kPrismReferenceModels): skipped where the model's folder is absent.
 class PrismReferenceTest : public ::testing::TestWithParam<const char*> {
  protected:
-  void SetUp() override {
-    if (!std::filesystem::exists(folder()))
-      GTEST_SKIP() << folder() << " is absent: cannot cross-validate against PRISM";
-  }
+  void SetUp() override { HRISK_NEEDS_SHARED(folder(), "cannot cross-validate against PRISM"); }
   std::string model_name() const { return GetParam(); }
   std::filesystem::path folder() const { return prism_reference_folder(model_name()); }
   /// The model's file with extension `ext` (".tra", ".pctl", ...).

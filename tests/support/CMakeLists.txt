@@ -1,0 +1,1 @@
+hrisk_test(support_test SOURCES shared_data_test.cpp)
