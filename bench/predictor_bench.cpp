@@ -133,8 +133,11 @@ double thread_cpu_us() {
 /// alone, the rule before issue 24, for comparison.
 /// `tables`: the in-step tests from tables (PredictorOptions::in_step_tables); false gives
 /// the segment-by-segment reference (the same predictions), for comparison.
+/// `sigma` > 0: each start is a tracker's estimate with that noise (m per sample and axis),
+/// spread over the cells its error allows (workcell::noisy_start, DecisionOptions).
 void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool go,
-                double drop_fraction = 0, bool in_step = true, bool tables = true) {
+                double drop_fraction = 0, bool in_step = true, bool tables = true,
+                double sigma = 0) {
   Fixture* f = fixture(dx);
   if (f == nullptr || f->humans.empty()) {
     state.SkipWithError(("no /tmp/hrisk-bench/shoe-" + dx + ".hra or no ETH/UCY data").c_str());
@@ -165,7 +168,12 @@ void BM_Predict(benchmark::State& state, std::string dx, bool early_exit, bool g
           hrisk::workcell::cell_state_of(*f->transitions, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
       const double c0 = thread_cpu_us();
       const auto t = std::chrono::steady_clock::now();
-      const auto p = predictor.predict(cs, h.t0);
+      const auto p =
+          sigma > 0 ? predictor.predict(hrisk::workcell::noisy_start(
+                                            *f->transitions, {h.x, h.y, h.vx, h.vy, h.ax, h.ay},
+                                            sigma, f->scenario.dt),
+                                        h.t0)
+                    : predictor.predict(cs, h.t0);
       us.push_back(
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t).count());
       cpu.push_back(thread_cpu_us() - c0);
@@ -265,6 +273,10 @@ BENCHMARK_CAPTURE(BM_Predict, dx5_go_cells_only, "0.05", true, true, 0.0, false)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_by_segment, "0.05", true, true, 0.0, true, false)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+// A tracker with 5 cm of noise per sample (DecisionOptions::tracker_sigma).
+BENCHMARK_CAPTURE(BM_Predict, dx5_go_noisy5cm, "0.05", true, true, 0.0, true, true, 0.05)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Predict, dx5_go_full, "0.05", false, true)

@@ -18,6 +18,7 @@
 #include "cli/cell_setup.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
+#include "workcell/calibration.hpp"
 
 namespace hrisk::cli {
 
@@ -122,6 +123,11 @@ int run_monitor(const MonitorCommand& o) {
   cell_options.fast_share = o.fast_share;
   auto cell = load_cell(o.scenario, o.abstraction, cell_options);
   if (!cell) return 1;
+  if (cell->calibration)
+    if (auto e = workcell::tracker_mismatch(*cell->calibration, o.calibration, o.tracker_sigma)) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
   MonitorOptions options;
   options.decision.threshold = o.threshold;
   options.decision.max_age = o.max_age;

@@ -200,6 +200,10 @@ int run_predict(const PredictCommand& o) {
       std::cerr << loaded.error << "\n";
       return 1;
     }
+    if (auto e = workcell::tracker_mismatch(*loaded.calibration, o.calibration, o.tracker_sigma)) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
     calibration = std::move(loaded.calibration);
     // The predictor decides at the model bound that stands for θ (u < t ⇔ bound(u) < θ).
     const double t = calibration->model_threshold(sc.halt_threshold);

@@ -363,6 +363,11 @@ int run_simulate(const SimulateCommand& o) {
       std::cerr << loaded.error << "\n";
       return 1;
     }
+    if (auto e = workcell::tracker_mismatch(*loaded.calibration, o.calibration,
+                                            study_cell.tracker_sigma)) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
     study_cell.calibration =
         std::make_shared<const workcell::Calibration>(std::move(*loaded.calibration));
   }
@@ -421,6 +426,7 @@ int run_simulate(const SimulateCommand& o) {
   if (!o.write_calibration.empty()) {
     workcell::Calibration table;
     table.abstraction_checksum = workcell::abstraction_checksum(cell->abstraction);
+    table.tracker_sigma = study_cell.tracker_sigma;
     table.scenario = o.scenario;
     table.source = o.command_line;
     table.bins = sim::calibration_counts(result);

@@ -70,6 +70,7 @@ std::string calibration_json(const Calibration& c) {
             {"version", kCalibrationVersion},
             {"confidence", c.confidence},
             {"abstraction_checksum", fmt::format("{:016x}", c.abstraction_checksum)},
+            {"tracker_sigma", c.tracker_sigma},
             {"scenario", c.scenario},
             {"source", c.source},
             {"bins", bins}};
@@ -109,6 +110,11 @@ Calibration read_calibration(const json& j) {
       !std::all_of(sum.begin(), sum.end(), [](unsigned char ch) { return std::isxdigit(ch); }))
     fail("$.abstraction_checksum", fmt::format("expected 16 hex digits, found \"{}\"", sum));
   c.abstraction_checksum = std::stoull(sum, nullptr, 16);
+  if (j.contains("tracker_sigma")) {
+    c.tracker_sigma = number(j["tracker_sigma"], "$.tracker_sigma");
+    if (!(c.tracker_sigma >= 0 && c.tracker_sigma < 1))
+      fail("$.tracker_sigma", fmt::format("must be in [0, 1) m (found {})", c.tracker_sigma));
+  }
   c.scenario = text(field(j, "$", "scenario"), "$.scenario");
   c.source = text(field(j, "$", "source"), "$.source");
   const json& bins = field(j, "$", "bins");
@@ -190,6 +196,15 @@ CalibrationLoad load_calibration_for(const std::string& path,
     r.calibration.reset();
   }
   return r;
+}
+
+std::optional<std::string> tracker_mismatch(const Calibration& c, const std::string& path,
+                                            double tracker_sigma) {
+  if (c.tracker_sigma == tracker_sigma) return std::nullopt;
+  return fmt::format(
+      "{}: error: the calibration was made for a tracker noise of {} m and this run assumes {} m "
+      "(--tracker-sigma): its bins were counted on other bounds; make one with the same noise",
+      path, c.tracker_sigma, tracker_sigma);
 }
 
 }  // namespace hrisk::workcell

@@ -42,6 +42,11 @@ struct Calibration {
   /// XXH3-64 of the abstraction's bytes (abstraction::abstraction_bytes) the table was made
   /// with: a table applies to that abstraction only.
   std::uint64_t abstraction_checksum = 0;
+  /// m, the tracker noise the predictor assumed when the table was made
+  /// (DecisionOptions::tracker_sigma): the model bounds it bins were computed from that start,
+  /// so the table applies to a rule that assumes the same (decide() halts otherwise). A file
+  /// without the field was made with 0 (the point).
+  double tracker_sigma = 0;
   std::string scenario;  ///< the scenario file it was made in (informative)
   std::string source;    ///< what made it (the command), informative
   std::vector<CalibrationBin> bins;
@@ -89,5 +94,9 @@ std::uint64_t abstraction_checksum(const abstraction::Abstraction& abstraction);
 CalibrationLoad load_calibration_for(const std::string& path,
                                      const abstraction::Abstraction& abstraction,
                                      const std::string& abstraction_name);
+/// Why the table at `path` cannot serve a rule that assumes `tracker_sigma` m of tracker noise
+/// ("FILE: error: made for a tracker noise of 0 m, ..."), or nullopt when it can.
+std::optional<std::string> tracker_mismatch(const Calibration& calibration, const std::string& path,
+                                            double tracker_sigma);
 
 }  // namespace hrisk::workcell

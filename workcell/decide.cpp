@@ -318,6 +318,11 @@ PersonDecision DecisionRule::judge(const PersonSeen& person, const RobotState& s
     d.upper = 0;
     return d;
   }
+  if (calibration_ && calibration_->tracker_sigma != tracker_sigma_)
+    return halt(Reason::cannot_predict,
+                fmt::format("the calibration was made for a tracker noise of {} m, the rule "
+                            "assumes {} m: its bins say nothing about these bounds",
+                            calibration_->tracker_sigma, tracker_sigma_));
   if (!(model_threshold_ > 0))
     return halt(Reason::impact_bound,
                 fmt::format("impact probability may reach {}: the calibration's least bound is "

@@ -701,6 +701,22 @@ TEST(CellApi, ATrackersNoiseSpreadsThePredictionsStart) {
   EXPECT_TRUE(e.halt) << *first_go;
   EXPECT_EQ(e.reason, Reason::unknown_velocity) << e.message;
 
+  // A calibration made with another tracker noise: its bins were counted on other bounds.
+  {
+    workcell::DecisionOptions with_table;
+    with_table.deadline_ms = -1;
+    with_table.tracker_sigma = 0.05;
+    with_table.calibration =
+        std::make_shared<const workcell::Calibration>(calibration_of(cell, 200));
+    ASSERT_EQ(with_table.calibration->tracker_sigma, 0);
+    const auto d = cell.rule->with(with_table).decide({&walker, 1}, robot);
+    EXPECT_TRUE(d.halt);
+    EXPECT_EQ(d.reason, Reason::cannot_predict);
+    EXPECT_NE(d.message.find("the calibration was made for a tracker noise of 0 m, the rule "
+                             "assumes 0.05 m"),
+              std::string::npos)
+        << d.message;
+  }
   for (const double bad :
        {-0.01, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     o.tracker_sigma = bad;

@@ -149,6 +149,16 @@ TEST_F(Cell, PredictAndMonitorDecideOnTheCalibratedBound) {
   auto m = sh(hrisk("monitor --calibration " + other) + " < /dev/null");
   EXPECT_EQ(m.exit_code, 1);
   EXPECT_NE(m.out.find("$.abstraction_checksum"), std::string::npos) << m.out;
+  // A table made with an ideal tracker (tracker_sigma 0) for a noisy one: refused by both.
+  const std::string mismatch = rich +
+                               ": error: the calibration was made for a tracker noise of "
+                               "0 m and this run assumes 0.05 m (--tracker-sigma)";
+  auto p = sh(hrisk("predict --state 0.3,2.8,0,0 --tracker-sigma 0.05 --calibration " + rich));
+  EXPECT_EQ(p.exit_code, 1);
+  EXPECT_NE(p.out.find(mismatch), std::string::npos) << p.out;
+  auto mm = sh(hrisk("monitor --tracker-sigma 0.05 --calibration " + rich) + " < /dev/null");
+  EXPECT_EQ(mm.exit_code, 1);
+  EXPECT_NE(mm.out.find(mismatch), std::string::npos) << mm.out;
 }
 
 TEST_F(Cell, PredictGeneralPathAgreesWithTheFastPath) {

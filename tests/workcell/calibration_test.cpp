@@ -112,9 +112,11 @@ TEST(Calibration, TheModelThresholdStandsForTheta) {
 }
 
 TEST(Calibration, TheFileRoundTrips) {
-  const Calibration c = table();
+  Calibration c = table();
+  c.tracker_sigma = 0.05;
   const auto back = parse_calibration("c.json", calibration_json(c));
   ASSERT_TRUE(back.calibration) << back.error;
+  EXPECT_EQ(back.calibration->tracker_sigma, 0.05);
   EXPECT_EQ(back.calibration->abstraction_checksum, c.abstraction_checksum);
   EXPECT_EQ(back.calibration->scenario, c.scenario);
   EXPECT_EQ(back.calibration->confidence, c.confidence);
@@ -166,6 +168,26 @@ TEST(Calibration, EveryBadFieldIsLocated) {
             "c.json: error: $.bins[1].low: expected a number, found null");
   EXPECT_EQ(error_with("/scenario", json(json::value_t::discarded)),
             "c.json: error: $.scenario: missing field");
+  EXPECT_EQ(error_with("/tracker_sigma", -0.01),
+            "c.json: error: $.tracker_sigma: must be in [0, 1) m (found -0.01)");
+  EXPECT_EQ(error_with("/tracker_sigma", "5 cm"),
+            "c.json: error: $.tracker_sigma: expected a number, found \"5 cm\"");
+  // A table written before the field: made with the point (0).
+  {
+    auto j = nlohmann::json::parse(calibration_json(table()));
+    j.erase("tracker_sigma");
+    const auto old = parse_calibration("c.json", j.dump());
+    ASSERT_TRUE(old.calibration) << old.error;
+    EXPECT_EQ(old.calibration->tracker_sigma, 0);
+  }
+  // A table serves a rule that assumes the tracker noise it was made with only.
+  Calibration noisy = table();
+  noisy.tracker_sigma = 0.05;
+  EXPECT_FALSE(tracker_mismatch(noisy, "c.json", 0.05));
+  EXPECT_EQ(tracker_mismatch(noisy, "c.json", 0).value_or(""),
+            "c.json: error: the calibration was made for a tracker noise of 0.05 m and this run "
+            "assumes 0 m (--tracker-sigma): its bins were counted on other bounds; make one with "
+            "the same noise");
   // A bound lowered by hand (or by another rule) below what its counts give is refused.
   const std::string lowered = error_with("/bins/0/bound", 1e-9);
   EXPECT_EQ(lowered.rfind("c.json: error: $.bins[0].bound: 1e-09 is below ", 0), 0u) << lowered;
