@@ -60,6 +60,41 @@ find_package(Threads REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 include(cmake/FindUmfpack.cmake)
 
+# The Python module hrisk (python/, docs/python.md): AUTO builds it when pybind11 (Debian's
+# pybind11-dev) and Python's headers are found, ON requires them, OFF skips it (the sanitizer
+# builds). The interpreter is Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise
+# (a pyenv python3 on PATH has no NumPy or matplotlib). The module links the static libraries,
+# which are then built position-independent (-fno-semantic-interposition keeps the inlining
+# of -fPIE).
+set(HRISK_PYTHON AUTO CACHE STRING "Build the Python module hrisk (pybind11): AUTO, ON or OFF")
+set_property(CACHE HRISK_PYTHON PROPERTY STRINGS AUTO ON OFF)
+set(HRISK_HAVE_PYTHON OFF)
+if(NOT HRISK_PYTHON STREQUAL "OFF")
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the hrisk module")
+  endif()
+  find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(HRISK_HAVE_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    if(NOT BUILD_SHARED_LIBS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      add_compile_options(-fno-semantic-interposition)
+    endif()
+    message(STATUS "Python module hrisk: Python ${Python_VERSION} (${Python_EXECUTABLE}), "
+                   "pybind11 ${pybind11_VERSION}")
+  elseif(HRISK_PYTHON STREQUAL "ON")
+    message(FATAL_ERROR "HRISK_PYTHON=ON needs pybind11 and Python's headers: install "
+                        "pybind11-dev and python3-dev, or -DHRISK_PYTHON=OFF")
+  else()
+    message(STATUS "Python module hrisk not built: pybind11 or Python's headers not found "
+                   "(HRISK_PYTHON=AUTO; Debian: pybind11-dev)")
+  endif()
+endif()
+
 add_subdirectory(diagnostics)
 add_subdirectory(base)
 add_subdirectory(properties)
@@ -71,6 +106,9 @@ add_subdirectory(workcell)
 add_subdirectory(api)
 add_subdirectory(sim)
 add_subdirectory(cli)
+if(HRISK_HAVE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The distributed engine, hrisk-mpi (docs/distributed.md): a separate executable on PETSc over
 # MPI, so that hrisk itself never loads libmpi. AUTO builds it when pkg-config finds PETSc and

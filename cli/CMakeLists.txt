@@ -13,7 +13,7 @@ add_executable(hrisk
   cmd_fit.cpp
   cmd_simulate_trajectories.cpp
   cmd_abstract.cpp cmd_validate.cpp
-  cmd_predict.cpp
+  cmd_predict.cpp predict_plot.cpp
   cmd_monitor.cpp
   cmd_simulate.cpp
   cell_setup.cpp

@@ -15,10 +15,12 @@
 
 #include "abstraction/local_dtmc.hpp"
 #include "api/hrisk.hpp"
+#include "base/output_file.hpp"
 #include "cli/cell_setup.hpp"
 #include "cli/cli_options.hpp"
 #include "cli/commands.hpp"
 #include "cli/model_input.hpp"
+#include "cli/predict_plot.hpp"
 #include "workcell/calibration.hpp"
 #include "workcell/robot_environment.hpp"
 
@@ -34,6 +36,7 @@ struct PredictCommand {
   std::uint64_t seed = 1;
   bool json = false;
   bool no_early_exit = false;
+  std::string plot;  // --plot FILE
 };
 
 /// x,y,vx,vy[,ax,ay]
@@ -271,6 +274,16 @@ int run_predict(const PredictCommand& o) {
     std::cout << j.dump(2) << "\n";
   else
     print_prediction(o, *cell, s, start, options, p, us, j);
+  // --plot: the picture of this decision (cli/predict_plot.hpp), after the report.
+  if (!o.plot.empty()) {
+    auto e = base::output_is_input(o.plot, {o.scenario, o.abstraction, o.calibration, o.props});
+    if (!e) e = plot_prediction(*cell, predictor, human, spread, robot_now, j, o.plot);
+    if (e) {
+      std::cerr << *e << "\n";
+      return 1;
+    }
+    if (!o.json) std::cout << "wrote " << o.plot << "\n";
+  }
   return 0;
 }
 
@@ -306,6 +319,10 @@ void register_predict(CLI::App& app, int& exit_code) {
                   "docs/property-language.md section 6)");
   cmd->add_flag("--no-early-exit", o->no_early_exit, "propagate all m steps");
   cmd->add_flag("--json", o->json, "print one JSON document");
+  cmd->add_option("--plot", o->plot,
+                  "also draw the decision into FILE (.png, .svg, .pdf): the arm now and the "
+                  "cells it sweeps, the person, the probability mass per cell at each step and "
+                  "the verdict (scripts/plot_predict.py, matplotlib)");
   cmd->callback([o, &exit_code] { exit_code = run_predict(*o); });
 }
 

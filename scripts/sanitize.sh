@@ -23,11 +23,13 @@ configure_san() {
   if [ ! -f build-san/build.ninja ]; then
     CC=clang CXX=clang++ cmake -S . -B build-san -G Ninja -DCMAKE_BUILD_TYPE=Debug \
       -DCMAKE_CXX_FLAGS="-O1" -DHRISK_SANITIZE=address,undefined -DHRISK_FUZZ=ON \
-      -DHRISK_BUILD_BENCH=OFF -DHRISK_MPI=OFF > /dev/null
+      -DHRISK_BUILD_BENCH=OFF -DHRISK_MPI=OFF -DHRISK_PYTHON=OFF > /dev/null
   fi
 }
 
-# Both sanitized builds leave out hrisk-mpi (HRISK_MPI=OFF): Open MPI's and PETSc's runtimes
+# Both sanitized builds leave out the Python module (HRISK_PYTHON=OFF: an instrumented extension
+# needs the sanitizer runtime preloaded into python3, and its tests run in the normal build), and
+# hrisk-mpi (HRISK_MPI=OFF): Open MPI's and PETSc's runtimes
 # are not instrumented, keep their allocations until exit by design, and start helper
 # processes that a sanitizer runtime cannot follow; the distributed tests run in the normal
 # build.
@@ -68,7 +70,8 @@ TSAN_TESTS='BoundedUntil\.|^Next\.|ReadByTwoThreads|DeadlocksAnywhere|ReadsAPipe
 run_tsan() {
   if [ ! -f build-tsan/build.ninja ]; then
     CC=clang CXX=clang++ cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=Debug \
-      -DCMAKE_CXX_FLAGS="-O1" -DHRISK_SANITIZE=thread -DHRISK_BUILD_BENCH=OFF -DHRISK_MPI=OFF > /dev/null
+      -DCMAKE_CXX_FLAGS="-O1" -DHRISK_SANITIZE=thread -DHRISK_BUILD_BENCH=OFF -DHRISK_MPI=OFF \
+      -DHRISK_PYTHON=OFF > /dev/null
   fi
   echo "== build-tsan (clang, TSan, -O1, asserts): build $TSAN_TARGETS"
   time ninja -C build-tsan -j"$JOBS" $TSAN_TARGETS

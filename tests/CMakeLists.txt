@@ -25,6 +25,9 @@ add_subdirectory(workcell)
 add_subdirectory(cli)
 add_subdirectory(sim)
 add_subdirectory(api)
+if(HRISK_HAVE_PYTHON)
+  add_subdirectory(python)  # pytest on the Python module (python/)
+endif()
 
 # The installed package, used from outside the tree by examples/embedding.
 add_test(NAME embedding_example

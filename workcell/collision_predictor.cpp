@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -523,6 +524,8 @@ class Horizon {
   /// The cells where a state can be bad at step k: occupied (relative-speed rule) or moving
   /// (robot-speed rule, where every such cell is bad).
   const workcell::CellSet& target(std::size_t k) const { return target_[k]; }
+  /// The arm's joints at step k's instant.
+  const workcell::JointState& pose(std::size_t k) const { return pose_[k]; }
   /// Row j's interval of step k, indexed j - target(k).row_min(), when every row of the step
   /// has at most one (empty otherwise).
   const std::vector<workcell::CellInterval>& spans(std::size_t k) const { return spans_[k]; }
@@ -764,6 +767,36 @@ class SlowCells {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> memo_;
 };
 
+/// The trace of a run that records nothing: its calls compile to nothing, so that the
+/// real-time path is the same code with or without CollisionPredictor::trace.
+struct NoTrace {
+  static void add(std::size_t /*k*/, const Key& /*s*/, double /*w*/, bool /*bad*/) {}
+};
+
+/// The mass per (step, position cell) of a traced run (CollisionPredictor::trace).
+class StepTrace {
+ public:
+  explicit StepTrace(std::size_t steps) : cells_(steps + 1) {}
+  void add(std::size_t k, const Key& s, double w, bool bad) {
+    auto& c = cells_[k][pack({s.px, s.py, 0, 0, 0})];
+    c.first += w;
+    if (bad) c.second += w;
+  }
+  std::vector<std::vector<PredictionTrace::CellMass>> steps() const {
+    std::vector<std::vector<PredictionTrace::CellMass>> out(cells_.size());
+    for (std::size_t k = 0; k < cells_.size(); ++k) {
+      for (const auto& [key, mb] : cells_[k]) {
+        const Key s = unpack(key);
+        out[k].push_back({s.px, s.py, mb.first, mb.second});
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::vector<std::map<std::uint64_t, std::pair<double, double>>> cells_;
+};
+
 /// One prediction: the forward propagation of DESIGN.md §4 with its running sums.
 /// Thrown by Propagation when it reaches PredictorOptions::max_work (caught in predict()).
 struct OverBudget {};
@@ -792,7 +825,15 @@ class Propagation {
         by_rows_(options.row_sums && tables.aligned && m_ >= 1),
         slow_(horizon_, m_) {}
 
-  Prediction run(const std::vector<std::pair<models::CellState, double>>& start);
+  Prediction run(const std::vector<std::pair<models::CellState, double>>& start) {
+    NoTrace none;
+    return run(start, none);
+  }
+  /// The same, telling `trace` each state's mass at each step (Trace::add(k, state, mass,
+  /// bad)). A traced run must not take the last steps by row sums, which never build them.
+  template <class Trace>
+  Prediction run(const std::vector<std::pair<models::CellState, double>>& start, Trace& trace);
+  const Horizon& horizon() const { return horizon_; }
   /// The verdict at the end of a run: HALT once bad + truncation reaches θ, GO when even the
   /// dropped mass cannot bring it there; otherwise the pruning left it open.
   void conclude(const char* decided_by);
@@ -1026,7 +1067,9 @@ void Propagation::conclude(const char* decided_by) {
 // Long because each step's classification, verdict check and expansion share the running sums
 // (undecided, remaining, pending) and leave the step loop from several points (verdict, horizon,
 // early exit, the fused last two steps); those two steps are already apart (last_two_steps).
-Prediction Propagation::run(const std::vector<std::pair<models::CellState, double>>& start) {
+template <class Trace>
+Prediction Propagation::run(const std::vector<std::pair<models::CellState, double>>& start,
+                            Trace& trace) {
   const std::size_t m = m_;
   Mass mass, next;
   for (const auto& [s, w] : start)
@@ -1039,7 +1082,9 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
     std::size_t kept = 0;
     for (const auto& [key, w] : mass) {
       const auto s = unpack(key);
-      if (horizon_.bad(s.px, s.py, s.vx, s.vy, k))
+      const bool bad = horizon_.bad(s.px, s.py, s.vx, s.vy, k);
+      trace.add(k, s, w, bad);
+      if (bad)
         out_.bad += w;
       else if (is_safe(s, k))
         out_.safe += w;
@@ -1107,11 +1152,13 @@ Prediction Propagation::run(const std::vector<std::pair<models::CellState, doubl
           for (const auto& a : succ) {
             const Key t{s.px + a.dpx, s.py + a.dpy, a.vx, a.vy, a.next_class};
             const double mass_t = w * a.probability;
-            if (horizon_.bad(t.px, t.py, t.vx, t.vy, k + 1))
+            if (horizon_.bad(t.px, t.py, t.vx, t.vy, k + 1)) {
+              trace.add(k + 1, t, mass_t, true);
               out_.bad += mass_t;
-            else if (is_safe(t, k + 1))
+            } else if (is_safe(t, k + 1)) {
+              trace.add(k + 1, t, mass_t, false);
               out_.safe += mass_t;
-            else {
+            } else {
               next.emplace_back(pack(t), mass_t);
               pending += mass_t;
             }
@@ -1276,6 +1323,54 @@ Prediction CollisionPredictor::propagate(
   q.refined = true;
   q.states_touched += p.states_touched;
   return q;
+}
+
+PredictionTrace CollisionPredictor::trace(const HumanState& h, const workcell::RobotState& robot,
+                                          std::size_t max_work) const {
+  const Prediction refused = predict(h, robot);
+  if (refused.status != PredictionStatus::ok) {
+    PredictionTrace out;
+    out.prediction = refused;
+    return out;
+  }
+  return trace({{cell_state_of(transitions_, h.x, h.y, h.vx, h.vy, h.ax, h.ay), 1.0}}, robot,
+               max_work);
+}
+
+PredictionTrace CollisionPredictor::trace(
+    const std::vector<std::pair<models::CellState, double>>& start,
+    const workcell::RobotState& robot, std::size_t max_work) const {
+  PredictionTrace out;
+  out.prediction = predict(start, robot);
+  if (out.prediction.status != PredictionStatus::ok) return out;
+  PredictorOptions o = options_;
+  o.early_exit = false;
+  o.row_sums = false;
+  o.drop_fraction = 0;
+  // Every step expanded, successor by successor (a noisy start's 625 points too): more work
+  // than the real-time path's budget allows, but not unbounded.
+  o.max_work = max_work > 0 ? max_work : 20 * options_.max_work;
+  try {
+    const workcell::RobotMotion motion = motion_from(robot);
+    Propagation run(transitions_, *tables_, robot_, motion, o, 0);
+    StepTrace steps(o.steps);
+    out.prediction = run.run(start, steps);
+    out.steps = steps.steps();
+    out.steps.resize(o.steps + 1);  // empty after the last step the robot can be met at
+    for (std::size_t k = 0; k <= o.steps; ++k) {
+      out.robot_cells.push_back(run.horizon().target(k));
+      out.poses.push_back(run.horizon().pose(k));
+    }
+  } catch (const OverBudget&) {
+    out = {};
+    out.prediction = cannot_predict(PredictionStatus::over_budget,
+                                    "the traced run to the horizon would classify more than " +
+                                        num(static_cast<double>(o.max_work)) + " states");
+  } catch (const std::bad_alloc&) {
+    out = {};
+    out.prediction = cannot_predict(PredictionStatus::out_of_memory, "out of memory");
+  }
+  return out;
 }
 
 bool CollisionPredictor::may_reach(const Eigen::Vector2d& p, double max_speed,

@@ -111,6 +111,28 @@ struct Prediction {
   double upper() const { return bad + truncation + undecided + dropped; }
 };
 
+/// Where a prediction's probability mass went, step by step (CollisionPredictor::trace): what a
+/// picture of a decision draws (`hrisk predict --plot`).
+struct PredictionTrace {
+  /// The mass of the states at step k in one position cell (i, j), and the part of it
+  /// absorbed as bad there.
+  struct CellMass {
+    int i = 0, j = 0;
+    double mass = 0, bad = 0;
+  };
+  /// Per step k = 0..m: the mass entering step k (absorbed as bad or safe there, or still in
+  /// play), per position cell, sorted by (i, j). Mass absorbed at an earlier step is not in it.
+  std::vector<std::vector<CellMass>> steps;
+  /// Per step: the robot's cells where a state can be bad (occupied with the relative-speed
+  /// rule, moving with the robot-speed rule; swept over the step when the scenario sweeps).
+  std::vector<CellSet> robot_cells;
+  /// Per step k: the arm's joints at k·dt of the motion judged (the question's, from the state).
+  std::vector<JointState> poses;
+  /// The traced run's own result: to the horizon, no early exit, no pruning, each step's
+  /// successors one by one (no row sums: equal to the predictor's up to rounding, ~1e-15).
+  Prediction prediction;
+};
+
 /// The collision fast path (DESIGN.md §4): from the current human cell state, propagate the
 /// distribution forward over the abstraction's on-the-fly DTMC with two absorbing states,
 /// *bad* (mass entering a state that is occupied by the inflated robot at that step with a
@@ -151,6 +173,18 @@ class CollisionPredictor {
   /// From a continuous state (a tracker's estimate): checked for finiteness, then mapped to its
   /// cell (cell_state_of).
   Prediction predict(const HumanState& human, const workcell::RobotState& robot) const noexcept;
+
+  /// The same prediction as predict(human, robot), run to the horizon without early exit,
+  /// pruning or row sums, recording where the mass went (PredictionTrace); for pictures and
+  /// explanations, not for the real-time path (predict() never traces and costs nothing for
+  /// it). A state predict() cannot represent gives a trace without steps and its Prediction;
+  /// so does a traced run over `max_work` (0: 20 times PredictorOptions::max_work; status
+  /// over_budget) or out of memory.
+  PredictionTrace trace(const HumanState& human, const workcell::RobotState& robot,
+                        std::size_t max_work = 0) const;
+  /// The same from a distribution over cell states (noisy_start).
+  PredictionTrace trace(const std::vector<std::pair<models::CellState, double>>& start,
+                        const workcell::RobotState& robot, std::size_t max_work = 0) const;
 
   /// For a person at p whose velocity is not known yet (a first sighting): whether, walking
   /// straight at up to max_speed from now, they could touch the robot during the horizon
