@@ -28,6 +28,15 @@ const Errors& errors();
 [[noreturn]] void raise(const py::object& type, const std::vector<std::string>& messages,
                         const std::vector<Diagnostic>& diagnostics = {});
 
+/// `value`, when it is a finite number in [lo, hi] ([lo, hi) with `open_high`); else raises
+/// ValueError naming the argument and the range (the command line's ranges, cli/*.cpp).
+double real_in(const char* name, double value, double lo, double hi, bool open_high = false);
+/// The same for 0 (a default) or a finite number in [lo, hi].
+double zero_or_real_in(const char* name, double value, double lo, double hi);
+
+/// Worker threads: at most this many (cli/cli_options.hpp's kMaxThreads; 0 is all cores).
+inline constexpr unsigned max_threads = 1024;
+
 /// The text of a path-like or str argument (os.fspath).
 std::string path_text(const py::handle& path);
 

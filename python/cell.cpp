@@ -4,20 +4,25 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "api/cell.hpp"
 #include "api/monitor.hpp"
 #include "python/bindings.hpp"
+#include "workcell/calibration.hpp"
 
 namespace hrisk::python {
 
@@ -27,6 +32,7 @@ namespace {
 struct PyCell {
   std::shared_ptr<const Cell> cell;
   std::string scenario, abstraction;
+  std::string calibration;  ///< the calibration table's path, empty without one
 };
 
 /// A monitor and the cell it refers to (kept alive while the monitor is). The monitor is one
@@ -41,6 +47,13 @@ struct PyMonitor {
 PyCell load(const py::handle& scenario, const py::handle& abstraction, std::uint64_t seed,
             double plan_duration, std::optional<double> fast_share,
             const std::optional<py::object>& calibration, double memory_limit, unsigned threads) {
+  // hrisk monitor's ranges (cli/cmd_monitor.cpp); memory and threads as hrisk abstract's.
+  real_in("plan_duration", plan_duration, 1, 1e9);
+  if (fast_share) real_in("fast_share", *fast_share, 0, 1);
+  real_in("memory_limit", memory_limit, 0, 1e18);
+  if (threads > max_threads)
+    throw py::value_error(fmt::format(
+        "threads: expected an integer in [0, {}] (0: all cores), got {}", max_threads, threads));
   CellOptions o;
   o.seed = seed;
   o.plan_duration = plan_duration;
@@ -65,7 +78,7 @@ PyCell load(const py::handle& scenario, const py::handle& abstraction, std::uint
       if (d.severity == Severity::error) errs.push_back(d);
     raise(errors().load, messages, errs);
   }
-  return {std::shared_ptr<const Cell>(std::move(loaded.cell)), s, a};
+  return {std::shared_ptr<const Cell>(std::move(loaded.cell)), s, a, o.calibration.string()};
 }
 
 workcell::HumanState human_of(const std::vector<double>& v) {
@@ -76,13 +89,76 @@ workcell::HumanState human_of(const std::vector<double>& v) {
   return {v[0], v[1], v[2], v[3], v.size() == 6 ? v[4] : 0.0, v.size() == 6 ? v[5] : 0.0};
 }
 
+std::string type_name(const py::handle& x) {
+  return py::str(py::type::handle_of(x).attr("__name__")).cast<std::string>();
+}
+
+/// A real number: a Python int or float, or a NumPy integer or floating scalar (numbers.Real;
+/// not a bool, not a complex), as a double; nullopt for anything else.
+std::optional<double> real_number(const py::handle& x) {
+  if (PyBool_Check(x.ptr())) return std::nullopt;
+  if (PyFloat_Check(x.ptr())) return PyFloat_AS_DOUBLE(x.ptr());
+  // Never destroyed: a static's destructor would run after the interpreter is finalised.
+  static const auto* real = new py::object(py::module_::import("numbers").attr("Real"));
+  if (!py::isinstance(x, *real)) return std::nullopt;
+  const double v = PyFloat_AsDouble(x.ptr());
+  if (v == -1.0 && PyErr_Occurred()) throw py::error_already_set();  // an int beyond double
+  return v;
+}
+
+/// The same, or TypeError naming `what`.
+double real_of(const py::handle& x, const std::string& what) {
+  if (auto v = real_number(x)) return *v;
+  throw py::type_error(fmt::format("{}: expected a real number, got {}", what, type_name(x)));
+}
+
+/// `a` as a C-contiguous float64 array: only real integer or floating arrays (float16 and
+/// float32 widen to float64 exactly; a wider float would round: refused); complex, bool, str,
+/// object: TypeError.
+py::array_t<double, py::array::c_style> real_array(const py::array& a, const std::string& what) {
+  const char kind = a.dtype().kind();
+  const bool real = kind == 'i' || kind == 'u' || (kind == 'f' && a.itemsize() <= 8);
+  if (!real)
+    throw py::type_error(fmt::format(
+        "{}: expected an array of real numbers (integer or float64 and narrower), got dtype {}",
+        what, py::str(a.dtype()).cast<std::string>()));
+  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+/// The numbers of one person's state: a sequence of real numbers or a 1-D real array.
+std::vector<double> numbers_of(const py::handle& item, const std::string& what) {
+  std::vector<double> v;
+  if (py::isinstance<py::array>(item)) {
+    const auto a = real_array(py::reinterpret_borrow<py::array>(item), what);
+    if (a.ndim() != 1)
+      throw py::value_error(
+          fmt::format("{}: expected a 1-D array, got {} dimensions", what, a.ndim()));
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) v.push_back(a.at(i));
+    return v;
+  }
+  if (py::isinstance<py::str>(item) || py::isinstance<py::bytes>(item) ||
+      !py::isinstance<py::sequence>(item))
+    throw py::type_error(fmt::format(
+        "{}: expected (x, y, vx, vy[, ax, ay]) as real numbers, got {}", what, type_name(item)));
+  std::size_t k = 0;
+  for (const auto& x : item) {
+    if (auto n = real_number(x))
+      v.push_back(*n);
+    else
+      throw py::type_error(
+          fmt::format("{}[{}]: expected a real number, got {}", what, k, type_name(x)));
+    ++k;
+  }
+  return v;
+}
+
 /// The people of a decide() call: a sequence of hrisk.Person or of 4- or 6-tuples, or an N×4 or
 /// N×6 array (ids "0", "1", ... by position, as Cell::decide gives them).
 std::vector<PersonSeen> people_of(const py::handle& people) {
   std::vector<PersonSeen> out;
   if (py::isinstance<py::array>(people)) {
-    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(people);
-    if (!a || a.ndim() != 2 || (a.shape(1) != 4 && a.shape(1) != 6))
+    const auto a = real_array(py::reinterpret_borrow<py::array>(people), "people");
+    if (a.ndim() != 2 || (a.shape(1) != 4 && a.shape(1) != 6))
       throw py::value_error("people: expected an N x 4 (x, y, vx, vy) or N x 6 array");
     const auto r = a.unchecked<2>();
     for (py::ssize_t i = 0; i < r.shape(0); ++i) {
@@ -95,12 +171,18 @@ std::vector<PersonSeen> people_of(const py::handle& people) {
     }
     return out;
   }
+  if (py::isinstance<py::str>(people) || py::isinstance<py::bytes>(people) ||
+      !py::isinstance<py::sequence>(people))
+    throw py::type_error(
+        fmt::format("people: expected a sequence of hrisk.Person or (x, y, vx, vy[, ax, ay]) "
+                    "tuples, or an N x 4 or N x 6 array; got {}",
+                    type_name(people)));
   for (const auto& item : people) {
     if (py::isinstance<PersonSeen>(item)) {
       out.push_back(item.cast<PersonSeen>());
     } else {
       PersonSeen p;
-      p.state = human_of(item.cast<std::vector<double>>());
+      p.state = human_of(numbers_of(item, fmt::format("people[{}]", out.size())));
       out.push_back(std::move(p));
     }
     if (out.back().id.empty()) out.back().id = std::to_string(out.size() - 1);
@@ -108,18 +190,22 @@ std::vector<PersonSeen> people_of(const py::handle& people) {
   return out;
 }
 
+/// The robot of a decide() or trace() call: a hrisk.RobotState, or a plan time (a real number,
+/// not a bool) for a robot running its plan.
 RobotInput robot_of(const py::handle& robot) {
-  if (robot.is_none()) return {};
   if (py::isinstance<RobotInput>(robot)) return robot.cast<RobotInput>();
-  if (py::isinstance<py::float_>(robot) || py::isinstance<py::int_>(robot)) {
+  if (auto t = real_number(robot)) {
     RobotInput r;
-    r.plan_time = robot.cast<double>();
+    r.plan_time = *t;
     return r;
   }
-  throw py::type_error("robot: expected a hrisk.RobotState or a plan time (s)");
+  throw py::type_error(
+      fmt::format("robot: expected a hrisk.RobotState or a plan time (s, a real number), got {}",
+                  type_name(robot)));
 }
 
-RobotInput make_robot(double plan_time, const std::string& mode, std::optional<double> rate,
+RobotInput make_robot(const py::handle& plan_time, const std::string& mode,
+                      std::optional<double> rate,
                       std::optional<std::pair<double, double>> joint_speeds,
                       std::optional<Trajectory> trajectory) {
   RobotInput r;
@@ -128,7 +214,7 @@ RobotInput make_robot(double plan_time, const std::string& mode, std::optional<d
     throw py::value_error("mode: expected 'running', 'braking', 'held' or 'resuming', got '" +
                           mode + "'");
   r.mode = *m;
-  r.plan_time = plan_time;
+  r.plan_time = real_of(plan_time, "plan_time");
   r.rate = rate.value_or(r.mode == RobotMode::held ? 0.0 : 1.0);
   if (joint_speeds)
     r.joint_speeds = workcell::JointRates{joint_speeds->first, joint_speeds->second};
@@ -143,22 +229,62 @@ Decision decide(const PyCell& c, const py::handle& people, const py::handle& rob
   return c.cell->decide(seen, r);
 }
 
-/// The trace of one person's prediction (CollisionPredictor::trace) as NumPy arrays.
-py::dict trace(const PyCell& c, const std::vector<double>& person, const py::handle& robot) {
-  const workcell::HumanState h = human_of(person);
+template <class T>
+py::array_t<T> column(const std::vector<T>& v) {
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/// An N x 2 array (N may be 0: shape (0, 2)).
+template <class T>
+py::array_t<T> pairs(const std::vector<std::array<T, 2>>& v) {
+  py::array_t<T> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{2}});
+  auto m = a.template mutable_unchecked<2>();
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    m(static_cast<py::ssize_t>(k), 0) = v[k][0];
+    m(static_cast<py::ssize_t>(k), 1) = v[k][1];
+  }
+  return a;
+}
+
+/// The trace of one person's prediction (CollisionPredictor::trace) as NumPy arrays, after the
+/// checks hrisk predict makes (a finite state inside the workspace) and the rule's checks of
+/// the robot's state. Not a decision: no track checks, no calibration, no union bound.
+py::dict trace(const PyCell& c, const py::handle& person, const py::handle& robot) {
+  const std::vector<double> v = numbers_of(person, "person");
+  const workcell::HumanState h = human_of(v);
+  for (const double x : v)
+    if (!std::isfinite(x))
+      throw py::value_error(fmt::format(
+          "person: expected finite numbers (x, y, vx, vy[, ax, ay]) in m, m/s, m/s^2, got ({})",
+          fmt::join(v, ", ")));
+  const auto& sc = c.cell->scenario;
+  if (!sc.workspace.contains(h.x, h.y))
+    throw py::value_error(fmt::format(
+        "person: the human at ({}, {}) is outside the workspace [{}, {}] x [{}, {}] of {}", h.x,
+        h.y, sc.workspace.x_min, sc.workspace.x_max, sc.workspace.y_min, sc.workspace.y_max,
+        c.scenario));
   const RobotInput input = robot_of(robot);
   if (input.trajectory)
     throw py::value_error("trace: a committed trajectory is not supported here; give plan_time");
   workcell::PredictionTrace t;
+  Decision robot_check;
   {
     py::gil_scoped_release release;
-    t = c.cell->predictor->trace(h, workcell::robot_state(input));
+    // The rule's checks of the robot's state (plan time, rate, mode, joint speeds): the
+    // decision for nobody seen is a HALT robot_state exactly when they fail.
+    robot_check = c.cell->decide(std::span<const PersonSeen>{}, input);
+    if (robot_check.reason != workcell::Reason::robot_state)
+      t = c.cell->predictor->trace(h, workcell::robot_state(input));
   }
-  std::vector<int> step, ci, cj;
+  if (robot_check.reason == workcell::Reason::robot_state)
+    throw py::value_error("robot: " + robot_check.message);
+  std::vector<std::int64_t> step, ci, cj;
   std::vector<double> mass, bad;
   for (std::size_t k = 0; k < t.steps.size(); ++k)
     for (const auto& x : t.steps[k]) {
-      step.push_back(static_cast<int>(k));
+      step.push_back(static_cast<std::int64_t>(k));
       ci.push_back(x.i);
       cj.push_back(x.j);
       mass.push_back(x.mass);
@@ -166,21 +292,21 @@ py::dict trace(const PyCell& c, const std::vector<double>& person, const py::han
     }
   py::list robot_cells;
   for (const auto& set : t.robot_cells) {
-    std::vector<std::array<int, 2>> cells;
+    std::vector<std::array<std::int64_t, 2>> cells;
     for (const auto& cell : set.cells()) cells.push_back({cell.i, cell.j});
-    robot_cells.append(py::array(py::cast(cells)));
+    robot_cells.append(pairs(cells));
   }
   std::vector<std::array<double, 2>> poses;
   for (const auto& q : t.poses) poses.push_back({q.theta, q.rho});
   py::dict d;
-  d["step"] = py::array(py::cast(step));
-  d["i"] = py::array(py::cast(ci));
-  d["j"] = py::array(py::cast(cj));
-  d["mass"] = py::array(py::cast(mass));
-  d["bad"] = py::array(py::cast(bad));
+  d["step"] = column(step);
+  d["i"] = column(ci);
+  d["j"] = column(cj);
+  d["mass"] = column(mass);
+  d["bad"] = column(bad);
   d["robot_cells"] = robot_cells;
-  d["poses"] = py::array(py::cast(poses));
-  d["dx"] = c.cell->scenario.dx;
+  d["poses"] = pairs(poses);
+  d["dx"] = sc.dx;
   d["prediction"] = t.prediction;
   return d;
 }
@@ -202,6 +328,25 @@ py::dict arm(const PyCell& c, double plan_time) {
   d["phase"] = plan.phase_name(plan_time);
   d["fast"] = plan.fast_at(plan_time);
   return d;
+}
+
+/// Cell.monitor: hrisk monitor's options, checked as it checks them (cli/cmd_monitor.cpp).
+PyMonitor make_monitor(const PyCell& c, double threshold, double max_age, double deadline_ms,
+                       double tick_timeout, double tracker_sigma, double forget_after,
+                       double forget_inside, double border) {
+  MonitorOptions o;
+  o.decision.threshold = real_in("threshold", threshold, 0, 1);
+  o.decision.max_age = real_in("max_age", max_age, 0, 1e6);
+  o.decision.deadline_ms = real_in("deadline_ms", deadline_ms, 0, 1e6);
+  o.tick_timeout = real_in("tick_timeout", tick_timeout, -1, 1e6);
+  o.decision.tracker_sigma = real_in("tracker_sigma", tracker_sigma, 0, 1);
+  o.forget_after = real_in("forget_after", forget_after, 0, 1e6);
+  o.forget_inside = real_in("forget_inside", forget_inside, 0, 1e6);
+  o.border = real_in("border", border, 0, 1e3);
+  if (c.cell->calibration)
+    if (auto e = workcell::tracker_mismatch(*c.cell->calibration, c.calibration, tracker_sigma))
+      raise(errors().load, {*e});
+  return PyMonitor{c.cell, std::make_unique<Monitor>(*c.cell->rule, o)};
 }
 
 std::vector<TickDecision> feed(PyMonitor& m, const std::string& line, std::optional<double> now) {
@@ -257,9 +402,9 @@ void bind_cell(py::module_& m) {
       });
 
   py::class_<PersonSeen>(m, "Person", "One person as the tracker reports them at a decision.")
-      .def(py::init([](const std::vector<double>& state, const std::string& id, std::size_t samples,
+      .def(py::init([](const py::handle& state, const std::string& id, std::size_t samples,
                        double age, const std::string& problem) {
-             return PersonSeen{id, human_of(state), samples, age, problem};
+             return PersonSeen{id, human_of(numbers_of(state, "state")), samples, age, problem};
            }),
            py::arg("state"), py::arg("id") = "", py::arg("samples") = 3, py::arg("age") = 0.0,
            py::arg("problem") = "",
@@ -390,41 +535,44 @@ void bind_cell(py::module_& m) {
           },
           py::arg("reason"), "A HALT for an input failure the caller found.")
       .def_property_readonly(
-          "next_deadline", [](const PyMonitor& x) { return x.monitor->next_deadline(); },
+          "next_deadline",
+          [](const PyMonitor& x) {
+            py::gil_scoped_release release;  // feed() may hold the turn without the GIL
+            const std::lock_guard lock(*x.turn);
+            return x.monitor->next_deadline();
+          },
           "when poll() next has something to do (the clock of `now`)")
       .def_static("clock", &Monitor::clock, "the steady clock in seconds");
 
   py::class_<PyCell>(m, "Cell", "A robot cell ready for prediction (hrisk.load_cell).")
-      .def("decide", &decide, py::arg("people"), py::arg("robot") = py::none(),
+      .def("decide", &decide, py::arg("people"), py::arg("robot"),
            "HALT or GO for `people` (hrisk.Person objects, (x, y, vx, vy[, ax, ay]) tuples, or "
            "an N x 4 or N x 6 array; tuples and rows are established tracks) with the robot in "
            "state `robot` (a hrisk.RobotState, or a plan time in s for a running robot; "
-           "default: running at plan time 0). Fail-safe: what cannot be judged is a HALT with "
+           "required). Fail-safe: what cannot be judged is a HALT with "
            "its reason.")
       .def(
           "watchdog",
           [](const PyCell& c, double silence) { return c.cell->rule->watchdog(silence); },
           py::arg("silence"), "The HALT for a tracker silent for `silence` s.")
-      .def(
-          "monitor",
-          [](const PyCell& c, double threshold, double max_age, double deadline_ms,
-             double tick_timeout) {
-            MonitorOptions o;
-            o.decision.threshold = threshold;
-            o.decision.max_age = max_age;
-            o.decision.deadline_ms = deadline_ms;
-            o.tick_timeout = tick_timeout;
-            return PyMonitor{c.cell, std::make_unique<Monitor>(*c.cell->rule, o)};
-          },
-          py::kw_only(), py::arg("threshold") = 0.0, py::arg("max_age") = 0.0,
-          py::arg("deadline_ms") = 0.0, py::arg("tick_timeout") = 0.0,
-          "A monitor over this cell (zeros: the scenario's theta, max age 1.5 dt, deadline dt, "
-          "tick timeout dt/2; tick_timeout < 0: never).")
-      .def("trace", &trace, py::arg("person"), py::arg("robot") = py::none(),
+      .def("monitor", &make_monitor, py::kw_only(), py::arg("threshold") = 0.0,
+           py::arg("max_age") = 0.0, py::arg("deadline_ms") = 0.0, py::arg("tick_timeout") = 0.0,
+           py::arg("tracker_sigma") = 0.0, py::arg("forget_after") = 0.0,
+           py::arg("forget_inside") = 2.0, py::arg("border") = 0.5,
+           "A monitor over this cell, with hrisk monitor's options and ranges (zeros: the "
+           "scenario's theta, max age 1.5 dt, deadline dt, tick timeout dt/2; tick_timeout -1: "
+           "never). Raises ValueError for a value hrisk monitor refuses, and hrisk.LoadError "
+           "when the cell's calibration was made for another tracker_sigma.")
+      .def("trace", &trace, py::arg("person"), py::arg("robot"),
            "Where one person's probability mass goes, step by step (the prediction run to the "
-           "horizon; what hrisk predict --plot draws): a dict of NumPy arrays step, i, j, "
-           "mass, bad (per step and position cell i, j of dx), robot_cells (per step, the "
-           "cells where a state is bad), poses (theta, rho per step) and the prediction.")
+           "horizon; what hrisk predict --plot draws): a dict of step, i, j (int64), mass, bad "
+           "(float64; per step and position cell i, j of dx), robot_cells (per step, an M x 2 "
+           "int64 array of the cells where a state is bad), poses (float64, theta and rho per "
+           "step, K x 2), dx and the prediction. Not a decision (no track checks, no "
+           "calibration): use decide() for HALT or GO. Raises ValueError, as hrisk predict "
+           "refuses them, for a state that is not finite or outside the workspace, and for a "
+           "robot state the rule cannot judge; a state the predictor cannot represent gives "
+           "empty arrays and the prediction's status.")
       .def("arm", &arm, py::arg("plan_time"),
            "The arm at a plan time: theta, rho, base, tip (m), width, inflation, phase, fast.")
       .def_property_readonly("dt", [](const PyCell& c) { return c.cell->scenario.dt; })

@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -20,6 +21,7 @@
 #include "abstraction/abstraction_file.hpp"
 #include "abstraction/fit_report.hpp"
 #include "abstraction/from_motion_model.hpp"
+#include "abstraction/grid.hpp"
 #include "abstraction/kinematics.hpp"
 #include "abstraction/load_trajectories.hpp"
 #include "abstraction/motion_model_file.hpp"
@@ -225,10 +227,20 @@ MotionModel fit(const py::handle& trajectories, const std::string& format, std::
     lo.format = abstraction::TrajectoryFormat::ethucy;
   else if (format != "auto")
     throw py::value_error("format: expected 'auto', 'ethucy' or 'csv', got '" + format + "'");
+  // hrisk fit's ranges (cli/cmd_fit.cpp).
+  constexpr double min_step = 1e-3, max_step = 3600, max_speed = 100, max_accel = 1000;
+  constexpr double min_width_ = 1e-6;
+  if (dt) real_in("dt", *dt, min_step, max_step);
+  if (resample_dt) real_in("resample", *resample_dt, min_step, max_step);
+  real_in("standing_speed", standing_speed, 0, max_speed);
+  if (min_samples < 1 || min_samples > 1'000'000'000)
+    throw py::value_error(
+        fmt::format("min_samples: expected an integer in [1, 1000000000], got {}", min_samples));
+  real_in("holdout", holdout, 0, 1, true);
+  zero_or_real_in("histogram_width", histogram_width, min_width_, max_accel);
+  zero_or_real_in("min_width", min_width, min_width_, max_accel);
+  real_in("max_bins", max_bins, 1, 1e9);
   lo.dt = dt;
-  if (resample_dt && !(*resample_dt > 0)) throw py::value_error("resample: expected dt > 0");
-  if (!(holdout >= 0 && holdout < 1))
-    throw py::value_error("holdout: expected a fraction in [0, 1)");
   abstraction::MotionModelFitOptions o;
   o.standing_speed = standing_speed;
   o.min_samples = min_samples;
@@ -237,6 +249,8 @@ MotionModel fit(const py::handle& trajectories, const std::string& format, std::
   o.holdout = holdout;
   std::optional<std::vector<double>> support_edges;
   if (support) {
+    real_in("support", support->first, -max_accel, max_accel);
+    real_in("support", support->second, -max_accel, max_accel);
     if (!(support->first < support->second))
       throw py::value_error("support: expected (lower, upper) with lower < upper");
     o.support = *support;
@@ -300,6 +314,19 @@ AbstractionPtr load_abstraction(const py::handle& path) {
 AbstractionPtr abstract(const py::handle& model_arg, double dx, double dt, double max_speed,
                         double max_accel, int dv_factor, int da_factor, double cut,
                         const std::string& pdf, unsigned threads, double memory_limit) {
+  // hrisk abstract's ranges (cli/cmd_abstract.cpp); dx and dt are Grid::make's.
+  real_in("max_speed", max_speed, 0, 100);
+  zero_or_real_in("max_accel", max_accel, 1e-3, 1e3);
+  real_in("cut", cut, 0, 1, true);
+  for (const auto& [name, k] :
+       {std::pair{"dv_factor", dv_factor}, std::pair{"da_factor", da_factor}})
+    if (k < 1 || k > abstraction::kMaxGridFactor)
+      throw py::value_error(fmt::format("{}: expected an integer in [1, {}], got {}", name,
+                                        abstraction::kMaxGridFactor, k));
+  if (threads > max_threads)
+    throw py::value_error(fmt::format(
+        "threads: expected an integer in [0, {}] (0: all cores), got {}", max_threads, threads));
+  real_in("memory_limit", memory_limit, 0, 1e18);
   MotionModel model = py::isinstance<abstraction::MotionModelFile>(model_arg)
                           ? model_arg.cast<MotionModel>()
                           : load_motion_model(model_arg);
@@ -367,6 +394,21 @@ void raise(const py::object& type, const std::vector<std::string>& messages,
   e.attr("diagnostics") = py::cast(diagnostics);
   PyErr_SetObject(type.ptr(), e.ptr());
   throw py::error_already_set();
+}
+
+double real_in(const char* name, double value, double lo, double hi, bool open_high) {
+  const bool inside = std::isfinite(value) && value >= lo && (open_high ? value < hi : value <= hi);
+  if (!inside)
+    throw py::value_error(fmt::format("{}: expected a finite number in [{:g}, {:g}{}, got {}", name,
+                                      lo, hi, open_high ? ")" : "]", value));
+  return value;
+}
+
+double zero_or_real_in(const char* name, double value, double lo, double hi) {
+  if (value != 0 && !(std::isfinite(value) && value >= lo && value <= hi))
+    throw py::value_error(fmt::format("{}: expected 0 or a finite number in [{:g}, {:g}], got {}",
+                                      name, lo, hi, value));
+  return value;
 }
 
 std::string path_text(const py::handle& path) {

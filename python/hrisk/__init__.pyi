@@ -146,8 +146,10 @@ def fit(trajectories: Union[PathLike, Sequence[PathLike]], *, format: str = "aut
         dt: Optional[float] = None, resample: Optional[float] = None,
         standing_speed: float = 0.1, min_samples: int = 200, holdout: float = 0.2,
         histogram_width: float = 0.0, min_width: float = 0.0,
-        max_bins: float = 1e6) -> MotionModel:
-    """As hrisk fit; raises LoadError for unreadable files, Error otherwise."""
+        max_bins: float = 1e6,
+        support: Optional[tuple[float, float]] = None) -> MotionModel:
+    """As hrisk fit; ValueError for an option outside hrisk fit's range, LoadError for
+    unreadable files, Error otherwise."""
 
 class Abstraction:
     @property
@@ -169,7 +171,8 @@ def abstract(model: Union[MotionModel, PathLike], *, dx: float = 0.05, dt: float
              max_speed: float = 2.5, max_accel: float = 0.0, dv_factor: int = 1,
              da_factor: int = 1, cut: float = 1e-12, pdf: str = "selected", threads: int = 0,
              memory_limit: float = 0.0) -> Abstraction:
-    """As hrisk abstract; raises Error."""
+    """As hrisk abstract; ValueError for an option outside hrisk abstract's range (cut in
+    [0, 1), max_accel 0 or in [1e-3, 1e3], ...), Error otherwise."""
 
 # ---- the robot cell
 
@@ -182,8 +185,10 @@ class Trajectory:
     @property
     def duration(self) -> float: ...
 
+RealNumber = Union[int, float, np.integer[Any], np.floating[Any]]  # not bool
+
 class RobotState:
-    def __init__(self, plan_time: float = 0.0, mode: str = "running",
+    def __init__(self, plan_time: RealNumber = 0.0, mode: str = "running",
                  rate: Optional[float] = None,
                  joint_speeds: Optional[tuple[float, float]] = None,
                  trajectory: Optional[Trajectory] = None) -> None: ...
@@ -199,7 +204,7 @@ class RobotState:
     def trajectory(self) -> Optional[Trajectory]: ...
 
 class Person:
-    def __init__(self, state: Sequence[float], id: str = "", samples: int = 3, age: float = 0.0,
+    def __init__(self, state: Union[Sequence[RealNumber], npt.NDArray[Any]], id: str = "", samples: int = 3, age: float = 0.0,
                  problem: str = "") -> None: ...
     @property
     def id(self) -> str: ...
@@ -290,16 +295,23 @@ class Monitor:
     @staticmethod
     def clock() -> float: ...
 
-PeopleArg = Union[Sequence[Union[Person, Sequence[float]]], npt.ArrayLike]
+PeopleArg = Union[Sequence[Union[Person, Sequence[RealNumber], npt.NDArray[Any]]],
+                  npt.NDArray[Any]]  # an N x 4 or N x 6 integer or floating array
+RobotArg = Union[RobotState, RealNumber]  # a plan time in s: a running robot
 
 class Cell:
-    def decide(self, people: PeopleArg,
-               robot: Union[RobotState, float, None] = None) -> Decision: ...
+    def decide(self, people: PeopleArg, robot: RobotArg) -> Decision: ...
     def watchdog(self, silence: float) -> Decision: ...
     def monitor(self, *, threshold: float = 0.0, max_age: float = 0.0, deadline_ms: float = 0.0,
-                tick_timeout: float = 0.0) -> Monitor: ...
-    def trace(self, person: Sequence[float],
-              robot: Union[RobotState, float, None] = None) -> dict[str, Any]: ...
+                tick_timeout: float = 0.0, tracker_sigma: float = 0.0, forget_after: float = 0.0,
+                forget_inside: float = 2.0, border: float = 0.5) -> Monitor:
+        """hrisk monitor's options and ranges: ValueError outside them; LoadError when the
+        cell's calibration was made for another tracker_sigma."""
+    def trace(self, person: Union[Sequence[RealNumber], npt.NDArray[Any]],
+              robot: RobotArg) -> dict[str, Any]:
+        """Keys step, i, j (int64), mass, bad (float64), robot_cells (list of M x 2 int64),
+        poses (K x 2 float64), dx, prediction. Not a decision; ValueError for a state that is
+        not finite or outside the workspace, or a robot state the rule cannot judge."""
     def arm(self, plan_time: float) -> dict[str, Any]: ...
     @property
     def dt(self) -> float: ...
@@ -324,4 +336,5 @@ def load_cell(scenario: PathLike, abstraction: PathLike, *, seed: int = 1,
               plan_duration: float = 28800.0, fast_share: Optional[float] = None,
               calibration: Optional[PathLike] = None, memory_limit: float = 0.0,
               threads: int = 0) -> Cell:
-    """Raises LoadError with the located diagnostics."""
+    """ValueError for plan_duration outside [1, 1e9] or fast_share outside [0, 1] (as hrisk
+    monitor); LoadError with the located diagnostics."""

@@ -139,8 +139,11 @@ def test_models_that_cannot_be_loaded(tmp_path):
         hrisk.load_model(bad)
     d = e.value.diagnostics[0]
     assert d.file == str(bad) and d.line == 3, str(e.value)
-    assert str(e.value).startswith(f"{bad}:3")
-    assert math.isfinite(d.column)
+    # The .tra reader locates by line only (column 0: none), in hrisk check's words.
+    assert str(e.value) == f"{bad}:3: error: expected a probability (a number in [0, 1]), found 'x'"
+    assert d.column == 0 and d.severity == "error"
+    cli = run_hrisk("check", bad, "--props", EXAMPLES / "die.pctl", check=False)
+    assert cli.returncode != 0 and str(e.value) in cli.stderr
 
 
 def test_the_type_stubs_name_every_public_member():

@@ -1,6 +1,8 @@
 """hrisk.fit and hrisk.abstract: the same motion model and abstraction as hrisk fit and hrisk
 abstract, and their errors."""
 import json
+import math
+import re
 
 import pytest
 
@@ -96,3 +98,56 @@ def test_model_and_abstraction_errors(tmp_path):
     (tmp_path / "file").write_text("")
     with pytest.raises(hrisk.Error, match="cannot"):
         a.save(tmp_path / "file" / "a.hra")
+
+
+def refused(function, name, value, message):
+    with pytest.raises(ValueError, match="^" + re.escape(f"{name}: expected {message}, got")):
+        function(**{name: value})
+
+
+def test_fit_refuses_what_hrisk_fit_refuses():
+    # hrisk fit's ranges (cli/cmd_fit.cpp), checked before any file is read.
+    def fit(**kw):
+        return hrisk.fit([TRAJECTORIES], **kw)
+    for value in (-1, 101, math.nan, math.inf):
+        refused(fit, "standing_speed", value, "a finite number in [0, 100]")
+    for name in ("histogram_width", "min_width"):
+        for value in (-1, 1e-9, 1001, math.nan, math.inf):
+            refused(fit, name, value, "0 or a finite number in [1e-06, 1000]")
+    for name in ("dt", "resample"):
+        for value in (0, -1, 1e-4, 3601, math.nan):
+            refused(fit, name, value, "a finite number in [0.001, 3600]")
+    for value in (-0.1, 1, math.nan):
+        refused(fit, "holdout", value, "a finite number in [0, 1)")
+    for value in (0.5, math.nan, math.inf):
+        refused(fit, "max_bins", value, "a finite number in [1, 1e+09]")
+    refused(fit, "support", (-2000, 1), "a finite number in [-1000, 1000]")
+    refused(fit, "support", (-1, math.nan), "a finite number in [-1000, 1000]")
+    with pytest.raises(ValueError, match="min_samples"):
+        fit(min_samples=0)
+    # The command line refuses the same.
+    for flag, value in (("--standing-speed", "-1"), ("--hist-width", "nan"), ("--min-width", "nan")):
+        r = run_hrisk("fit", TRAJECTORIES, flag, value, "--out", "/nonexistent/m.json", check=False)
+        assert r.returncode != 0 and flag in r.stderr, (flag, r.stderr)
+
+
+def test_abstract_refuses_what_hrisk_abstract_refuses():
+    model = EXAMPLES / "motion-model-0.33.json"
+
+    def abstract(**kw):
+        return hrisk.abstract(model, **kw)
+    for value in (-1, math.nan, 1, math.inf):
+        refused(abstract, "cut", value, "a finite number in [0, 1)")
+    for value in (1e-6, -1, 1001, math.nan):
+        refused(abstract, "max_accel", value, "0 or a finite number in [0.001, 1000]")
+    for value in (-1, 101, math.nan):
+        refused(abstract, "max_speed", value, "a finite number in [0, 100]")
+    for value in (-1, math.nan, math.inf):
+        refused(abstract, "memory_limit", value, "a finite number in [0, 1e+18]")
+    for name in ("dv_factor", "da_factor"):
+        for value in (0, 65):
+            refused(abstract, name, value, "an integer in [1, 64]")
+    refused(abstract, "threads", 5000, "an integer in [0, 1024] (0: all cores)")
+    for flag, value in (("--cut", "-1"), ("--cut", "nan"), ("--max-accel", "1e-6")):
+        r = run_hrisk("abstract", model, flag, value, "--out", "/nonexistent/a.hra", check=False)
+        assert r.returncode != 0 and flag in r.stderr, (flag, r.stderr)
