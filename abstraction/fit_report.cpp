@@ -8,6 +8,7 @@ namespace hrisk::abstraction {
 double histogram_bins(const std::vector<Transition>& transitions, double width,
                       const std::optional<std::vector<double>>& support) {
   if (support && support->size() == 2) return ((*support)[1] - (*support)[0]) / width;
+  if (transitions.empty()) return 0;  // no quantile of nothing (all.size() - 1 would wrap)
   std::vector<double> all;
   all.reserve(2 * transitions.size());
   for (const Transition& t : transitions) {

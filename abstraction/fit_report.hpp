@@ -13,7 +13,8 @@ namespace hrisk::abstraction {
 
 /// Histogram bins per pdf, estimated before the fit allocates them: the support over the
 /// width, the support as fit_motion_model derives it when not given (whole bins covering the
-/// 0.999 quantile of |U|). `support`: LOWER, UPPER (m/s^2) when given.
+/// 0.999 quantile of |U|). `support`: LOWER, UPPER (m/s^2) when given. No transitions and no
+/// support: 0 (there is nothing to fit; the caller says so).
 double histogram_bins(const std::vector<Transition>& transitions, double width,
                       const std::optional<std::vector<double>>& support);
 

@@ -4,8 +4,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <vector>
 
+#include "abstraction/fit_report.hpp"
 #include "abstraction/kinematics.hpp"
 #include "abstraction/write_trajectories.hpp"
 #include "models/human_motion.hpp"
@@ -30,6 +33,19 @@ std::vector<Track> simulate_tracks(const models::HumanMotionModel& m, std::size_
     tracks.push_back(std::move(t));
   }
   return tracks;
+}
+
+// The histograms' size is estimated before the fit allocates them: the 0.999 quantile of |U|
+// over the width, whole bins on either side; nothing to estimate without transitions (it read
+// the quantile of an empty list, a wrapped index, before).
+TEST(HistogramBins, AreTheQuantileOverTheWidthAndZeroWithoutTransitions) {
+  EXPECT_EQ(histogram_bins({}, 0.1, std::nullopt), 0);
+  EXPECT_EQ(histogram_bins({}, 0.1, std::vector<double>{-1.0, 1.0}), 20);
+  std::vector<Transition> ts(1000);
+  for (std::size_t i = 0; i < ts.size(); ++i) ts[i].next_par = 0.001 * static_cast<double>(i);
+  // 2,000 |U| (1,001 zeros, then 0.001 ... 0.999 m/s^2): the 0.999 quantile is 0.997, ten bins
+  // of 0.1 a side and the middle one.
+  EXPECT_EQ(histogram_bins(ts, 0.1, std::nullopt), 2 * 10 + 1);
 }
 
 TEST(MotionModelFit, RecoversTheModelThatGeneratedTheTrajectories) {
