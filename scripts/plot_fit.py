@@ -9,6 +9,8 @@ import json
 import math
 import sys
 
+import plot_save  # beside this script
+
 # Exit codes hrisk tells apart (cli/scripts.cpp, draw_plot): 3 matplotlib cannot be imported,
 # 4 the plot cannot be written, 5 no plot format for the output's extension.
 try:
@@ -98,14 +100,7 @@ def main():
     fig.suptitle(f"Next body-frame acceleration, data pmf and fits (dt = {m['dt']} s; "
                  "KS at histogram edges, * = selected by held-out likelihood)", fontsize=10)
     fig.tight_layout()
-    try:
-        fig.savefig(a.out, dpi=110)
-    except OSError as e:
-        print(f"plot_fit.py: cannot write the plot: {e.strerror or e}", file=sys.stderr)
-        return 4
-    except ValueError:  # matplotlib's "Format 'x' is not supported"
-        return 5
-    return 0
+    return plot_save.save(fig, a.out, 110, "plot_fit.py")
 
 
 if __name__ == "__main__":

@@ -9,6 +9,8 @@ Right: |DTMC - MC| against dx (log-log), the discretisation error. Needs matplot
 import csv
 import sys
 
+import plot_save  # beside this script
+
 # Exit codes hrisk tells apart (cli/scripts.cpp, draw_plot): 3 matplotlib cannot be imported,
 # 4 the plot cannot be written, 5 no plot format for the output's extension.
 try:
@@ -59,14 +61,7 @@ def main():
     b.set_title("Discretisation error")
     b.legend(fontsize=8)
     fig.tight_layout()
-    try:
-        fig.savefig(sys.argv[2], dpi=120)
-    except OSError as e:
-        print(f"plot_grid_study.py: cannot write the plot: {e.strerror or e}", file=sys.stderr)
-        return 4
-    except ValueError:  # matplotlib's "Format 'x' is not supported"
-        return 5
-    return 0
+    return plot_save.save(fig, sys.argv[2], 120, "plot_grid_study.py")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,8 @@ import json
 import math
 import sys
 
+import plot_save  # beside this script
+
 # Exit codes hrisk tells apart (cli/scripts.cpp, draw_plot): 3 matplotlib cannot be imported,
 # 4 the plot cannot be written, 5 no plot format for the output's extension.
 try:
@@ -218,14 +220,7 @@ def main():
         f"{'fast' if v['robot_fast'] else 'slow'}); judged: {question}",
         fontsize=11, color="#c1121f" if v["verdict"] == "HALT" else "#2a9d8f")
     fig.subplots_adjust(left=0.05, right=0.9, top=0.86, bottom=0.12, wspace=0.3, hspace=0.45)
-    try:
-        fig.savefig(a.out, dpi=100)
-    except OSError as e:
-        print(f"plot_predict.py: cannot write the plot: {e.strerror or e}", file=sys.stderr)
-        return 4
-    except ValueError:  # matplotlib's "Format 'x' is not supported"
-        return 5
-    return 0
+    return plot_save.save(fig, a.out, 100, "plot_predict.py")
 
 
 if __name__ == "__main__":
