@@ -347,8 +347,14 @@ std::vector<std::pair<models::CellState, double>> noisy_start(const models::Cell
                                                               double spacing) {
   const models::CellState point = cell_state_of(t, h.x, h.y, h.vx, h.vy, h.ax, h.ay);
   const int radius = t.velocity_radius();
-  // No noise, or an estimate the predictor refuses as it is (its status says why).
-  if (!(sigma > 0) || std::abs(point.vx) > radius || std::abs(point.vy) > radius)
+  // A noise or spacing that is not a number: no start at all, which predict() refuses ("no
+  // start state") — never the point, as if the noise were 0.
+  if (!std::isfinite(sigma) || sigma < 0 || !std::isfinite(spacing) || !(spacing > 0)) return {};
+  // No noise, or an estimate the predictor refuses as it is (its status says why: a NaN
+  // saturates to a cell outside every grid).
+  const bool finite = std::isfinite(h.x) && std::isfinite(h.y) && std::isfinite(h.vx) &&
+                      std::isfinite(h.vy) && std::isfinite(h.ax) && std::isfinite(h.ay);
+  if (sigma == 0 || !finite || std::abs(point.vx) > radius || std::abs(point.vy) > radius)
     return {{point, 1.0}};
   // Probabilists' Gauss–Hermite, 3 points: E f(Z) ≈ Σ w_k f(z_k) for Z ~ N(0, 1), exact for
   // polynomials up to degree 5.

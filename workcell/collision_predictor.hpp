@@ -247,8 +247,9 @@ models::CellState cell_state_of(const models::CellTransitions& transitions, doub
 /// prediction the model's probability given the measurement rather than given the point.
 /// Velocity cells are clamped to the abstraction's range (a true velocity beyond it is outside
 /// the model; only the noise took the point there); the acceleration cell is the estimate's.
-/// sigma = 0, or an estimate whose own velocity cell is beyond the range: the point's cell with
-/// weight 1 (predict() then says why it refuses).
+/// sigma = 0, an estimate that is not finite, or one whose own velocity cell is beyond the
+/// range: the point's cell with weight 1 (predict() then says why it refuses). sigma or spacing
+/// not a finite number (sigma ≥ 0, spacing > 0): empty, which predict() refuses.
 std::vector<std::pair<models::CellState, double>> noisy_start(
     const models::CellTransitions& transitions, const HumanState& estimate, double sigma,
     double spacing);

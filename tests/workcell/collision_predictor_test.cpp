@@ -364,6 +364,18 @@ TEST(NoisyStart, StaysInTheVelocityRangeAndLeavesARefusedPointAsItIs) {
   CollisionPredictor predictor(kernel, cell.robot, cell.plan, {});
   EXPECT_EQ(predictor.predict(beyond, 0).status, PredictionStatus::outside_velocity_range);
   EXPECT_EQ(predictor.predict(edge, 0).status, PredictionStatus::ok);
+  // Not numbers: never the point as if there were no noise, never a cell of a NaN.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const auto& [sigma, spacing] :
+       {std::pair{nan, 0.33}, {inf, 0.33}, {-0.1, 0.33}, {0.1, 0.0}, {0.1, nan}}) {
+    const auto none = noisy_start(kernel, {1, 1, 0, 0, 0, 0}, sigma, spacing);
+    EXPECT_TRUE(none.empty()) << sigma << " " << spacing;
+    EXPECT_EQ(predictor.predict(none, 0).status, PredictionStatus::bad_distribution);
+  }
+  const auto refused = noisy_start(kernel, {nan, 1, 0, 0, 0, 0}, 0.1, 0.33);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_NE(predictor.predict(refused, 0).status, PredictionStatus::ok);
 }
 
 }  // namespace
